@@ -1,0 +1,73 @@
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+
+namespace runout::app {
+
+int main_cli(int argc, char** argv) {
+  CLI::App app{"runout: 2D lattice-Boltzmann / discrete-element simulator of granular column collapse"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "runout 0.1.0");
+  bool quiet = false, verbose = false;
+  app.add_flag("-q,--quiet", quiet, "print only errors");
+  app.add_flag("-v,--verbose", verbose, "print more");
+
+  RunArgs run;
+  auto* r = app.add_subcommand("run", "run the simulation a config describes (headless)");
+  r->add_option("config", run.config, "config file (TOML)")->required();
+  r->add_option("--out", run.out, "run directory (default: runs/<config name>)");
+  r->add_option("--set", run.sets, "override a config key: --set fluid.tau=0.51 (repeatable)");
+  r->add_option("--threads", run.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
+  r->add_flag("--force", run.force, "overwrite an existing run directory");
+
+  ValidateArgs val;
+  auto* v = app.add_subcommand("validate", "run a validation case against its published or analytic reference");
+  v->add_option("case", val.name, "cavity, poiseuille or taylor-green")->required();
+  v->add_option("--out", val.out, "output directory (default: validation/<case>)");
+  v->add_option("--config", val.config, "base config file (default: built-in defaults)");
+  v->add_option("--set", val.sets, "override a config key: --set cavity.re=400 (repeatable)");
+  v->add_flag("--full", val.full, "double the CI-sized resolution of the case");
+  v->add_option("--threads", val.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
+
+  BenchArgs bench;
+  auto* b = app.add_subcommand("bench", "measure speed (not a test)");
+  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm"}))->required();
+  b->add_option("--size", bench.size, "lattice NXxNY")->capture_default_str();
+  b->add_option("--steps", bench.steps, "time steps per repetition")->check(CLI::Range(2L, 100000000L))->capture_default_str();
+  b->add_option("--threads", bench.threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
+  b->add_option("--repeat", bench.repeat, "repetitions (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  b->add_flag("--float", bench.single, "store distributions in single precision");
+  b->add_option("--collision", bench.collision, "collision operator")
+      ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->capture_default_str();
+  b->add_flag("--json", bench.json, "print one JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : int(Exit::usage);
+  }
+  log::set_level(quiet ? log::Level::quiet : verbose ? log::Level::debug : log::Level::info);
+  try {
+    if (*r) return cmd_run(run);
+    if (*v) return cmd_validate(val);
+    if (*b) return cmd_bench(bench);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "runout: error: %s\n", e.what());
+    return int(e.code());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "runout: error: out of memory\n");
+    return int(Exit::io);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "runout: internal error: %s\n", e.what());
+    return int(Exit::check_failed);
+  }
+  return int(Exit::usage);
+}
+
+}  // namespace runout::app

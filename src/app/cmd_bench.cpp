@@ -1,0 +1,91 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <regex>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "lbm/fluid.hpp"
+#include "lbm/lattice.hpp"
+
+namespace runout::app {
+namespace {
+
+std::pair<int, int> parse_size(const std::string& s) {
+  std::smatch m;
+  static const std::regex re(R"((\d{1,6})x(\d{1,6}))");
+  if (!std::regex_match(s, m, re) || std::stoi(m[1]) < 4 || std::stoi(m[2]) < 4)
+    throw config_error("--size '" + s + "': expected NXxNY with NX, NY >= 4, e.g. 2048x2048");
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// pure fluid, fully periodic, a decaying shear wave so every node does real work
+int bench_lbm(const BenchArgs& a) {
+  const auto [nx, ny] = parse_size(a.size);
+  lbm::FluidParams p;
+  p.tau = 0.6;
+  p.collision = lbm::parse_collision(a.collision);
+  p.single_precision = a.single;
+  p.threads = a.threads;
+  auto fluid = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
+  const double k = 2.0 * std::numbers::pi / ny;
+  fluid->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = 0.05 * std::sin(k * y); });
+  fluid->step(4);  // warm up
+  const double cells = double(fluid->geometry().fluid_count());
+  std::vector<double> mlups;
+  for (int r = 0; r < a.repeat; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fluid->step(a.steps);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mlups.push_back(cells * double(a.steps) / s / 1e6);
+  }
+  if (!fluid->finite()) throw unstable_error("bench lbm: the lattice went non-finite");
+  const double m = median(mlups);
+  const double bytes = 2.0 * lbm::Q * (a.single ? 4.0 : 8.0);  // AA pattern: read + write 9 values
+  const double achieved = m * 1e6 * bytes / 1e9;
+  const double triad = measure_triad_gbs(a.threads);
+  const double fraction = achieved / triad;
+  if (a.json) {
+    nlohmann::json j = {{"bench", "lbm"},
+                        {"nx", nx},
+                        {"ny", ny},
+                        {"steps", a.steps},
+                        {"repeat", a.repeat},
+                        {"threads", a.threads},
+                        {"precision", a.single ? "float" : "double"},
+                        {"collision", a.collision},
+                        {"mlups", m},
+                        {"mlups_runs", mlups},
+                        {"bytes_per_update", bytes},
+                        {"bandwidth_gbs", achieved},
+                        {"triad_gbs", triad},
+                        {"bandwidth_fraction", fraction}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("lbm %dx%d, %s, %s, %d threads, %ld steps x %d: median %.1f MLUPS (runs:", nx, ny,
+                a.collision.c_str(), a.single ? "float" : "double", a.threads, a.steps, a.repeat, m);
+    for (double v : mlups) std::printf(" %.1f", v);
+    std::printf(")\n  %.0f bytes/update -> %.1f GB/s; triad %.1f GB/s on %d threads; fraction %.2f\n", bytes, achieved,
+                triad, a.threads, fraction);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int cmd_bench(const BenchArgs& a) {
+  if (a.what == "lbm") return bench_lbm(a);
+  throw config_error("bench '" + a.what + "': allowed: lbm");
+}
+
+}  // namespace runout::app

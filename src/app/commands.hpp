@@ -1,0 +1,45 @@
+// The subcommands of the runout executable.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace runout::app {
+
+struct RunArgs {
+  std::string config;
+  std::string out;  // empty: runs/<config name>
+  std::vector<std::string> sets;
+  int threads = 0;  // 0: from the config
+  bool force = false;
+};
+struct ValidateArgs {
+  std::string name;
+  std::string out;  // empty: validation/<case>
+  std::string config;  // optional base config
+  std::vector<std::string> sets;
+  bool full = false;
+  int threads = 0;
+};
+struct BenchArgs {
+  std::string what = "lbm";
+  std::string size = "2048x2048";
+  long steps = 100;
+  int threads = 2;
+  int repeat = 5;
+  bool single = false;
+  std::string collision = "trt";
+  bool json = false;
+};
+
+int cmd_run(const RunArgs& a);
+int cmd_validate(const ValidateArgs& a);
+int cmd_bench(const BenchArgs& a);
+
+// Run the command line; returns the process exit code (DESIGN.md section 1).
+int main_cli(int argc, char** argv);
+
+// STREAM-style triad a = b + s c over arrays far larger than the caches, with `threads`
+// threads; best of several repetitions, in GB/s counting 24 bytes per element.
+double measure_triad_gbs(int threads);
+
+}  // namespace runout::app

@@ -1,0 +1,219 @@
+// Run configuration: one struct per TOML section, every field with its default and unit.
+//
+// The TOML loader only fills these structs and reports errors; core/units derives the
+// lattice numbers from them. `describe` lists every key once, with its unit, meaning and
+// allowed range; the loader, the writer of the resolved config.toml and the "did you mean"
+// suggestions are all driven by that one list.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace runout {
+
+struct ColumnConfig {
+  double length = 0.224;      // initial column length L_i, m
+  double height = 0.0448;     // initial column height H_i, m
+  double area = 0.0;          // alternative to length/height: column area, m^2 (0 = unused)
+  double aspect_ratio = 0.0;  // with area: H_i / L_i (0 = unused)
+};
+
+struct GrainsConfig {
+  double r_min = 0.5e-3;       // smallest grain radius, m
+  double r_max = 0.9e-3;       // largest grain radius, m
+  double density = 2650.0;     // grain density, kg/m^3
+  double friction_deg = 28.0;  // contact friction angle, degrees
+  double stiffness = 1.6e6;    // normal contact spring k_n, N/m (per unit depth)
+  double restitution = 0.26;   // normal coefficient of restitution
+};
+
+struct BedConfig {
+  double slope_deg = 0.0;  // bed inclination; rotates gravity, degrees
+};
+
+struct FluidConfig {
+  bool enabled = true;                // submerged (true) or dry (false)
+  double density = 1000.0;            // fluid density, kg/m^3
+  double viscosity = 1.0e-6;          // kinematic viscosity, m^2/s
+  double dx = 1.0e-4;                 // lattice spacing, m
+  double tau = 0.504;                 // relaxation time (lattice units); sets dt
+  double hydro_radius = 0.8;          // fraction of the grain radius seen by the fluid
+  std::string collision = "trt";      // "trt", "mrt" or "bgk"
+  double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
+  double smagorinsky = 0.0;           // Smagorinsky constant C_s (0 = no LES)
+  std::string precision = "double";   // storage of the distributions: "double" or "float"
+  double max_mach = 0.3;              // largest expected lattice Mach number accepted
+};
+
+struct RunConfig {
+  std::string scenario = "cavity";  // what `runout run` simulates
+  double t_end = 20.0;              // end time, in tau_c
+  int threads = 2;                  // OpenMP threads
+  long max_steps = 0;               // hard cap on LBM steps (0 = none)
+};
+
+struct OutputConfig {
+  double frame_every = 0.1;                                 // frame interval, tau_c
+  std::vector<std::string> fields = {"vorticity", "pressure"};  // rendered fields
+  int width = 1920;                                         // frame width, px
+  int height = 1080;                                        // frame height, px
+};
+
+// Lid-driven cavity (validation case `cavity`), lattice units.
+struct CavityConfig {
+  double re = 100.0;            // Reynolds number U N / nu
+  int n = 128;                  // fluid nodes per side
+  double lid_velocity = 0.1;    // lid speed, lattice units
+  double residual = 1.0e-9;     // steady when the relative velocity change per step is below
+  long max_steps = 2000000;     // give up (check failed) after this many steps
+  double tolerance = 0.01;      // allowed |u - u_Ghia| at each tabulated point
+};
+
+// Plane Poiseuille flow driven by a body force (validation case `poiseuille`).
+struct PoiseuilleConfig {
+  int width = 32;            // fluid nodes across the channel
+  int length = 8;            // nodes along the (periodic) channel
+  double tau = 0.8;          // relaxation time
+  double u_max = 0.05;       // centreline speed the force is chosen for, lattice units
+  double tolerance = 1e-10;  // allowed max |u - u_exact| / u_max
+};
+
+// Taylor-Green vortex decay (validation case `taylor-green`).
+struct TaylorGreenConfig {
+  int n = 64;                // nodes per side (periodic box)
+  double tau = 0.8;          // relaxation time
+  double u0 = 0.02;          // initial amplitude, lattice units
+  double decay_times = 1.0;  // simulated time, in units of 1/(2 nu k^2)
+  double tolerance = 0.01;   // allowed relative error of the energy decay rate
+};
+
+struct Config {
+  ColumnConfig column;
+  GrainsConfig grains;
+  BedConfig bed;
+  FluidConfig fluid;
+  RunConfig run;
+  OutputConfig output;
+  CavityConfig cavity;
+  PoiseuilleConfig poiseuille;
+  TaylorGreenConfig taylor_green;
+};
+
+// What a key accepts, for checks and messages.
+struct KeySpec {
+  const char* unit = "";      // SI unit or "" for dimensionless
+  const char* doc = "";       // one line for the resolved config and for errors
+  std::optional<double> min;  // smallest allowed value
+  std::optional<double> max;  // largest allowed value
+  bool min_open = false;      // value must be > min (not >=)
+  bool max_open = false;      // value must be < max (not <=)
+  std::vector<std::string> choices;  // allowed strings (empty = any)
+};
+
+// Calls v(dotted_key, field, spec) for every config key, in file order.
+template <class V>
+void describe(Config& c, V& v);
+
+// Load a TOML file, apply `--set key=value` overrides, check everything.
+// Throws Error(Exit::usage) naming the key, the value and what is allowed;
+// Error(Exit::io) when the file cannot be read.
+Config load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+// Same from TOML text (source names the origin in messages).
+Config parse_config(const std::string& text, const std::string& source,
+                    const std::vector<std::string>& overrides = {});
+// Defaults plus overrides only.
+Config default_config(const std::vector<std::string>& overrides = {});
+// The fully resolved config as TOML text, every key present, with units and meanings.
+std::string to_toml(const Config& c);
+// Every known dotted key.
+std::vector<std::string> config_keys();
+// Cross-key checks (r_min <= r_max ...); throws like load_config.
+void check_config(const Config& c);
+
+// Edit distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+// The closest candidate, if it is close enough to be a plausible typo.
+std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates);
+
+// ---------------------------------------------------------------------------------------
+template <class V>
+void describe(Config& c, V& v) {
+  const auto pos = [](const char* unit, const char* doc) {
+    return KeySpec{unit, doc, 0.0, std::nullopt, true, false, {}};
+  };
+  const auto range = [](const char* unit, const char* doc, double lo, double hi, bool lo_open,
+                        bool hi_open) { return KeySpec{unit, doc, lo, hi, lo_open, hi_open, {}}; };
+  const auto choice = [](const char* doc, std::vector<std::string> ch) {
+    return KeySpec{"", doc, std::nullopt, std::nullopt, false, false, std::move(ch)};
+  };
+  const auto nonneg = [](const char* unit, const char* doc) {
+    return KeySpec{unit, doc, 0.0, std::nullopt, false, false, {}};
+  };
+
+  v("column.length", c.column.length, pos("m", "initial column length L_i"));
+  v("column.height", c.column.height, pos("m", "initial column height H_i"));
+  v("column.area", c.column.area, nonneg("m^2", "column area instead of length/height (0: unused)"));
+  v("column.aspect_ratio", c.column.aspect_ratio,
+    nonneg("", "with area: aspect ratio H_i/L_i (0: unused)"));
+
+  v("grains.r_min", c.grains.r_min, pos("m", "smallest grain radius"));
+  v("grains.r_max", c.grains.r_max, pos("m", "largest grain radius"));
+  v("grains.density", c.grains.density, pos("kg/m^3", "grain density"));
+  v("grains.friction_deg", c.grains.friction_deg,
+    range("deg", "contact friction angle", 0.0, 90.0, false, true));
+  v("grains.stiffness", c.grains.stiffness, pos("N/m", "normal contact spring k_n per unit depth"));
+  v("grains.restitution", c.grains.restitution,
+    range("", "normal coefficient of restitution", 0.0, 1.0, true, false));
+
+  v("bed.slope_deg", c.bed.slope_deg, range("deg", "bed inclination (rotates gravity)", 0.0, 45.0, false, true));
+
+  v("fluid.enabled", c.fluid.enabled, KeySpec{"", "submerged (true) or dry (false)", std::nullopt, std::nullopt, false, false, {}});
+  v("fluid.density", c.fluid.density, pos("kg/m^3", "fluid density"));
+  v("fluid.viscosity", c.fluid.viscosity, pos("m^2/s", "kinematic viscosity"));
+  v("fluid.dx", c.fluid.dx, pos("m", "lattice spacing"));
+  v("fluid.tau", c.fluid.tau, range("", "relaxation time in lattice units (sets dt)", 0.5, 10.0, true, false));
+  v("fluid.hydro_radius", c.fluid.hydro_radius,
+    range("", "fraction of the grain radius seen by the fluid", 0.0, 1.0, true, false));
+  v("fluid.collision", c.fluid.collision, choice("collision operator", {"trt", "mrt", "bgk"}));
+  v("fluid.magic", c.fluid.magic, pos("", "TRT magic parameter Lambda (3/16: exact walls for Poiseuille)"));
+  v("fluid.smagorinsky", c.fluid.smagorinsky,
+    range("", "Smagorinsky constant C_s (0: no LES)", 0.0, 1.0, false, false));
+  v("fluid.precision", c.fluid.precision, choice("storage of the distributions", {"double", "float"}));
+  v("fluid.max_mach", c.fluid.max_mach,
+    range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
+
+  v("run.scenario", c.run.scenario,
+    choice("what `runout run` simulates", {"cavity", "poiseuille", "taylor-green"}));
+  v("run.t_end", c.run.t_end, pos("tau_c", "end time"));
+  v("run.threads", c.run.threads, range("", "OpenMP threads", 1.0, 1024.0, false, false));
+  v("run.max_steps", c.run.max_steps, nonneg("", "hard cap on LBM steps (0: none)"));
+
+  v("output.frame_every", c.output.frame_every, pos("tau_c", "frame interval"));
+  v("output.fields", c.output.fields,
+    choice("rendered fields", {"vorticity", "pressure", "speed", "solid"}));
+  v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
+  v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
+
+  v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
+  v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));
+  v("cavity.lid_velocity", c.cavity.lid_velocity,
+    range("", "lid speed in lattice units", 0.0, 0.3, true, false));
+  v("cavity.residual", c.cavity.residual, pos("", "steady-state threshold on the relative velocity change per step"));
+  v("cavity.max_steps", c.cavity.max_steps, range("", "give up after this many steps", 1.0, 1e12, false, false));
+  v("cavity.tolerance", c.cavity.tolerance, pos("", "allowed |u - u_Ghia| at each tabulated point"));
+
+  v("poiseuille.width", c.poiseuille.width, range("", "fluid nodes across the channel", 3.0, 1e6, false, false));
+  v("poiseuille.length", c.poiseuille.length, range("", "nodes along the periodic channel", 1.0, 1e6, false, false));
+  v("poiseuille.tau", c.poiseuille.tau, range("", "relaxation time", 0.5, 10.0, true, false));
+  v("poiseuille.u_max", c.poiseuille.u_max, range("", "centreline speed, lattice units", 0.0, 0.3, true, false));
+  v("poiseuille.tolerance", c.poiseuille.tolerance, pos("", "allowed max |u - u_exact| / u_max"));
+
+  v("taylor_green.n", c.taylor_green.n, range("", "nodes per side", 8.0, 1e5, false, false));
+  v("taylor_green.tau", c.taylor_green.tau, range("", "relaxation time", 0.5, 10.0, true, false));
+  v("taylor_green.u0", c.taylor_green.u0, range("", "initial amplitude, lattice units", 0.0, 0.3, true, false));
+  v("taylor_green.decay_times", c.taylor_green.decay_times,
+    pos("", "simulated time in units of 1/(2 nu k^2)"));
+  v("taylor_green.tolerance", c.taylor_green.tolerance, pos("", "allowed relative error of the decay rate"));
+}
+
+}  // namespace runout

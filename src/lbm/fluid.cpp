@@ -1,0 +1,307 @@
+#include "lbm/fluid.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "lbm/collision.hpp"
+#include "lbm/lattice.hpp"
+
+namespace runout::lbm {
+
+Collision parse_collision(const std::string& name) {
+  if (name == "bgk") return Collision::bgk;
+  if (name == "trt") return Collision::trt;
+  if (name == "mrt") return Collision::mrt;
+  throw std::invalid_argument("unknown collision operator '" + name + "' (allowed: bgk, trt, mrt)");
+}
+
+namespace {
+
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+
+// one sweep over the fluid segments; Odd selects the AA step
+template <class T, bool Odd, class C>
+void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vector<Segment>& segs, const C& col,
+           int threads) {
+  T* const f0 = f[0];
+  T* const f1 = f[1];
+  T* const f2 = f[2];
+  T* const f3 = f[3];
+  T* const f4 = f[4];
+  T* const f5 = f[5];
+  T* const f6 = f[6];
+  T* const f7 = f[7];
+  T* const f8 = f[8];
+  const std::int64_t o1 = off[1], o2 = off[2], o3 = off[3], o4 = off[4], o5 = off[5], o6 = off[6], o7 = off[7],
+                     o8 = off[8];
+  const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
+  const Segment* sg = segs.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t s = 0; s < nseg; ++s) {
+    const std::int64_t b = sg[s].begin, e = sg[s].end;
+#pragma omp simd
+    for (std::int64_t i = b; i < e; ++i) {
+      T g[Q];
+      if constexpr (Odd) {
+        // pull from the neighbours' slots of the opposite direction
+        g[0] = f0[i];
+        g[1] = f3[i - o1];
+        g[2] = f4[i - o2];
+        g[3] = f1[i - o3];
+        g[4] = f2[i - o4];
+        g[5] = f7[i - o5];
+        g[6] = f8[i - o6];
+        g[7] = f5[i - o7];
+        g[8] = f6[i - o8];
+      } else {
+        g[0] = f0[i];
+        g[1] = f1[i];
+        g[2] = f2[i];
+        g[3] = f3[i];
+        g[4] = f4[i];
+        g[5] = f5[i];
+        g[6] = f6[i];
+        g[7] = f7[i];
+        g[8] = f8[i];
+      }
+      col(g);
+      if constexpr (Odd) {
+        // push into the neighbours' slots of the same direction
+        f0[i] = g[0];
+        f1[i + o1] = g[1];
+        f2[i + o2] = g[2];
+        f3[i + o3] = g[3];
+        f4[i + o4] = g[4];
+        f5[i + o5] = g[5];
+        f6[i + o6] = g[6];
+        f7[i + o7] = g[7];
+        f8[i + o8] = g[8];
+      } else {
+        // write back locally, swapped
+        f0[i] = g[0];
+        f3[i] = g[1];
+        f4[i] = g[2];
+        f1[i] = g[3];
+        f2[i] = g[4];
+        f7[i] = g[5];
+        f8[i] = g[6];
+        f5[i] = g[7];
+        f6[i] = g[8];
+      }
+    }
+  }
+}
+
+template <class T>
+class FluidT final : public Fluid {
+ public:
+  FluidT(Geometry g, const FluidParams& p) : geo_(std::move(g)), p_(p) {
+    if (!(p_.tau > 0.5)) throw std::invalid_argument("lbm: tau must be > 1/2");
+    geo_.finalize();
+    const std::int64_t n = geo_.padded_size();
+    stride_ = (n + 15) / 16 * 16;
+    void* mem = std::aligned_alloc(64, sizeof(T) * Q * stride_);
+    if (!mem) throw std::bad_alloc();
+    mem_.reset(mem);
+    for (int k = 0; k < Q; ++k) f_[k] = static_cast<T*>(mem) + k * stride_;
+    for (int k = 0; k < Q; ++k) off_[k] = cx[k] + std::int64_t(cy[k]) * geo_.stride();
+    // first touch with the sweep's thread layout, then the rest state (g = 0)
+    const std::int64_t total = Q * stride_;
+    T* base = static_cast<T*>(mem);
+#pragma omp parallel for schedule(static) num_threads(p_.threads)
+    for (std::int64_t i = 0; i < total; ++i) base[i] = T(0);
+  }
+
+  void step(long n) override {
+    for (long s = 0; s < n; ++s) {
+      const bool odd = (steps_ & 1) != 0;
+      dispatch(odd);
+      boundary_pass(odd);
+      ++steps_;
+    }
+  }
+  long steps() const override { return steps_; }
+  const Geometry& geometry() const override { return geo_; }
+  const FluidParams& params() const override { return p_; }
+  void set_force(double fx, double fy) override {
+    p_.force_x = fx;
+    p_.force_y = fy;
+  }
+
+  void init_equilibrium(const InitFn& init) override {
+    for (int y = 0; y < geo_.ny(); ++y)
+      for (int x = 0; x < geo_.nx(); ++x) {
+        const auto i = geo_.index(x, y);
+        if (!geo_.is_fluid(i)) continue;
+        double rho = 1, ux = 0, uy = 0;
+        init(x, y, rho, ux, uy);
+        for (int k = 0; k < Q; ++k) in_slot(k, i) = T(equilibrium(k, rho, ux, uy) - w[k]);
+      }
+  }
+
+  void moments(Moments& m) const override {
+    const int nx = geo_.nx(), ny = geo_.ny();
+    m.nx = nx;
+    m.ny = ny;
+    m.rho.assign(std::size_t(nx) * ny, 1.0);
+    m.ux.assign(std::size_t(nx) * ny, 0.0);
+    m.uy.assign(std::size_t(nx) * ny, 0.0);
+#pragma omp parallel for schedule(static) num_threads(p_.threads)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const auto i = geo_.index(x, y);
+        if (!geo_.is_fluid(i)) continue;
+        double rho = 1, jx = 0, jy = 0;
+        for (int k = 0; k < Q; ++k) {
+          const double g = in_slot(k, i);
+          rho += g;
+          jx += g * cx[k];
+          jy += g * cy[k];
+        }
+        const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
+        m.rho[o] = rho;
+        m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
+        m.uy[o] = (jy + 0.5 * p_.force_y) / rho;
+      }
+  }
+
+  void distributions(int x, int y, double* f) const override {
+    const auto i = geo_.index(x, y);
+    for (int k = 0; k < Q; ++k) f[k] = double(in_slot(k, i)) + w[k];
+  }
+
+  double total_mass() const override {
+    double mass = 0;
+    const auto& segs = geo_.segments();
+    const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
+#pragma omp parallel for schedule(static) reduction(+ : mass) num_threads(p_.threads)
+    for (std::int64_t s = 0; s < nseg; ++s)
+      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) {
+        double rho = 1;
+        for (int k = 0; k < Q; ++k) rho += in_slot(k, i);
+        mass += rho;
+      }
+    return mass;
+  }
+
+  bool finite() const override {
+    bool ok = true;
+    const auto& segs = geo_.segments();
+    const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
+#pragma omp parallel for schedule(static) reduction(&& : ok) num_threads(p_.threads)
+    for (std::int64_t s = 0; s < nseg; ++s)
+      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i)
+        for (int k = 0; k < Q; ++k) ok = ok && std::isfinite(double(f_[k][i]));
+    return ok;
+  }
+
+  std::size_t storage_bytes() const override { return sizeof(T) * Q * stride_; }
+
+ private:
+  // where the next sweep reads population k of node i
+  T& in_slot(int k, std::int64_t i) const {
+    return (steps_ & 1) ? f_[opp[k]][i - off_[k]] : f_[k][i];
+  }
+
+  template <Op O, bool Les, bool Force>
+  void run(bool odd) {
+    Collider<T, O, Les, Force> c{};
+    const double tau = p_.tau;
+    c.omega_p = T(1.0 / tau);
+    c.omega_m = O == Op::bgk ? c.omega_p : T(1.0 / (0.5 + p_.magic / (tau - 0.5)));
+    c.tau0 = T(tau);
+    c.magic = T(p_.magic);
+    c.les_c = T(18.0 * std::sqrt(2.0) * p_.smagorinsky * p_.smagorinsky);
+    c.s_e = T(p_.mrt_s_e);
+    c.s_eps = T(p_.mrt_s_eps);
+    c.fx = T(p_.force_x);
+    c.fy = T(p_.force_y);
+    if (odd) sweep<T, true>(f_.data(), off_, geo_.segments(), c, p_.threads);
+    else sweep<T, false>(f_.data(), off_, geo_.segments(), c, p_.threads);
+  }
+
+  template <Op O>
+  void run_op(bool odd) {
+    const bool les = p_.smagorinsky > 0, force = p_.force_x != 0 || p_.force_y != 0;
+    if (les) force ? run<O, true, true>(odd) : run<O, true, false>(odd);
+    else force ? run<O, false, true>(odd) : run<O, false, false>(odd);
+  }
+
+  void dispatch(bool odd) {
+    switch (p_.collision) {
+      case Collision::bgk: run_op<Op::bgk>(odd); break;
+      case Collision::trt: run_op<Op::trt>(odd); break;
+      case Collision::mrt: run_op<Op::mrt>(odd); break;
+    }
+  }
+
+  // after the sweep of parity `odd`: fill what the next sweep reads across each link
+  void boundary_pass(bool odd) {
+    const auto& links = geo_.links();
+    const std::int64_t nl = static_cast<std::int64_t>(links.size());
+    // post-collision population k of node i, as the sweep just done left it
+    const auto post = [&](int k, std::int64_t i) -> T { return odd ? f_[k][i + off_[k]] : f_[opp[k]][i]; };
+#pragma omp parallel for schedule(static) num_threads(p_.threads) if (nl > 4096)
+    for (std::int64_t l = 0; l < nl; ++l) {
+      const Link& L = links[l];
+      const int i = L.dir, j = opp[i];
+      const std::int64_t x = L.node;
+      T value = T(0);
+      switch (L.kind) {
+        case Node::wall:
+          value = post(i, x);
+          break;
+        case Node::velocity: {
+          // Ladd 1994: f_j = f*_i - 2 w_i rho (c_i . u_w) / c_s^2
+          double rho = 1;
+          for (int k = 0; k < Q; ++k) rho += post(k, x);
+          value = T(post(i, x) - 6.0 * w[i] * rho * (cx[i] * L.ux + cy[i] * L.uy));
+          break;
+        }
+        case Node::pressure: {
+          // anti-bounce-back (Ginzburg, Verhaeghe & d'Humieres 2008):
+          // f_j = -f*_i + 2 w_i rho_w [1 + (c_i.u)^2 / (2 c_s^4) - u^2 / (2 c_s^2)]
+          double rho = 1, jx = 0, jy = 0;
+          for (int k = 0; k < Q; ++k) {
+            const double g = post(k, x);
+            rho += g;
+            jx += g * cx[k];
+            jy += g * cy[k];
+          }
+          const double ux = jx / rho, uy = jy / rho, cu = cx[i] * ux + cy[i] * uy;
+          const double feq2 = 2.0 * w[i] * L.rho * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
+          value = T(-(double(post(i, x)) + w[i]) + feq2 - w[i]);
+          break;
+        }
+        case Node::free_slip:
+        case Node::fluid:  // periodic image
+          value = post(L.src_dir, L.src);
+          break;
+      }
+      // where the next sweep reads population j of node x
+      if (odd) f_[j][x] = value;
+      else f_[i][x + off_[i]] = value;
+    }
+  }
+
+  Geometry geo_;
+  FluidParams p_;
+  std::int64_t stride_ = 0;
+  std::unique_ptr<void, FreeDeleter> mem_;
+  std::array<T*, Q> f_{};
+  std::array<std::int64_t, Q> off_{};
+  long steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Fluid> make_fluid(Geometry geometry, const FluidParams& params) {
+  if (params.single_precision) return std::make_unique<FluidT<float>>(std::move(geometry), params);
+  return std::make_unique<FluidT<double>>(std::move(geometry), params);
+}
+
+}  // namespace runout::lbm

@@ -1,0 +1,109 @@
+#include "lbm/geometry.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "lbm/lattice.hpp"
+
+namespace runout::lbm {
+
+Geometry::Geometry(int nx, int ny, bool periodic_x, bool periodic_y)
+    : nx_(nx), ny_(ny), periodic_x_(periodic_x), periodic_y_(periodic_y) {
+  if (nx < 1 || ny < 1) throw std::invalid_argument("lbm::Geometry: nx and ny must be >= 1");
+  types_.assign(padded_size(), Node::fluid);
+  // the ghost layer is a wall unless made otherwise
+  for (int x = -1; x <= nx; ++x) types_[index(x, -1)] = types_[index(x, ny)] = Node::wall;
+  for (int y = -1; y <= ny; ++y) types_[index(-1, y)] = types_[index(nx, y)] = Node::wall;
+}
+
+bool Geometry::ghost(std::int64_t p) const {
+  const std::int64_t x = p % stride() - 1, y = p / stride() - 1;
+  return x < 0 || y < 0 || x >= nx_ || y >= ny_;
+}
+
+void Geometry::wrap(int& x, int& y) const {
+  if (periodic_x_) x = (x + nx_) % nx_;
+  if (periodic_y_) y = (y + ny_) % ny_;
+}
+
+void Geometry::set(int x, int y, Node kind, const BoundaryValue& value) {
+  if (x < -1 || y < -1 || x > nx_ || y > ny_)
+    throw std::out_of_range("lbm::Geometry::set: node (" + std::to_string(x) + ", " + std::to_string(y) +
+                            ") outside the padded domain");
+  const auto p = index(x, y);
+  types_[p] = kind;
+  if (kind == Node::fluid || kind == Node::wall) values_.erase(p);
+  else values_[p] = value;
+}
+
+void Geometry::set_side(char side, Node kind, const BoundaryValue& value) {
+  switch (side) {
+    case 'W': for (int y = -1; y <= ny_; ++y) set(-1, y, kind, value); break;
+    case 'E': for (int y = -1; y <= ny_; ++y) set(nx_, y, kind, value); break;
+    case 'S': for (int x = -1; x <= nx_; ++x) set(x, -1, kind, value); break;
+    case 'N': for (int x = -1; x <= nx_; ++x) set(x, ny_, kind, value); break;
+    default: throw std::invalid_argument("lbm::Geometry::set_side: side must be W, E, S or N");
+  }
+}
+
+const BoundaryValue* Geometry::value(int x, int y) const {
+  auto it = values_.find(index(x, y));
+  return it == values_.end() ? nullptr : &it->second;
+}
+
+void Geometry::finalize() {
+  links_.clear();
+  segments_.clear();
+  fluid_count_ = 0;
+  const BoundaryValue none{};
+  for (int y = 0; y < ny_; ++y) {
+    std::int64_t run_begin = -1;
+    for (int x = 0; x <= nx_; ++x) {
+      const bool fluid = x < nx_ && types_[index(x, y)] == Node::fluid;
+      if (fluid && run_begin < 0) run_begin = index(x, y);
+      if (!fluid && run_begin >= 0) {
+        segments_.push_back({run_begin, index(x, y)});
+        run_begin = -1;
+      }
+      if (!fluid) continue;
+      ++fluid_count_;
+      for (int i = 1; i < Q; ++i) {
+        int xn = x + cx[i], yn = y + cy[i];
+        const int xr = xn, yr = yn;
+        wrap(xn, yn);
+        const bool wrapped = xn != xr || yn != yr;
+        const bool inside = xn >= 0 && yn >= 0 && xn < nx_ && yn < ny_;
+        const Node kind = types_[index(xn, yn)];
+        if (inside && kind == Node::fluid) {
+          if (wrapped)
+            links_.push_back({index(x, y), std::uint8_t(i), Node::fluid, index(xn, yn), std::uint8_t(opp[i]), 0, 0, 1});
+          continue;
+        }
+        const BoundaryValue* v = value(xn, yn);
+        if (!v) v = &none;
+        Link l{index(x, y), std::uint8_t(i), kind, index(x, y), std::uint8_t(i), v->ux, v->uy, v->rho};
+        if (kind == Node::free_slip) {
+          // specular reflection: the population arriving along -c_i left the node shifted
+          // along the wall by the tangential part of c_i, with the normal part reversed
+          int xs = x, ys = y, j = i;
+          const int tx = v->normal_axis == 1 ? cx[i] : 0, ty = v->normal_axis == 0 ? cy[i] : 0;
+          xs += tx;
+          ys += ty;
+          for (int k = 0; k < Q; ++k)
+            if (cx[k] == (v->normal_axis == 1 ? -cx[i] : cx[i]) && cy[k] == (v->normal_axis == 0 ? -cy[i] : cy[i])) j = k;
+          wrap(xs, ys);
+          const bool src_ok = xs >= 0 && ys >= 0 && xs < nx_ && ys < ny_ && types_[index(xs, ys)] == Node::fluid;
+          if (src_ok) {
+            l.src = index(xs, ys);
+            l.src_dir = std::uint8_t(j);
+          } else {
+            l.kind = Node::wall;  // corner: fall back to bounce-back
+          }
+        }
+        links_.push_back(l);
+      }
+    }
+  }
+}
+
+}  // namespace runout::lbm

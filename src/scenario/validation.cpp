@@ -1,0 +1,42 @@
+#include "scenario/validation.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace runout::scenario {
+
+std::vector<std::string> validation_cases() { return {"cavity", "poiseuille", "taylor-green"}; }
+
+Metric compare(const std::string& name, double value, double reference, double tolerance) {
+  return {name, value, reference, tolerance, std::abs(value - reference) <= tolerance};
+}
+
+Metric bound(const std::string& name, double value, double tolerance) {
+  return {name, value, std::nullopt, tolerance, std::isfinite(value) && std::abs(value) <= tolerance};
+}
+
+CaseResult run_validation(const std::string& name, Config c, bool full, const ProgressFn& progress) {
+  CaseResult r;
+  if (name == "cavity") {
+    if (full) c.cavity.n *= 2;
+    r = run_cavity(c, progress);
+  } else if (name == "poiseuille") {
+    if (full) c.poiseuille.width *= 2;
+    r = run_poiseuille(c, progress);
+  } else if (name == "taylor-green") {
+    if (full) c.taylor_green.n *= 2;
+    r = run_taylor_green(c, progress);
+  } else {
+    std::string msg = "unknown validation case '" + name + "'";
+    if (auto s = closest(name, validation_cases())) msg += "; did you mean '" + *s + "'?";
+    msg += " (cases:";
+    for (const auto& n : validation_cases()) msg += " " + n;
+    throw config_error(msg + ")");
+  }
+  r.pass = !r.metrics.empty();
+  for (const auto& m : r.metrics) r.pass = r.pass && m.pass;
+  return r;
+}
+
+}  // namespace runout::scenario

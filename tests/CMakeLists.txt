@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# unit tests: one executable, labelled `unit`
+add_executable(unit_tests
+  unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp)
+target_link_libraries(unit_tests PRIVATE runout_core runout_lbm GTest::gtest_main)
+runout_include_view(unit_tests test_unit core lbm)
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# validation cases through the command line, labelled `validation`
+function(runout_validation name)
+  add_test(NAME validate_${name} COMMAND runout validate ${ARGN} --out ${CMAKE_CURRENT_BINARY_DIR}/validation_${name})
+  set_tests_properties(validate_${name} PROPERTIES LABELS validation)
+endfunction()
+runout_validation(cavity cavity)
+runout_validation(cavity_mrt cavity --set fluid.collision=mrt)
+runout_validation(poiseuille poiseuille)
+# MRT is not exact for the forced Poiseuille flow (about 1e-6 of u_max here): its own bound
+runout_validation(poiseuille_mrt poiseuille --set fluid.collision=mrt --set poiseuille.tolerance=1e-5)
+runout_validation(taylor_green taylor-green)
+runout_validation(taylor_green_float taylor-green --set fluid.precision=float)
+
+# the module walls of DESIGN.md, checked on the sources
+add_test(NAME module_walls COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-walls ${CMAKE_SOURCE_DIR}/src)
+set_tests_properties(module_walls PROPERTIES LABELS unit)

@@ -1,0 +1,302 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "lbm/fluid.hpp"
+#include "lbm/lattice.hpp"
+
+using namespace runout::lbm;
+
+namespace {
+
+// A plain two-lattice D2Q9 TRT solver with Guo forcing and link-wise boundaries, written
+// for clarity: the reference the in-place AA solver must match to round-off.
+struct Reference {
+  const Geometry& g;
+  double tau, magic, fx, fy;
+  std::vector<double> f;  // padded index * Q + k
+  Reference(const Geometry& geo, double tau_, double magic_, double fx_, double fy_)
+      : g(geo), tau(tau_), magic(magic_), fx(fx_), fy(fy_), f(std::size_t(geo.padded_size()) * Q, 0.0) {}
+  double& at(std::int64_t i, int k) { return f[std::size_t(i) * Q + k]; }
+  bool fluid(int x, int y) const {
+    return x >= 0 && y >= 0 && x < g.nx() && y < g.ny() && g.type(x, y) == Node::fluid;
+  }
+  void step() {
+    std::vector<double> post(f.size(), 0.0);
+    const double wp = 1 / tau, wm = 1 / (0.5 + magic / (tau - 0.5));
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        if (!fluid(x, y)) continue;
+        const auto i = g.index(x, y);
+        double rho = 0, jx = 0, jy = 0;
+        for (int k = 0; k < Q; ++k) {
+          rho += at(i, k);
+          jx += at(i, k) * cx[k];
+          jy += at(i, k) * cy[k];
+        }
+        const double ux = (jx + 0.5 * fx) / rho, uy = (jy + 0.5 * fy) / rho;
+        for (int k = 0; k < Q; ++k) {
+          const int o = opp[k];
+          const double fp = 0.5 * (at(i, k) + at(i, o)), fm = 0.5 * (at(i, k) - at(i, o));
+          const double ep = 0.5 * (equilibrium(k, rho, ux, uy) + equilibrium(o, rho, ux, uy));
+          const double em = 0.5 * (equilibrium(k, rho, ux, uy) - equilibrium(o, rho, ux, uy));
+          auto src = [&](int d) {
+            const double cu = cx[d] * ux + cy[d] * uy, cf = cx[d] * fx + cy[d] * fy, uf = ux * fx + uy * fy;
+            return w[d] * (3 * (cf - uf) + 9 * cu * cf);
+          };
+          const double sp = 0.5 * (src(k) + src(o)), sm = 0.5 * (src(k) - src(o));
+          post[std::size_t(i) * Q + k] =
+              at(i, k) - wp * (fp - ep) - wm * (fm - em) + (1 - wp / 2) * sp + (1 - wm / 2) * sm;
+        }
+      }
+    std::vector<double> next(f.size(), 0.0);
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        if (!fluid(x, y)) continue;
+        const auto i = g.index(x, y);
+        for (int k = 0; k < Q; ++k) {
+          int xs = x - cx[k], ys = y - cy[k];
+          if (g.periodic_x()) xs = (xs + g.nx()) % g.nx();
+          if (g.periodic_y()) ys = (ys + g.ny()) % g.ny();
+          if (fluid(xs, ys)) {
+            next[std::size_t(i) * Q + k] = post[std::size_t(g.index(xs, ys)) * Q + k];
+            continue;
+          }
+          // the link from (x, y) along opp(k) hits a boundary node
+          const int d = opp[k];
+          const double pd = post[std::size_t(i) * Q + d];
+          const Node kind = g.type(xs, ys);
+          const BoundaryValue* v = g.value(xs, ys);
+          double val = pd;
+          if (kind == Node::velocity) {
+            double rho = 0;
+            for (int q = 0; q < Q; ++q) rho += post[std::size_t(i) * Q + q];
+            val = pd - 6 * w[d] * rho * (cx[d] * v->ux + cy[d] * v->uy);
+          }
+          next[std::size_t(i) * Q + k] = val;
+        }
+      }
+    f.swap(next);
+  }
+};
+
+void init_pattern(Fluid& fl, Reference* ref) {
+  const int nx = fl.geometry().nx();
+  auto init = [&](int x, int y, double& rho, double& ux, double& uy) {
+    rho = 1.0 + 0.01 * std::sin(0.7 * x + 0.3 * y);
+    ux = 0.03 * std::cos(0.4 * y + 0.1 * x);
+    uy = 0.02 * std::sin(0.5 * x) * (x < nx / 2 ? 1 : -1);
+  };
+  fl.init_equilibrium(init);
+  if (!ref) return;
+  for (int y = 0; y < fl.geometry().ny(); ++y)
+    for (int x = 0; x < nx; ++x) {
+      if (!ref->fluid(x, y)) continue;
+      double rho = 1, ux = 0, uy = 0;
+      init(x, y, rho, ux, uy);
+      for (int k = 0; k < Q; ++k) ref->at(fl.geometry().index(x, y), k) = equilibrium(k, rho, ux, uy);
+    }
+}
+
+double max_difference(const Fluid& fl, Reference& ref) {
+  double d = 0, f[Q];
+  for (int y = 0; y < fl.geometry().ny(); ++y)
+    for (int x = 0; x < fl.geometry().nx(); ++x) {
+      if (!ref.fluid(x, y)) continue;
+      fl.distributions(x, y, f);
+      for (int k = 0; k < Q; ++k) d = std::max(d, std::abs(f[k] - ref.at(fl.geometry().index(x, y), k)));
+    }
+  return d;
+}
+
+Geometry mixed_geometry() {
+  // periodic in x; a wall below, a moving lid above, an obstacle inside
+  Geometry g(24, 17, true, false);
+  g.set_side('N', Node::velocity, {0.05, 0.0});
+  for (int y = 5; y < 9; ++y)
+    for (int x = 7; x < 11; ++x) g.set(x, y, Node::wall);
+  g.set(15, 3, Node::wall);
+  return g;
+}
+
+}  // namespace
+
+class AaMatchesReference : public ::testing::TestWithParam<int> {};
+
+TEST_P(AaMatchesReference, TrtWithForceWallsLidAndObstacle) {
+  const int threads = GetParam();
+  Geometry g = mixed_geometry();
+  FluidParams p;
+  p.tau = 0.7;
+  p.force_x = 1e-5;
+  p.force_y = -2e-6;
+  p.threads = threads;
+  auto fl = make_fluid(g, p);
+  Geometry gr = mixed_geometry();
+  gr.finalize();
+  Reference ref(gr, p.tau, p.magic, p.force_x, p.force_y);
+  init_pattern(*fl, &ref);
+  for (int s = 1; s <= 9; ++s) {
+    fl->step(1);
+    ref.step();
+    // both parities of the AA pattern must hold the same state as the two-lattice code
+    ASSERT_LT(max_difference(*fl, ref), 1e-14) << "after step " << s;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Threads, AaMatchesReference, ::testing::Values(1, 2));
+
+TEST(Fluid, RestStaysAtRestAndMassIsExact) {
+  for (auto c : {Collision::bgk, Collision::trt, Collision::mrt}) {
+    Geometry g(20, 12);
+    g.set(5, 5, Node::wall);
+    FluidParams p;
+    p.collision = c;
+    auto fl = make_fluid(g, p);
+    fl->init_equilibrium([](int, int, double&, double&, double&) {});
+    const double m0 = fl->total_mass();
+    fl->step(51);
+    Moments m;
+    fl->moments(m);
+    for (std::size_t i = 0; i < m.ux.size(); ++i) {
+      ASSERT_NEAR(m.ux[i], 0.0, 1e-16);
+      ASSERT_NEAR(m.rho[i], 1.0, 1e-15);
+    }
+    EXPECT_NEAR(fl->total_mass(), m0, 1e-12);
+  }
+}
+
+TEST(Fluid, UniformFlowStaysUniformInEveryOperatorAndPrecision) {
+  for (auto c : {Collision::bgk, Collision::trt, Collision::mrt})
+    for (bool single : {false, true}) {
+      FluidParams p;
+      p.collision = c;
+      p.single_precision = single;
+      p.smagorinsky = 0.1;  // no strain: no eddy viscosity either
+      auto fl = make_fluid(Geometry(16, 9, true, true), p);
+      fl->init_equilibrium([](int, int, double&, double& ux, double& uy) {
+        ux = 0.04;
+        uy = -0.01;
+      });
+      fl->step(33);
+      Moments m;
+      fl->moments(m);
+      const double tol = single ? 1e-6 : 1e-14;
+      for (std::size_t i = 0; i < m.ux.size(); ++i) {
+        ASSERT_NEAR(m.ux[i], 0.04, tol);
+        ASSERT_NEAR(m.uy[i], -0.01, tol);
+        ASSERT_NEAR(m.rho[i], 1.0, tol);
+      }
+    }
+}
+
+TEST(Fluid, MrtMatchesTrtViscosityOnAShearWave) {
+  // a shear wave decays at nu k^2 whatever the operator
+  auto decay = [](Collision c) {
+    FluidParams p;
+    p.tau = 0.8;
+    p.collision = c;
+    const int n = 32;
+    auto fl = make_fluid(Geometry(4, n, true, true), p);
+    const double k = 2 * std::numbers::pi / n;
+    fl->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = 0.01 * std::sin(k * (y + 0.25)); });
+    Moments m;
+    fl->moments(m);
+    double a0 = 0;
+    for (int y = 0; y < n; ++y) a0 += m.ux[std::size_t(y) * 4] * std::sin(k * (y + 0.25));
+    fl->step(400);
+    fl->moments(m);
+    double a1 = 0;
+    for (int y = 0; y < n; ++y) a1 += m.ux[std::size_t(y) * 4] * std::sin(k * (y + 0.25));
+    return -std::log(a1 / a0) / 400.0 / (k * k);
+  };
+  const double nu = 0.1;
+  EXPECT_NEAR(decay(Collision::trt), nu, 0.005 * nu);
+  EXPECT_NEAR(decay(Collision::mrt), nu, 0.005 * nu);
+  EXPECT_NEAR(decay(Collision::bgk), nu, 0.005 * nu);
+}
+
+TEST(Fluid, SmagorinskyAddsViscosityUnderShear) {
+  auto energy_after = [](double cs) {
+    FluidParams p;
+    p.tau = 0.51;
+    p.smagorinsky = cs;
+    const int n = 32;
+    auto fl = make_fluid(Geometry(4, n, true, true), p);
+    const double k = 2 * std::numbers::pi / n;
+    fl->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = 0.1 * std::sin(k * y); });
+    fl->step(2000);
+    Moments m;
+    fl->moments(m);
+    double e = 0;
+    for (double u : m.ux) e += u * u;
+    return e;
+  };
+  const double e0 = energy_after(0.0), e1 = energy_after(0.4);
+  EXPECT_LT(e1, 0.9 * e0) << e0 << " " << e1;
+}
+
+TEST(Fluid, FreeSlipWallsLeaveAUniformStreamAlone) {
+  Geometry g(12, 10, true, false);
+  BoundaryValue slip;
+  slip.normal_axis = 1;
+  g.set_side('S', Node::free_slip, slip);
+  g.set_side('N', Node::free_slip, slip);
+  auto fl = make_fluid(g, FluidParams{});
+  fl->init_equilibrium([](int, int, double&, double& ux, double&) { ux = 0.05; });
+  fl->step(200);
+  Moments m;
+  fl->moments(m);
+  for (std::size_t i = 0; i < m.ux.size(); ++i) {
+    ASSERT_NEAR(m.ux[i], 0.05, 1e-13);
+    ASSERT_NEAR(m.uy[i], 0.0, 1e-13);
+  }
+}
+
+TEST(Fluid, VelocityInletAndPressureOutletCarryTheFlux) {
+  // channel: uniform inflow on the west, open outlet at rho = 1 on the east, walls N and S
+  const int nx = 60, ny = 15;
+  const double uin = 0.02;
+  Geometry g(nx, ny);
+  for (int y = 0; y < ny; ++y) {
+    g.set(-1, y, Node::velocity, {uin, 0.0});
+    g.set(nx, y, Node::pressure, {0.0, 0.0, 1.0});
+  }
+  FluidParams p;
+  p.tau = 0.8;
+  auto fl = make_fluid(g, p);
+  fl->init_equilibrium([](int, int, double&, double&, double&) {});
+  fl->step(8000);
+  ASSERT_TRUE(fl->finite());
+  Moments m;
+  fl->moments(m);
+  auto flux = [&](int x) {
+    double q = 0;
+    for (int y = 0; y < ny; ++y) q += m.rho[std::size_t(x) + std::size_t(nx) * y] * m.ux[std::size_t(x) + std::size_t(nx) * y];
+    return q;
+  };
+  const double q_in = uin * ny;
+  EXPECT_NEAR(flux(nx / 2), q_in, 0.01 * q_in);
+  EXPECT_NEAR(flux(nx - 1), q_in, 0.01 * q_in);
+  // developed profile: zero at the walls, maximal in the middle
+  EXPECT_GT(m.ux[std::size_t(nx - 5) + std::size_t(nx) * (ny / 2)], 1.3 * uin);
+  EXPECT_NEAR(m.rho[std::size_t(nx - 1) + std::size_t(nx) * (ny / 2)], 1.0, 1e-3);
+}
+
+TEST(Fluid, FloatStorageTracksDouble) {
+  auto run = [](bool single) {
+    Geometry g = mixed_geometry();
+    FluidParams p;
+    p.tau = 0.6;
+    p.single_precision = single;
+    auto fl = make_fluid(g, p);
+    init_pattern(*fl, nullptr);
+    fl->step(100);
+    Moments m;
+    fl->moments(m);
+    return m;
+  };
+  const Moments a = run(false), b = run(true);
+  for (std::size_t i = 0; i < a.ux.size(); ++i) ASSERT_NEAR(a.ux[i], b.ux[i], 2e-6);
+}
