@@ -32,7 +32,7 @@ if(RUNOUT_NATIVE)
   add_compile_options(-march=native)
 endif()
 # no fused multiply-add contraction: results must not depend on the optimiser's choices
-add_compile_options(-ffp-contract=off)
+add_compile_options(-ffp-contract=off -fno-math-errno)
 
 include(cmake/modules.cmake)
 

@@ -54,7 +54,8 @@ int bench_lbm(const BenchArgs& a) {
   const double bytes = 2.0 * lbm::Q * (a.single ? 4.0 : 8.0);  // AA pattern: read + write 9 values
   const double achieved = m * 1e6 * bytes / 1e9;
   const double triad = measure_triad_gbs(a.threads);
-  const double fraction = achieved / triad;
+  const double update = measure_update_gbs(a.threads);
+  const double fraction = achieved / update;
   if (a.json) {
     nlohmann::json j = {{"bench", "lbm"},
                         {"nx", nx},
@@ -69,14 +70,16 @@ int bench_lbm(const BenchArgs& a) {
                         {"bytes_per_update", bytes},
                         {"bandwidth_gbs", achieved},
                         {"triad_gbs", triad},
+                        {"update_gbs", update},
                         {"bandwidth_fraction", fraction}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("lbm %dx%d, %s, %s, %d threads, %ld steps x %d: median %.1f MLUPS (runs:", nx, ny,
                 a.collision.c_str(), a.single ? "float" : "double", a.threads, a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
-    std::printf(")\n  %.0f bytes/update -> %.1f GB/s; triad %.1f GB/s on %d threads; fraction %.2f\n", bytes, achieved,
-                triad, a.threads, fraction);
+    std::printf(")\n  %.0f bytes/update -> %.1f GB/s; on %d threads the machine gives %.1f GB/s in-place update"
+                " (triad %.1f GB/s); fraction %.2f of in-place\n",
+                bytes, achieved, a.threads, update, triad, fraction);
   }
   return 0;
 }

@@ -41,5 +41,8 @@ int main_cli(int argc, char** argv);
 // STREAM-style triad a = b + s c over arrays far larger than the caches, with `threads`
 // threads; best of several repetitions, in GB/s counting 24 bytes per element.
 double measure_triad_gbs(int threads);
+// In-place update a = s a (read and write the same lines, as the AA pattern does), GB/s
+// counting 16 bytes per element: the roofline of in-place streaming.
+double measure_update_gbs(int threads);
 
 }  // namespace runout::app

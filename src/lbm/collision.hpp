@@ -68,6 +68,7 @@ struct Collider {
     const T cu[4] = {ux, uy, ux + uy, uy - ux};
     const T wp[4] = {w1, w1, w2, w2};
     T eqp[4], eqm[4];
+#pragma GCC unroll 4
     for (int p = 0; p < 4; ++p) {
       eqp[p] = wp[p] * (drho + rho * (T(4.5) * cu[p] * cu[p] - uu15));
       eqm[p] = wp[p] * rho * T(3) * cu[p];
@@ -78,13 +79,15 @@ struct Collider {
     if constexpr (Les) {
       T neq[9];
       neq[0] = g[0] - eq0;
-      for (int p = 0; p < 4; ++p) {
+  #pragma GCC unroll 4
+    for (int p = 0; p < 4; ++p) {
         neq[a[p]] = g[a[p]] - (eqp[p] + eqm[p]);
         neq[b[p]] = g[b[p]] - (eqp[p] - eqm[p]);
       }
       les_rates(neq, rho, op, om);
     }
     g[0] -= op * (g[0] - eq0);
+#pragma GCC unroll 4
     for (int p = 0; p < 4; ++p) {
       const T gp = T(0.5) * (g[a[p]] + g[b[p]]) - eqp[p];
       const T gm = T(0.5) * (g[a[p]] - g[b[p]]) - eqm[p];
@@ -98,7 +101,8 @@ struct Collider {
       const T uf3 = T(3) * (ux * fx + uy * fy);
       const T cf[4] = {fx, fy, fx + fy, fy - fx};
       g[0] += kp * w0 * (-uf3);
-      for (int p = 0; p < 4; ++p) {
+  #pragma GCC unroll 4
+    for (int p = 0; p < 4; ++p) {
         const T sp = wp[p] * (T(9) * cu[p] * cf[p] - uf3);
         const T sm = wp[p] * T(3) * cf[p];
         g[a[p]] += kp * sp + km * sm;
@@ -116,6 +120,7 @@ struct Collider {
       const T uu15 = T(1.5) * uu;
       n[0] = g[0] - w0 * (drho - rho * uu15);
       const int dx[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1}, dy[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
+#pragma GCC unroll 8
       for (int i = 1; i < 9; ++i) {
         const T c = dx[i] * ux + dy[i] * uy;
         const T wi = i < 5 ? w1 : w2;

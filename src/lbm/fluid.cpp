@@ -42,8 +42,10 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vecto
   const Segment* sg = segs.data();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t s = 0; s < nseg; ++s) {
+    // a private copy: its fields cannot alias the distributions, so they stay in registers
+    const C c = col;
     const std::int64_t b = sg[s].begin, e = sg[s].end;
-#pragma omp simd
+#pragma GCC ivdep
     for (std::int64_t i = b; i < e; ++i) {
       T g[Q];
       if constexpr (Odd) {
@@ -68,7 +70,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vecto
         g[7] = f7[i];
         g[8] = f8[i];
       }
-      col(g);
+      c(g);
       if constexpr (Odd) {
         // push into the neighbours' slots of the same direction
         f0[i] = g[0];
