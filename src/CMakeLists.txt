@@ -8,7 +8,7 @@ runout_module(lbm
   LIBS OpenMP::OpenMP_CXX)
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
-          scenario/validation.cpp
+          scenario/validation.cpp scenario/cylinder.cpp
   DEPS core lbm)
 runout_module(io
   SOURCES io/files.cpp

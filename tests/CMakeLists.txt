@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # unit tests: one executable, labelled `unit`
 add_executable(unit_tests
-  unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp)
+  unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp)
 target_link_libraries(unit_tests PRIVATE runout_core runout_lbm GTest::gtest_main)
 runout_include_view(unit_tests test_unit core lbm)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -20,6 +20,8 @@ runout_validation(poiseuille poiseuille)
 runout_validation(poiseuille_mrt poiseuille --set fluid.collision=mrt --set poiseuille.tolerance=1e-5)
 runout_validation(taylor_green taylor-green)
 runout_validation(taylor_green_float taylor-green --set fluid.precision=float)
+# Schaefer-Turek 2D-1 at D = 20 nodes (CI size): C_D within 3 %, dp within 5 %; --full checks 1 % and 2 % at D = 40
+runout_validation(cylinder cylinder)
 
 # the module walls of DESIGN.md, checked on the sources
 add_test(NAME module_walls COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-walls ${CMAKE_SOURCE_DIR}/src)

@@ -87,6 +87,16 @@ struct TaylorGreenConfig {
   double tolerance = 0.01;   // allowed relative error of the energy decay rate
 };
 
+// Flow past a cylinder in a channel (validation case `cylinder`), Schaefer & Turek 1996.
+struct CylinderConfig {
+  double re = 20.0;          // Reynolds number U_mean D / nu (20: steady case 2D-1; 100: 2D-2)
+  int d = 20;                // lattice nodes per cylinder diameter
+  double u_max = 0.075;      // peak inflow speed, lattice units
+  double cd_tolerance = 0.03;  // allowed relative error of C_D
+  double dp_tolerance = 0.05;  // allowed relative error of the pressure drop
+  double cl_tolerance = 0.3;   // allowed relative error of C_L (small and sensitive)
+};
+
 struct Config {
   ColumnConfig column;
   GrainsConfig grains;
@@ -97,6 +107,7 @@ struct Config {
   CavityConfig cavity;
   PoiseuilleConfig poiseuille;
   TaylorGreenConfig taylor_green;
+  CylinderConfig cylinder;
 };
 
 // What a key accepts, for checks and messages.
@@ -183,7 +194,7 @@ void describe(Config& c, V& v) {
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
 
   v("run.scenario", c.run.scenario,
-    choice("what `runout run` simulates", {"cavity", "poiseuille", "taylor-green"}));
+    choice("what `runout run` simulates", {"cavity", "poiseuille", "taylor-green", "cylinder"}));
   v("run.t_end", c.run.t_end, pos("tau_c", "end time"));
   v("run.threads", c.run.threads, range("", "OpenMP threads", 1.0, 1024.0, false, false));
   v("run.max_steps", c.run.max_steps, nonneg("", "hard cap on LBM steps (0: none)"));
@@ -214,6 +225,13 @@ void describe(Config& c, V& v) {
   v("taylor_green.decay_times", c.taylor_green.decay_times,
     pos("", "simulated time in units of 1/(2 nu k^2)"));
   v("taylor_green.tolerance", c.taylor_green.tolerance, pos("", "allowed relative error of the decay rate"));
+
+  v("cylinder.re", c.cylinder.re, range("", "Reynolds number U_mean D / nu", 0.0, 1000.0, true, false));
+  v("cylinder.d", c.cylinder.d, range("", "lattice nodes per cylinder diameter", 6.0, 400.0, false, false));
+  v("cylinder.u_max", c.cylinder.u_max, range("", "peak inflow speed, lattice units", 0.0, 0.2, true, false));
+  v("cylinder.cd_tolerance", c.cylinder.cd_tolerance, pos("", "allowed relative error of C_D"));
+  v("cylinder.dp_tolerance", c.cylinder.dp_tolerance, pos("", "allowed relative error of the pressure drop"));
+  v("cylinder.cl_tolerance", c.cylinder.cl_tolerance, pos("", "allowed relative error of C_L"));
 }
 
 }  // namespace runout

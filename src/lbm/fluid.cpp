@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <unordered_set>
+#include <algorithm>
 
 #include "lbm/collision.hpp"
 #include "lbm/lattice.hpp"
@@ -203,10 +205,130 @@ class FluidT final : public Fluid {
 
   std::size_t storage_bytes() const override { return sizeof(T) * Q * stride_; }
 
+  void set_discs(const std::vector<Disc>& discs) override {
+    const int nx = geo_.nx(), ny = geo_.ny();
+    if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
+    // uncover the old discs' nodes, remembering which disc covered them
+    std::vector<std::pair<std::int64_t, std::int32_t>> old;
+    old.reserve(covered_.size());
+    for (auto p : covered_) {
+      old.emplace_back(p, owner_[p]);
+      owner_[p] = -1;
+      geo_.set(int(p % geo_.stride()) - 1, int(p / geo_.stride()) - 1, Node::fluid);
+    }
+    covered_.clear();
+    // cover the nodes whose centre lies inside a new disc (walls stay walls)
+    for (std::size_t n = 0; n < discs.size(); ++n) {
+      const Disc& d = discs[n];
+      const int x0 = std::max(0, int(std::floor(d.x - d.r))), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)));
+      const int y0 = std::max(0, int(std::floor(d.y - d.r))), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const double ddx = x - d.x, ddy = y - d.y;
+          if (ddx * ddx + ddy * ddy >= d.r * d.r || geo_.type(x, y) != Node::fluid) continue;
+          geo_.set(x, y, Node::object);
+          const auto p = geo_.index(x, y);
+          owner_[p] = std::int32_t(n);
+          covered_.push_back(p);
+        }
+    }
+    geo_.finalize();
+    refill(old);
+    discs_ = discs;
+    build_disc_links();
+  }
+
+  const std::vector<DiscForce>& disc_forces() const override { return disc_forces_; }
+
  private:
   // where the next sweep reads population k of node i
   T& in_slot(int k, std::int64_t i) const {
     return (steps_ & 1) ? f_[opp[k]][i - off_[k]] : f_[k][i];
+  }
+
+  // links from fluid nodes into the discs, with the wall distance q along the link
+  void build_disc_links() {
+    olinks_.clear();
+    const int nx = geo_.nx(), ny = geo_.ny();
+    for (std::size_t n = 0; n < discs_.size(); ++n) {
+      const Disc& d = discs_[n];
+      const int x0 = std::max(0, int(std::floor(d.x - d.r)) - 1), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)) + 1);
+      const int y0 = std::max(0, int(std::floor(d.y - d.r)) - 1), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)) + 1);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const auto p = geo_.index(x, y);
+          if (!geo_.is_fluid(p)) continue;
+          for (int i = 1; i < Q; ++i) {
+            const int xn = x + cx[i], yn = y + cy[i];
+            if (xn < 0 || yn < 0 || xn >= nx || yn >= ny || owner_[geo_.index(xn, yn)] != std::int32_t(n)) continue;
+            // first crossing of x + t c_i with the circle, t in (0, 1]
+            const double ddx = x - d.x, ddy = y - d.y;
+            const double a = cx[i] * cx[i] + cy[i] * cy[i], b = 2 * (ddx * cx[i] + ddy * cy[i]);
+            const double c = ddx * ddx + ddy * ddy - d.r * d.r;
+            const double disc = std::max(0.0, b * b - 4 * a * c);
+            const double q = std::clamp((-b - std::sqrt(disc)) / (2 * a), 1e-6, 1.0);
+            const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
+            const auto second = geo_.index(x - cx[i], y - cy[i]);
+            DiscLink l;
+            l.node = p;
+            l.second = geo_.is_fluid(second) ? second : -1;
+            l.disc = std::int32_t(n);
+            l.dir = std::uint8_t(i);
+            l.q = q;
+            l.uwx = d.ux - d.omega * by;
+            l.uwy = d.uy + d.omega * bx;
+            l.bx = bx;
+            l.by = by;
+            olinks_.push_back(l);
+          }
+        }
+    }
+    olink_force_.assign(olinks_.size(), {0.0, 0.0, 0.0});
+    disc_forces_.assign(discs_.size(), DiscForce{});
+  }
+
+  // nodes a disc has left: equilibrium at the old wall velocity plus the non-equilibrium
+  // part of the fluid neighbour furthest from the disc
+  void refill(const std::vector<std::pair<std::int64_t, std::int32_t>>& old) {
+    if (old.empty()) return;
+    std::unordered_set<std::int64_t> uncovered;
+    for (const auto& [p, o] : old)
+      if (geo_.is_fluid(p)) uncovered.insert(p);
+    for (const auto& [p, o] : old) {
+      if (!geo_.is_fluid(p)) continue;
+      const Disc& d = discs_[std::size_t(o)];
+      const double x = double(p % geo_.stride() - 1), y = double(p / geo_.stride() - 1);
+      const double ux = d.ux - d.omega * (y - d.y), uy = d.uy + d.omega * (x - d.x);
+      double rho_sum = 0, best = -1e300;
+      int count = 0;
+      std::int64_t nb = -1;
+      for (int k = 1; k < Q; ++k) {
+        const std::int64_t pn = p + off_[k];
+        if (!geo_.is_fluid(pn) || uncovered.count(pn)) continue;
+        double rho = 1;
+        for (int m = 0; m < Q; ++m) rho += in_slot(m, pn);
+        rho_sum += rho;
+        ++count;
+        const double dot = (cx[k] * (x - d.x) + cy[k] * (y - d.y)) / std::sqrt(double(cx[k] * cx[k] + cy[k] * cy[k]));
+        if (dot > best) {
+          best = dot;
+          nb = pn;
+        }
+      }
+      const double rho = count ? rho_sum / count : 1.0;
+      double neq[Q] = {0};
+      if (nb >= 0) {
+        double f[Q], r = 1, jx = 0, jy = 0;
+        for (int m = 0; m < Q; ++m) {
+          f[m] = in_slot(m, nb);
+          r += f[m];
+          jx += f[m] * cx[m];
+          jy += f[m] * cy[m];
+        }
+        for (int m = 0; m < Q; ++m) neq[m] = f[m] + w[m] - equilibrium(m, r, jx / r, jy / r);
+      }
+      for (int m = 0; m < Q; ++m) in_slot(m, p) = T(equilibrium(m, rho, ux, uy) - w[m] + neq[m]);
+    }
   }
 
   template <Op O, bool Les, bool Force>
@@ -288,7 +410,56 @@ class FluidT final : public Fluid {
       if (odd) f_[j][x] = value;
       else f_[i][x + off_[i]] = value;
     }
+    if (olinks_.empty()) return;
+    const std::int64_t no = static_cast<std::int64_t>(olinks_.size());
+#pragma omp parallel for schedule(static) num_threads(p_.threads) if (no > 4096)
+    for (std::int64_t l = 0; l < no; ++l) {
+      const DiscLink& L = olinks_[l];
+      const int i = L.dir, j = opp[i];
+      const std::int64_t x = L.node;
+      const double fi = post(i, x), q = L.q;
+      double rho = 1;
+      for (int k = 0; k < Q; ++k) rho += post(k, x);
+      const double cu3 = 3.0 * w[i] * rho * (cx[i] * L.uwx + cy[i] * L.uwy);
+      // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
+      double g;
+      if (q >= 0.5) g = fi / (2 * q) + (2 * q - 1) / (2 * q) * double(post(j, x)) - cu3 / q;
+      else if (L.second >= 0) g = 2 * q * fi + (1 - 2 * q) * double(post(i, L.second)) - 2 * cu3;
+      else g = fi - 2 * cu3;
+      const T value = T(g);
+      if (odd) f_[j][x] = value;
+      else f_[i][x + off_[i]] = value;
+      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), unshifted
+      const double fo = fi + w[i], fin = double(value) + w[i];
+      const double fx = (fo + fin) * cx[i] - (fo - fin) * L.uwx;
+      const double fy = (fo + fin) * cy[i] - (fo - fin) * L.uwy;
+      olink_force_[l] = {fx, fy, L.bx * fy - L.by * fx};
+    }
+    // per disc, in link order (deterministic whatever the thread count)
+    for (auto& f : disc_forces_) f = DiscForce{};
+    for (std::size_t l = 0; l < olinks_.size(); ++l) {
+      auto& f = disc_forces_[std::size_t(olinks_[l].disc)];
+      f.fx += olink_force_[l][0];
+      f.fy += olink_force_[l][1];
+      f.torque += olink_force_[l][2];
+    }
   }
+
+  struct DiscLink {
+    std::int64_t node;    // fluid node
+    std::int64_t second;  // the fluid node behind it (x - c_i), or -1
+    std::int32_t disc;
+    std::uint8_t dir;     // from the fluid node into the disc
+    double q;             // wall distance along the link, in (0, 1]
+    double uwx, uwy;      // wall velocity at the crossing point
+    double bx, by;        // crossing point relative to the disc centre
+  };
+  std::vector<Disc> discs_;
+  std::vector<DiscLink> olinks_;
+  std::vector<std::array<double, 3>> olink_force_;
+  std::vector<DiscForce> disc_forces_;
+  std::vector<std::int32_t> owner_;   // padded: index of the disc covering the node, or -1
+  std::vector<std::int64_t> covered_;  // nodes covered by discs
 
   Geometry geo_;
   FluidParams p_;

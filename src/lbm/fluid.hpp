@@ -44,6 +44,18 @@ struct Moments {
   std::vector<double> rho, ux, uy;
 };
 
+// A solid disc the fluid flows around (a grain's hydrodynamic circle, or a fixed cylinder),
+// in lattice units: node (x, y) sits at coordinates (x, y).
+struct Disc {
+  double x = 0, y = 0, r = 1;            // centre and radius
+  double ux = 0, uy = 0, omega = 0;      // velocity and angular velocity (counter-clockwise)
+};
+
+// Hydrodynamic force and torque on a disc (lattice units, per unit depth).
+struct DiscForce {
+  double fx = 0, fy = 0, torque = 0;
+};
+
 class Fluid {
  public:
   virtual ~Fluid() = default;
@@ -66,6 +78,15 @@ class Fluid {
   virtual double total_mass() const = 0;
   // false when any stored value is NaN or infinite
   virtual bool finite() const = 0;
+  // Replace the discs. Nodes whose centre lies inside a disc become solid; the links from
+  // fluid nodes into them use interpolated bounce-back (Bouzidi, Firdaouss & Lallemand,
+  // Phys. Fluids 13 (2001) 3452) with the moving-wall term, and nodes a disc uncovers are
+  // refilled (equilibrium at the wall velocity plus the non-equilibrium part of a fluid
+  // neighbour; Caiazzo, Prog. Comput. Fluid Dyn. 8 (2008) 3). Walls are left alone.
+  virtual void set_discs(const std::vector<Disc>& discs) = 0;
+  // force and torque on each disc from the last step (momentum exchange over its links in
+  // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303)
+  virtual const std::vector<DiscForce>& disc_forces() const = 0;
   // bytes of distribution storage
   virtual std::size_t storage_bytes() const = 0;
 };

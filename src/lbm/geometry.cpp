@@ -79,6 +79,7 @@ void Geometry::finalize() {
             links_.push_back({index(x, y), std::uint8_t(i), Node::fluid, index(xn, yn), std::uint8_t(opp[i]), 0, 0, 1});
           continue;
         }
+        if (kind == Node::object) continue;  // interpolated links, built with the discs
         const BoundaryValue* v = value(xn, yn);
         if (!v) v = &none;
         Link l{index(x, y), std::uint8_t(i), kind, index(x, y), std::uint8_t(i), v->ux, v->uy, v->rho};

@@ -17,6 +17,7 @@ enum class Node : std::uint8_t {
   velocity = 2,   // halfway bounce-back of a wall moving at a given velocity (also an inlet)
   pressure = 3,   // anti-bounce-back at a given density (open outlet)
   free_slip = 4,  // specular reflection at a flat wall
+  object = 5,     // covered by a disc (Fluid::set_discs); its links come with the discs
 };
 
 // What a link needs to know about the node it points into.

@@ -1,12 +1,13 @@
 #include "scenario/validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
 namespace runout::scenario {
 
-std::vector<std::string> validation_cases() { return {"cavity", "poiseuille", "taylor-green"}; }
+std::vector<std::string> validation_cases() { return {"cavity", "poiseuille", "taylor-green", "cylinder"}; }
 
 Metric compare(const std::string& name, double value, double reference, double tolerance) {
   return {name, value, reference, tolerance, std::abs(value - reference) <= tolerance};
@@ -27,6 +28,14 @@ CaseResult run_validation(const std::string& name, Config c, bool full, const Pr
   } else if (name == "taylor-green") {
     if (full) c.taylor_green.n *= 2;
     r = run_taylor_green(c, progress);
+  } else if (name == "cylinder") {
+    // full: the resolution the published 1 % (C_D) and 2 % (dp) bounds are checked at
+    if (full) {
+      c.cylinder.d *= 2;
+      c.cylinder.cd_tolerance = std::min(c.cylinder.cd_tolerance, 0.01);
+      c.cylinder.dp_tolerance = std::min(c.cylinder.dp_tolerance, 0.02);
+    }
+    r = run_cylinder(c, progress);
   } else {
     std::string msg = "unknown validation case '" + name + "'";
     if (auto s = closest(name, validation_cases())) msg += "; did you mean '" + *s + "'?";

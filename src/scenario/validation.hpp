@@ -46,6 +46,7 @@ CaseResult run_validation(const std::string& name, Config config, bool full, con
 CaseResult run_cavity(const Config& c, const ProgressFn& progress);
 CaseResult run_poiseuille(const Config& c, const ProgressFn& progress);
 CaseResult run_taylor_green(const Config& c, const ProgressFn& progress);
+CaseResult run_cylinder(const Config& c, const ProgressFn& progress);
 
 // Metric helpers.
 Metric compare(const std::string& name, double value, double reference, double tolerance);

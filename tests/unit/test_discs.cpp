@@ -1,0 +1,108 @@
+// Discs in the fluid: interpolated moving-boundary links, momentum exchange, refill.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "lbm/fluid.hpp"
+
+using namespace runout::lbm;
+
+namespace {
+
+// mean drag along x over steps [from, to) of a disc of radius r moving at u_disc through
+// fluid that starts at u_fluid, in a periodic box
+double mean_drag(double u_disc, double u_fluid, int from, int to) {
+  const int nx = 240, ny = 120;
+  const double r = 6.0;
+  FluidParams p;
+  p.tau = 0.8;
+  auto fl = make_fluid(Geometry(nx, ny, true, true), p);
+  fl->init_equilibrium([&](int, int, double&, double& ux, double&) { ux = u_fluid; });
+  Disc d{60.3, 60.2, r, u_disc, 0.0, 0.0};
+  double sum = 0;
+  for (int s = 0; s < to; ++s) {
+    fl->set_discs({d});
+    fl->step(1);
+    if (s >= from) sum += fl->disc_forces()[0].fx;
+    d.x += u_disc;
+  }
+  return sum / (to - from);
+}
+
+}  // namespace
+
+TEST(Discs, GalileanInvarianceOfTheDrag) {
+  // a disc moving at U through still fluid and a fixed disc in a stream -U feel the same drag
+  const double U = 0.02;
+  const double moving = mean_drag(U, 0.0, 400, 1600);
+  const double fixed = mean_drag(0.0, -U, 400, 1600);
+  std::printf("drag: moving %.6g, fixed %.6g, ratio %.5f\n", moving, fixed, moving / fixed);
+  ASSERT_LT(fixed, 0.0);
+  EXPECT_NEAR(moving / fixed, 1.0, 0.02) << "moving " << moving << ", fixed " << fixed;
+}
+
+TEST(Discs, FreeDiscInShearSpinsAtHalfTheShearRate) {
+  // simple shear between walls moving at +-U; a neutrally buoyant disc at the centre turns
+  // at omega = -gamma / 2 (Jeffery 1922; low particle Reynolds number)
+  const int nx = 64, ny = 64;
+  const double U = 0.01, r = 5.0;
+  Geometry g(nx, ny, true, false);
+  g.set_side('N', Node::velocity, {U, 0.0});
+  g.set_side('S', Node::velocity, {-U, 0.0});
+  FluidParams p;
+  p.tau = 1.0;
+  auto fl = make_fluid(g, p);
+  const double gamma = 2 * U / ny;
+  fl->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = gamma * (y + 0.5 - ny / 2.0); });
+  const double m = M_PI * r * r, inertia = 0.5 * m * r * r;
+  Disc d{nx / 2.0 - 0.5, ny / 2.0 - 0.5, r, 0.0, 0.0, 0.0};
+  for (int s = 0; s < 30000; ++s) {
+    fl->set_discs({d});
+    fl->step(1);
+    d.omega += fl->disc_forces()[0].torque / inertia;
+  }
+  std::printf("spin: omega %.6g, -gamma/2 %.6g, ratio %.5f\n", d.omega, -gamma / 2, d.omega / (-gamma / 2));
+  EXPECT_NEAR(d.omega / (-gamma / 2), 1.0, 0.03) << "omega " << d.omega << ", -gamma/2 " << -gamma / 2;
+  // by symmetry no net force
+  EXPECT_NEAR(fl->disc_forces()[0].fx, 0.0, 1e-9);
+}
+
+TEST(Discs, FixedDiscForceIsDeterministicAcrossThreadCounts) {
+  auto run = [](int threads) {
+    FluidParams p;
+    p.tau = 0.7;
+    p.threads = threads;
+    p.force_x = 1e-6;
+    auto fl = make_fluid(Geometry(80, 40, true, false), p);
+    fl->init_equilibrium([](int, int, double&, double&, double&) {});
+    fl->set_discs({Disc{30.2, 19.7, 7.3}});
+    fl->step(300);
+    return fl->disc_forces()[0];
+  };
+  const auto a = run(1), b = run(2);
+  EXPECT_GT(a.fx, 0.0);
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.fy, b.fy);
+  EXPECT_EQ(a.torque, b.torque);
+}
+
+TEST(Discs, MovingDiscKeepsMassWithinABound) {
+  // covering and refilling nodes changes the mass; a disc crossing the box loses little
+  FluidParams p;
+  p.tau = 0.8;
+  auto fl = make_fluid(Geometry(120, 60, true, true), p);
+  fl->init_equilibrium([](int, int, double&, double&, double&) {});
+  Disc d{30.0, 30.0, 6.0, 0.03, 0.01, 0.002};
+  fl->set_discs({d});
+  const double m0 = fl->total_mass();
+  for (int s = 0; s < 2000; ++s) {
+    d.x += d.ux;
+    d.y += d.uy;
+    fl->set_discs({d});
+    fl->step(1);
+  }
+  ASSERT_TRUE(fl->finite());
+  std::printf("moving disc: relative mass drift %.3g\n", (fl->total_mass() - m0) / m0);
+  EXPECT_LT(std::abs(fl->total_mass() - m0) / m0, 1e-3);
+}
