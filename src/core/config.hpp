@@ -91,7 +91,7 @@ struct TaylorGreenConfig {
 struct CylinderConfig {
   double re = 20.0;          // Reynolds number U_mean D / nu (20: steady case 2D-1; 100: 2D-2)
   int d = 20;                // lattice nodes per cylinder diameter
-  double u_max = 0.075;      // peak inflow speed, lattice units
+  double u_max = 0.0375;     // peak inflow speed, lattice units (density varies ~ u^2: keep it low)
   double cd_tolerance = 0.03;  // allowed relative error of C_D
   double dp_tolerance = 0.05;  // allowed relative error of the pressure drop
   double cl_tolerance = 0.3;   // allowed relative error of C_L (small and sensitive)

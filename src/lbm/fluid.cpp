@@ -214,7 +214,7 @@ class FluidT final : public Fluid {
     for (auto p : covered_) {
       old.emplace_back(p, owner_[p]);
       owner_[p] = -1;
-      geo_.set(int(p % geo_.stride()) - 1, int(p / geo_.stride()) - 1, Node::fluid);
+      geo_.set_covered(p, false);
     }
     covered_.clear();
     // cover the nodes whose centre lies inside a new disc (walls stay walls)
@@ -225,14 +225,14 @@ class FluidT final : public Fluid {
       for (int y = y0; y <= y1; ++y)
         for (int x = x0; x <= x1; ++x) {
           const double ddx = x - d.x, ddy = y - d.y;
-          if (ddx * ddx + ddy * ddy >= d.r * d.r || geo_.type(x, y) != Node::fluid) continue;
-          geo_.set(x, y, Node::object);
           const auto p = geo_.index(x, y);
+          if (ddx * ddx + ddy * ddy >= d.r * d.r || geo_.type_at(p) != Node::fluid) continue;
+          geo_.set_covered(p, true);
           owner_[p] = std::int32_t(n);
           covered_.push_back(p);
         }
     }
-    geo_.finalize();
+    geo_.refresh();
     refill(old);
     discs_ = discs;
     build_disc_links();
@@ -372,6 +372,7 @@ class FluidT final : public Fluid {
 #pragma omp parallel for schedule(static) num_threads(p_.threads) if (nl > 4096)
     for (std::int64_t l = 0; l < nl; ++l) {
       const Link& L = links[l];
+      if (geo_.type_at(L.node) != Node::fluid) continue;  // covered by a disc for now
       const int i = L.dir, j = opp[i];
       const std::int64_t x = L.node;
       T value = T(0);

@@ -31,6 +31,9 @@ void Geometry::set(int x, int y, Node kind, const BoundaryValue& value) {
     throw std::out_of_range("lbm::Geometry::set: node (" + std::to_string(x) + ", " + std::to_string(y) +
                             ") outside the padded domain");
   const auto p = index(x, y);
+  if (kind == Node::fluid && ghost(p))
+    throw std::invalid_argument("lbm::Geometry::set: ghost node (" + std::to_string(x) + ", " + std::to_string(y) +
+                                ") cannot be fluid (make the domain periodic instead)");
   types_[p] = kind;
   if (kind == Node::fluid || kind == Node::wall) values_.erase(p);
   else values_[p] = value;
@@ -51,22 +54,62 @@ const BoundaryValue* Geometry::value(int x, int y) const {
   return it == values_.end() ? nullptr : &it->second;
 }
 
-void Geometry::finalize() {
-  links_.clear();
+void Geometry::segment_row(int y) {
+  auto& segs = row_segments_[y];
+  segs.clear();
+  std::int64_t run_begin = -1;
+  for (int x = 0; x <= nx_; ++x) {
+    const bool fluid = x < nx_ && types_[index(x, y)] == Node::fluid;
+    if (fluid && run_begin < 0) run_begin = index(x, y);
+    if (!fluid && run_begin >= 0) {
+      segs.push_back({run_begin, index(x, y)});
+      run_begin = -1;
+    }
+  }
+}
+
+void Geometry::flatten() {
   segments_.clear();
   fluid_count_ = 0;
+  for (const auto& row : row_segments_)
+    for (const auto& s : row) {
+      segments_.push_back(s);
+      fluid_count_ += s.end - s.begin;
+    }
+}
+
+void Geometry::set_covered(std::int64_t p, bool covered) {
+  types_[p] = covered ? Node::object : Node::fluid;
+  const auto y = p / stride() - 1;
+  if (!dirty_rows_[y]) {
+    dirty_rows_[y] = 1;
+    dirty_ = true;
+  }
+}
+
+void Geometry::refresh() {
+  if (!dirty_) return;
+  for (int y = 0; y < ny_; ++y)
+    if (dirty_rows_[y]) {
+      segment_row(y);
+      dirty_rows_[y] = 0;
+    }
+  dirty_ = false;
+  flatten();
+}
+
+void Geometry::finalize() {
+  links_.clear();
+  row_segments_.assign(ny_, {});
+  dirty_rows_.assign(ny_, 0);
+  dirty_ = false;
   const BoundaryValue none{};
   for (int y = 0; y < ny_; ++y) {
-    std::int64_t run_begin = -1;
-    for (int x = 0; x <= nx_; ++x) {
-      const bool fluid = x < nx_ && types_[index(x, y)] == Node::fluid;
-      if (fluid && run_begin < 0) run_begin = index(x, y);
-      if (!fluid && run_begin >= 0) {
-        segments_.push_back({run_begin, index(x, y)});
-        run_begin = -1;
-      }
-      if (!fluid) continue;
-      ++fluid_count_;
+    segment_row(y);
+    for (int x = 0; x < nx_; ++x) {
+      // covered nodes get their links too: they are used again once the node is uncovered
+      const Node self = types_[index(x, y)];
+      if (self != Node::fluid && self != Node::object) continue;
       for (int i = 1; i < Q; ++i) {
         int xn = x + cx[i], yn = y + cy[i];
         const int xr = xn, yr = yn;
@@ -74,12 +117,12 @@ void Geometry::finalize() {
         const bool wrapped = xn != xr || yn != yr;
         const bool inside = xn >= 0 && yn >= 0 && xn < nx_ && yn < ny_;
         const Node kind = types_[index(xn, yn)];
-        if (inside && kind == Node::fluid) {
+        if (inside && (kind == Node::fluid || kind == Node::object)) {
+          if (kind == Node::object) continue;  // interpolated links, built with the discs
           if (wrapped)
             links_.push_back({index(x, y), std::uint8_t(i), Node::fluid, index(xn, yn), std::uint8_t(opp[i]), 0, 0, 1});
           continue;
         }
-        if (kind == Node::object) continue;  // interpolated links, built with the discs
         const BoundaryValue* v = value(xn, yn);
         if (!v) v = &none;
         Link l{index(x, y), std::uint8_t(i), kind, index(x, y), std::uint8_t(i), v->ux, v->uy, v->rho};
@@ -105,6 +148,7 @@ void Geometry::finalize() {
       }
     }
   }
+  flatten();
 }
 
 }  // namespace runout::lbm

@@ -64,10 +64,17 @@ class Geometry {
 
   // rebuild links and segments after changes to the node types
   void finalize();
+  // cover (object) or uncover (fluid) a node inside the domain without rebuilding: the row
+  // is re-segmented by the next refresh(); links of covered nodes are skipped while covered
+  void set_covered(std::int64_t padded, bool covered);
+  // re-segment the rows touched by set_covered
+  void refresh();
+  Node type_at(std::int64_t padded) const { return types_[padded]; }
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Segment>& segments() const { return segments_; }
   std::int64_t fluid_count() const { return fluid_count_; }
-  bool is_fluid(std::int64_t padded) const { return types_[padded] == Node::fluid && !ghost(padded); }
+  // ghost nodes are never fluid (set() refuses it), so the type alone tells
+  bool is_fluid(std::int64_t padded) const { return types_[padded] == Node::fluid; }
 
  private:
   bool ghost(std::int64_t padded) const;
@@ -79,8 +86,13 @@ class Geometry {
   std::vector<Node> types_;  // padded
   std::unordered_map<std::int64_t, BoundaryValue> values_;
   std::vector<Link> links_;
-  std::vector<Segment> segments_;
+  std::vector<Segment> segments_;              // all rows, in order (what the sweep runs over)
+  std::vector<std::vector<Segment>> row_segments_;  // per row
+  std::vector<char> dirty_rows_;
+  bool dirty_ = false;
   std::int64_t fluid_count_ = 0;
+  void segment_row(int y);
+  void flatten();
 };
 
 }  // namespace runout::lbm
