@@ -6,12 +6,17 @@ add_executable(unit_tests
   unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp)
 target_link_libraries(unit_tests PRIVATE runout_core runout_lbm GTest::gtest_main)
 runout_include_view(unit_tests test_unit core lbm)
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# ctest runs tests side by side (-j2 on 2 cores): OpenMP threads must not spin on a
+# barrier while another test holds the core
+set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
-# validation cases through the command line, labelled `validation`
+# validation cases through the command line, labelled `validation`; one thread each, since
+# ctest already runs two at a time
 function(runout_validation name)
-  add_test(NAME validate_${name} COMMAND runout validate ${ARGN} --out ${CMAKE_CURRENT_BINARY_DIR}/validation_${name})
-  set_tests_properties(validate_${name} PROPERTIES LABELS validation)
+  add_test(NAME validate_${name}
+           COMMAND runout validate ${ARGN} --threads 1 --out ${CMAKE_CURRENT_BINARY_DIR}/validation_${name})
+  set_tests_properties(validate_${name} PROPERTIES LABELS validation ENVIRONMENT "${RUNOUT_TEST_ENV}")
 endfunction()
 runout_validation(cavity cavity)
 runout_validation(cavity_mrt cavity --set fluid.collision=mrt)
