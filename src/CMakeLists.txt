@@ -6,17 +6,28 @@ runout_module(lbm
   SOURCES lbm/fluid.cpp lbm/geometry.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
+runout_module(dem
+  SOURCES dem/dem.cpp
+  DEPS core
+  LIBS OpenMP::OpenMP_CXX)
+runout_module(setup
+  SOURCES setup/column.cpp
+  DEPS core dem)
+# pure functions of grain arrays: sees only core
+runout_module(analysis
+  SOURCES analysis/runout.cpp
+  DEPS core)
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
-          scenario/validation.cpp
-  DEPS core lbm)
+          scenario/validation.cpp scenario/collapse.cpp scenario/dem_cases.cpp
+  DEPS core lbm dem setup analysis)
 runout_module(io
   SOURCES io/files.cpp
   DEPS core
   LIBS nlohmann_json::nlohmann_json)
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-  DEPS core lbm scenario io
+  DEPS core lbm dem setup analysis scenario io
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX)
 
 add_executable(runout app/main.cpp)

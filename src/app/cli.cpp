@@ -26,7 +26,7 @@ int main_cli(int argc, char** argv) {
 
   ValidateArgs val;
   auto* v = app.add_subcommand("validate", "run a validation case against its published or analytic reference");
-  v->add_option("case", val.name, "cavity, poiseuille or taylor-green")->required();
+  v->add_option("case", val.name, "cavity, poiseuille, taylor-green, dem-collision, dem-energy, dem-incline, deposition, dem-determinism")->required();
   v->add_option("--out", val.out, "output directory (default: validation/<case>)");
   v->add_option("--config", val.config, "base config file (default: built-in defaults)");
   v->add_option("--set", val.sets, "override a config key: --set cavity.re=400 (repeatable)");
@@ -35,8 +35,9 @@ int main_cli(int argc, char** argv) {
 
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
-  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm"}))->required();
+  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem"}))->required();
   b->add_option("--size", bench.size, "lattice NXxNY")->capture_default_str();
+  b->add_option("--grains", bench.grains, "dem: grains in the settled column (about)")->check(CLI::Range(50L, 10000000L))->capture_default_str();
   b->add_option("--steps", bench.steps, "time steps per repetition")->check(CLI::Range(2L, 100000000L))->capture_default_str();
   b->add_option("--threads", bench.threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
   b->add_option("--repeat", bench.repeat, "repetitions (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();

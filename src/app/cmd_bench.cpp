@@ -9,7 +9,10 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/config.hpp"
+#include "dem/dem.hpp"
 #include "lbm/fluid.hpp"
+#include "setup/column.hpp"
 #include "lbm/lattice.hpp"
 
 namespace runout::app {
@@ -84,11 +87,55 @@ int bench_lbm(const BenchArgs& a) {
   return 0;
 }
 
+// a settled column of about N grains of the paper's sizes (a = 0.2, cached deposit),
+// collapsing once the gate is gone; each repetition starts from the same deposit
+int bench_dem(const BenchArgs& a) {
+  Config c = default_config({"fluid.enabled=false"});
+  c.run.threads = a.threads;
+  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
+  const double mean_area = std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0));
+  c.column.area = double(a.grains) * mean_area / 0.84;
+  c.column.aspect_ratio = 0.2;
+  const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
+  const auto [gx, gy] = dem::gravity(setup::g_si, 0.0);
+  const dem::Model model = dem::make_model(setup::material(c), setup::column_walls(d.length_si, 2 * d.top_si, 12 * d.length_si),
+                                           gx, gy, setup::dem_time_step(c), setup::dem_skin(c), a.threads);
+  const double n = double(d.x.size());
+  std::vector<double> rates;
+  long rebuilds = 0;
+  for (int k = 0; k < a.repeat; ++k) {
+    dem::State s = dem::make_state(model, d.x, d.y, d.r);
+    dem::set_wall_active(model, s, "gate", false);
+    dem::step(model, s, 10);  // warm up: first neighbour list and forces
+    const long before = s.contacts.rebuilds;
+    const auto t0 = std::chrono::steady_clock::now();
+    dem::step(model, s, a.steps);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rates.push_back(n * double(a.steps) / sec);
+    rebuilds = s.contacts.rebuilds - before;
+  }
+  const double m = median(rates);
+  if (a.json) {
+    nlohmann::json j = {{"bench", "dem"}, {"grains", long(n)}, {"steps", a.steps}, {"repeat", a.repeat},
+                        {"threads", a.threads}, {"dt", model.dt_si}, {"particle_steps_per_s", m},
+                        {"particle_steps_per_s_runs", rates}, {"rebuilds_per_run", rebuilds},
+                        {"deposit_cache", d.cache_file}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("dem %ld grains, %d threads, %ld steps x %d (dt %.3g s, %ld list rebuilds per run): median %.3g particle-steps/s (runs:",
+                long(n), a.threads, a.steps, a.repeat, model.dt_si, rebuilds, m);
+    for (double v : rates) std::printf(" %.3g", v);
+    std::printf(")\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
   if (a.what == "lbm") return bench_lbm(a);
-  throw config_error("bench '" + a.what + "': allowed: lbm");
+  if (a.what == "dem") return bench_dem(a);
+  throw config_error("bench '" + a.what + "': allowed: lbm, dem");
 }
 
 }  // namespace runout::app

@@ -8,6 +8,8 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/files.hpp"
+#include "dem/dem.hpp"
+#include "scenario/collapse.hpp"
 #include "scenario/validation.hpp"
 
 namespace runout::app {
@@ -15,15 +17,59 @@ namespace runout::app {
 nlohmann::json case_json(const scenario::CaseResult& r);
 void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
 
+namespace {
+
+// the dry collapse: series.csv and summary.json
+int run_collapse(const Config& c, const std::string& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  io::write_csv(out + "/" + r.series.file, r.series.columns, r.series.rows);
+  nlohmann::json j = {{"scenario", "collapse"},
+                      {"fluid", false},
+                      {"final_runout_normalized", r.final_runout_normalized},
+                      {"final_runout", r.final_runout_si},
+                      {"initial_length", r.length_si},
+                      {"initial_height", r.height_si},
+                      {"aspect_ratio", r.height_si / r.length_si},
+                      {"final_height", r.final_height_si},
+                      {"slope_deg", c.bed.slope_deg},
+                      {"tau_c", r.tau_c},
+                      {"t_end_tau_c", r.t_end_tau_c},
+                      {"at_rest", r.at_rest},
+                      {"grains", r.grains},
+                      {"packing_fraction", r.packing},
+                      {"deposit_top", r.deposit_top_si},
+                      {"deposit_from_cache", r.deposit_from_cache},
+                      {"deposit_cache", r.cache_file},
+                      {"deposit_steps", r.deposit_steps},
+                      {"dt", r.dt_si},
+                      {"steps", r.steps},
+                      {"wall_seconds", wall},
+                      {"state_hash", dem::hash_hex(r.state_hash)},
+                      {"notes", r.notes}};
+  io::write_text(out + "/summary.json", j.dump(2) + "\n");
+  std::printf("collapse: %ld grains, (L_f - L_i)/L_i = %.4f (a = %.3f: %.2f a) at t = %.2f tau_c%s in %.1f s; run directory %s "
+              "(config.toml, series.csv, summary.json)\n",
+              r.grains, r.final_runout_normalized, r.height_si / r.length_si,
+              r.final_runout_normalized / (r.height_si / r.length_si), r.t_end_tau_c, r.at_rest ? " (at rest)" : "",
+              wall, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
 int cmd_run(const RunArgs& a) {
   namespace fs = std::filesystem;
   Config c = load_config(a.config, a.sets);
   if (a.threads > 0) c.run.threads = a.threads;
+  if (c.run.scenario == "collapse") scenario::check_collapse_config(c);  // before anything is written
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;
   if (fs::exists(out) && !fs::is_empty(out) && !a.force)
     throw io_error("run directory '" + out + "' already exists and is not empty; use --force to overwrite or --out for another");
   io::make_dir(out);
   io::write_text(out + "/config.toml", to_toml(c));
+  if (c.run.scenario == "collapse") return run_collapse(c, out);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = scenario::run_validation(c.run.scenario, c, false, [](const std::string& s) { log::info(s); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

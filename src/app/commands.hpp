@@ -24,6 +24,7 @@ struct BenchArgs {
   std::string what = "lbm";
   std::string size = "2048x2048";
   long steps = 100;
+  long grains = 10000;
   int threads = 2;
   int repeat = 5;
   bool single = false;

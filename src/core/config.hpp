@@ -25,6 +25,22 @@ struct GrainsConfig {
   double friction_deg = 28.0;  // contact friction angle, degrees
   double stiffness = 1.6e6;    // normal contact spring k_n, N/m (per unit depth)
   double restitution = 0.26;   // normal coefficient of restitution
+  double tangential_ratio = 2.0 / 7.0;  // k_t / k_n (2/7 keeps the tangential period of discs
+                                        // longer than the normal one)
+  double rolling_friction = 0.0;  // rolling resistance coefficient mu_r (0: none)
+  int steps_per_contact = 40;     // DEM time step = t_c / this (t_c of the lightest pair)
+  double skin = 0.2;              // Verlet-list skin, fraction of r_max
+};
+
+// Ballistic deposition of the column and its cache.
+struct SetupConfig {
+  long seed = 1;                // random seed of radii and release positions
+  double overfill = 1.2;        // grains released for this many times the trimmed column
+  double rest_ke = 1e-4;        // at rest when the mean kinetic energy per grain is below
+                                // rest_ke m g d (mean grain mass, diameter)
+  double max_time = 5.0;        // give up relaxing after this much simulated time, s
+  bool cache = true;            // reuse a cached deposit with the same inputs
+  std::string cache_dir = "";   // where deposits are cached ("": $RUNOUT_CACHE_DIR or "cache")
 };
 
 struct BedConfig {
@@ -46,8 +62,11 @@ struct FluidConfig {
 };
 
 struct RunConfig {
-  std::string scenario = "cavity";  // what `runout run` simulates
+  std::string scenario = "collapse";  // what `runout run` simulates
   double t_end = 20.0;              // end time, in tau_c
+  double series_every = 0.02;       // interval of series.csv rows, tau_c
+  double rest_ke = 1e-5;            // collapse stops once the mean kinetic energy per grain is
+                                    // below rest_ke m g d (after t = 1 tau_c)
   int threads = 2;                  // OpenMP threads
   long max_steps = 0;               // hard cap on LBM steps (0 = none)
 };
@@ -90,6 +109,7 @@ struct TaylorGreenConfig {
 struct Config {
   ColumnConfig column;
   GrainsConfig grains;
+  SetupConfig setup;
   BedConfig bed;
   FluidConfig fluid;
   RunConfig run;
@@ -165,6 +185,25 @@ void describe(Config& c, V& v) {
   v("grains.restitution", c.grains.restitution,
     range("", "normal coefficient of restitution", 0.0, 1.0, true, false));
 
+  v("grains.tangential_ratio", c.grains.tangential_ratio,
+    range("", "tangential spring k_t / k_n (2/7: tangential period of discs above the normal one)", 0.0, 1.0,
+          false, false));
+  v("grains.rolling_friction", c.grains.rolling_friction,
+    range("", "rolling resistance coefficient mu_r (0: none; Ai et al. 2011)", 0.0, 1.0, false, false));
+  v("grains.steps_per_contact", c.grains.steps_per_contact,
+    range("", "DEM time step = t_c / this, t_c of the lightest pair", 10.0, 10000.0, false, false));
+  v("grains.skin", c.grains.skin, range("", "Verlet-list skin as a fraction of r_max", 0.0, 2.0, true, false));
+
+  v("setup.seed", c.setup.seed, range("", "random seed of the deposit (radii, release positions)", 0.0, 9.0e15, false, false));
+  v("setup.overfill", c.setup.overfill,
+    range("", "grains released for this many times the trimmed column", 1.0, 3.0, false, false));
+  v("setup.rest_ke", c.setup.rest_ke,
+    pos("", "deposit at rest when the mean kinetic energy per grain < rest_ke m g d"));
+  v("setup.max_time", c.setup.max_time, pos("s", "longest simulated deposition before giving up"));
+  v("setup.cache", c.setup.cache, KeySpec{"", "reuse a cached deposit made from the same inputs", std::nullopt, std::nullopt, false, false, {}});
+  v("setup.cache_dir", c.setup.cache_dir,
+    KeySpec{"", "deposit cache folder (\"\": $RUNOUT_CACHE_DIR, else ./cache)", std::nullopt, std::nullopt, false, false, {}});
+
   v("bed.slope_deg", c.bed.slope_deg, range("deg", "bed inclination (rotates gravity)", 0.0, 45.0, false, true));
 
   v("fluid.enabled", c.fluid.enabled, KeySpec{"", "submerged (true) or dry (false)", std::nullopt, std::nullopt, false, false, {}});
@@ -183,8 +222,11 @@ void describe(Config& c, V& v) {
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
 
   v("run.scenario", c.run.scenario,
-    choice("what `runout run` simulates", {"cavity", "poiseuille", "taylor-green"}));
+    choice("what `runout run` simulates", {"collapse", "cavity", "poiseuille", "taylor-green"}));
   v("run.t_end", c.run.t_end, pos("tau_c", "end time"));
+  v("run.series_every", c.run.series_every, pos("tau_c", "interval of series.csv rows"));
+  v("run.rest_ke", c.run.rest_ke,
+    nonneg("", "collapse stops when the mean kinetic energy per grain < rest_ke m g d (t > 1 tau_c; 0: never)"));
   v("run.threads", c.run.threads, range("", "OpenMP threads", 1.0, 1024.0, false, false));
   v("run.max_steps", c.run.max_steps, nonneg("", "hard cap on LBM steps (0: none)"));
 

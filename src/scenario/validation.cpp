@@ -3,10 +3,11 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "scenario/collapse.hpp"
 
 namespace runout::scenario {
 
-std::vector<std::string> validation_cases() { return {"cavity", "poiseuille", "taylor-green"}; }
+std::vector<std::string> validation_cases() { return {"cavity", "poiseuille", "taylor-green", "dem-collision", "dem-energy", "dem-incline", "deposition", "dem-determinism"}; }
 
 Metric compare(const std::string& name, double value, double reference, double tolerance) {
   return {name, value, reference, tolerance, std::abs(value - reference) <= tolerance};
@@ -27,6 +28,16 @@ CaseResult run_validation(const std::string& name, Config c, bool full, const Pr
   } else if (name == "taylor-green") {
     if (full) c.taylor_green.n *= 2;
     r = run_taylor_green(c, progress);
+  } else if (name == "dem-collision") {
+    r = run_dem_collision(c, progress);
+  } else if (name == "dem-energy") {
+    r = run_dem_energy(c, progress);
+  } else if (name == "dem-incline") {
+    r = run_dem_incline(c, progress);
+  } else if (name == "deposition") {
+    r = run_deposition(c, progress);
+  } else if (name == "dem-determinism") {
+    r = run_dem_determinism(c, progress);
   } else {
     std::string msg = "unknown validation case '" + name + "'";
     if (auto s = closest(name, validation_cases())) msg += "; did you mean '" + *s + "'?";

@@ -1,0 +1,82 @@
+#include "analysis/runout.hpp"
+
+#include <algorithm>
+#include <numbers>
+#include <numeric>
+
+namespace runout::analysis {
+
+std::vector<int> clusters(std::size_t n, std::span<const std::pair<int, int>> contacts, std::vector<int>& sizes) {
+  // union-find with path halving; the root is the smallest index of the cluster
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int a) {
+    while (parent[a] != a) {
+      parent[a] = parent[parent[a]];
+      a = parent[a];
+    }
+    return a;
+  };
+  for (const auto& [i, j] : contacts) {
+    const int a = find(i), b = find(j);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<int> label(n, -1), id(n, -1);
+  sizes.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int root = find(int(i));
+    if (id[root] < 0) {
+      id[root] = int(sizes.size());
+      sizes.push_back(0);
+    }
+    label[i] = id[root];
+    ++sizes[id[root]];
+  }
+  return label;
+}
+
+Front runout_front(std::span<const double> x, std::span<const double> r,
+                   std::span<const std::pair<int, int>> contacts, int min_contacts) {
+  Front f;
+  const std::size_t n = x.size();
+  if (n == 0) return f;
+  std::vector<int> sizes;
+  const std::vector<int> label = clusters(n, contacts, sizes);
+  const int main = int(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  f.main_size = sizes[main];
+  // contacts of each grain with members of the main cluster
+  std::vector<int> count(n, 0);
+  for (const auto& [i, j] : contacts) {
+    if (label[i] == main && label[j] == main) {
+      ++count[i];
+      ++count[j];
+    }
+  }
+  double best = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (count[i] < min_contacts) continue;
+    if (x[i] + r[i] > best) {
+      best = x[i] + r[i];
+      f.grain = int(i);
+    }
+  }
+  if (f.grain >= 0) f.position = best;
+  return f;
+}
+
+double packing_fraction(std::span<const double> x, std::span<const double> y, std::span<const double> r,
+                        double x0, double x1, double y0, double y1) {
+  double solid = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i] >= x0 && x[i] < x1 && y[i] >= y0 && y[i] < y1) solid += std::numbers::pi * r[i] * r[i];
+  const double area = (x1 - x0) * (y1 - y0);
+  return area > 0 ? solid / area : 0.0;
+}
+
+double top(std::span<const double> y, std::span<const double> r) {
+  double t = -1e300;
+  for (std::size_t i = 0; i < y.size(); ++i) t = std::max(t, y[i] + r[i]);
+  return t;
+}
+
+}  // namespace runout::analysis

@@ -1,0 +1,31 @@
+// Runout of a granular mass: pure functions of grain positions, radii and contacts.
+#pragma once
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace runout::analysis {
+
+// Label the contact-connected clusters; returns the cluster id of each grain (0..k-1,
+// numbered by their smallest grain index) and fills `sizes` with the size of each cluster.
+std::vector<int> clusters(std::size_t n, std::span<const std::pair<int, int>> contacts, std::vector<int>& sizes);
+
+struct Front {
+  double position = 0;   // L_f: furthest x + r of a qualifying grain, m (from the left wall)
+  int grain = -1;        // which grain (-1: none qualifies)
+  int main_size = 0;     // grains in the largest contact-connected cluster
+};
+
+// Runout front (DESIGN.md): the furthest grain (largest x + r) that has at least
+// `min_contacts` contacts with members of the largest contact-connected cluster.
+Front runout_front(std::span<const double> x, std::span<const double> r,
+                   std::span<const std::pair<int, int>> contacts, int min_contacts = 3);
+
+// Solid area fraction of the discs whose centres fall in the window [x0,x1] x [y0,y1].
+double packing_fraction(std::span<const double> x, std::span<const double> y, std::span<const double> r,
+                        double x0, double x1, double y0, double y1);
+
+// Highest point of the grains, max(y + r), m.
+double top(std::span<const double> y, std::span<const double> r);
+
+}  // namespace runout::analysis

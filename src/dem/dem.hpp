@@ -1,0 +1,145 @@
+// Discrete-element solver for discs of unit depth (2D), SI units throughout.
+//
+// A constant Model (material, walls, gravity, time step) and a mutable State (grain arrays,
+// contact table, time); the stepping function is `step(const Model&, State&, n)`.
+//
+// Contact law (grain-grain and grain-wall alike):
+//  - normal: linear spring k_n with a viscous dashpot c_n = 2 zeta sqrt(m* k_n), where
+//    zeta = -ln e / sqrt(pi^2 + ln^2 e) and m* = m_i m_j / (m_i + m_j) (m* = m_i for a wall),
+//    so every pair rebounds with the restitution e whatever its sizes
+//    (Cundall & Strack 1979, Geotechnique 29; Luding 2008, Granular Matter 10, eq. for the
+//    linear spring-dashpot; Schafer, Dippel & Wolf 1996, J. Phys. I France 6);
+//  - tangential: history (elastic) spring k_t = kt_ratio k_n on the accumulated tangential
+//    displacement, truncated at the Coulomb limit mu |F_n| with mu = tan(friction angle)
+//    (Cundall & Strack 1979; Luding 2008, sec. 2.2.3);
+//  - optional rolling resistance: elastic-plastic rolling spring k_r = 2.25 k_n mu_r^2 R^2
+//    capped at mu_r R |F_n|, R = r_i r_j / (r_i + r_j) (Ai, Chen, Rotter & Ooi 2011,
+//    Powder Technology 206, model "C" without its viscous part).
+// The normal force is not clipped at zero, so the contact ends when the overlap vanishes and
+// the restitution and contact duration are exactly those of the damped oscillator
+// (REFERENCES.md): t_c = pi / (w0 sqrt(1 - zeta^2)), w0 = sqrt(k_n / m*).
+//
+// Integration: velocity Verlet (kick-drift-force-kick); the velocity-dependent parts (dashpot,
+// tangential and rolling spring increments) see the velocity predicted at the end of the step,
+// v(t) + dt a(t), which makes the restitution and contact time second-order accurate in dt
+// (with the half-step velocity the dashpot over-damps by ~zeta w0 dt: 6 % low e at t_c/40). Neighbours: Verlet list with a skin, built from a uniform cell grid with the grains
+// counting-sorted by cell (O(N)), rebuilt once any grain has moved half the skin; contact
+// history survives rebuilds. Forces are accumulated per OpenMP thread and reduced in thread
+// order, so a given thread count gives bit-identical results.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace runout::dem {
+
+// Contact and grain material, SI, per unit depth.
+struct Material {
+  double density_si = 2650.0;     // grain density, kg/m^3
+  double kn_si = 1.6e6;           // normal spring k_n, N/m
+  double kt_ratio = 2.0 / 7.0;    // k_t / k_n
+  double mu = 0.5317;             // Coulomb friction coefficient tan(phi)
+  double restitution = 0.26;      // normal coefficient of restitution e
+  double mu_roll = 0.0;           // rolling resistance coefficient (0: none)
+};
+
+// A wall: a line segment grains cannot cross; contacts on either side.
+struct Wall {
+  double ax_si = 0, ay_si = 0;  // first end point, m
+  double bx_si = 0, by_si = 0;  // second end point, m
+  std::string name;             // "floor", "left", "gate", ...
+};
+
+// Everything fixed while stepping.
+struct Model {
+  Material material;
+  std::vector<Wall> walls;
+  double gx_si = 0.0, gy_si = -9.81;  // gravity, m/s^2 (bed frame; the slope rotates it)
+  double fluid_density_si = 0.0;      // > 0: grains carry their submerged weight (rho_s - rho_f) V g
+  double dt_si = 1e-6;                // time step, s
+  double skin_si = 1e-4;              // Verlet skin, m
+  int threads = 1;                    // OpenMP threads
+  // derived by make_model
+  double zeta = 0.0;                  // normal damping ratio from e
+  double kt_si = 0.0;                 // tangential spring, N/m
+};
+
+// Damping ratio of the linear spring-dashpot for a restitution e (Luding 2008).
+double damping_ratio(double restitution);
+// Contact duration t_c = pi / (w0 sqrt(1 - zeta^2)) of a pair of effective mass m* (kg/m).
+double contact_time(const Material& m, double m_eff_si);
+// Disc mass per unit depth, kg/m.
+double disc_mass(double density_si, double r_si);
+// Time step t_c / steps_per_contact, t_c of the lightest pair (two discs of radius r_min).
+double time_step(const Material& m, double r_min_si, int steps_per_contact);
+// Gravity in the bed frame for a slope angle: (g sin b, -g cos b), downslope towards +x.
+std::pair<double, double> gravity(double g_si, double slope_deg);
+
+// Fill the derived fields (zeta, kt).
+Model make_model(Material material, std::vector<Wall> walls, double gx_si, double gy_si, double dt_si,
+                 double skin_si, int threads);
+
+// Verlet neighbour list and contact history (hot: i, j, damping, tangential spring).
+struct ContactTable {
+  std::vector<int> pi, pj;         // candidate pairs, i < j, sorted by (i, j)  (n_pairs)
+  std::vector<double> cn;          // normal dashpot of the pair, N s/m  (n_pairs)
+  std::vector<double> xi;          // tangential spring elongation, m  (n_pairs)
+  std::vector<double> roll;        // rolling spring angle, rad  (n_pairs)
+  std::vector<int> wi, ww;         // candidate grain-wall contacts, sorted by (grain, wall)  (n_wall)
+  std::vector<double> wcn, wxi, wroll;  // same per grain-wall candidate  (n_wall)
+  std::vector<double> x0, y0;      // positions at the last rebuild, m  (n)
+  bool valid = false;              // false: rebuild before the next force evaluation
+  long rebuilds = 0;               // how many times the list was built
+};
+
+// Everything that changes while stepping.
+struct State {
+  // per grain (n)
+  std::vector<double> x, y;          // centre, m
+  std::vector<double> vx, vy;        // velocity, m/s
+  std::vector<double> angle;         // rotation, rad (counter-clockwise)
+  std::vector<double> omega;         // angular velocity, rad/s
+  std::vector<double> fx, fy;        // total force of the last evaluation, N/m
+  std::vector<double> torque;        // total torque of the last evaluation, N m/m
+  std::vector<double> radius;        // m
+  std::vector<double> mass;          // kg/m (rho pi r^2)
+  std::vector<double> inertia;       // kg m (m r^2 / 2)
+  std::vector<double> fx_ext, fy_ext;  // external force added every substep (e.g. fluid), N/m
+  std::vector<double> torque_ext;      // external torque added every substep, N m/m
+  // per wall
+  std::vector<char> wall_active;     // 1: the wall takes part in contacts
+  ContactTable contacts;
+  std::vector<double> scratch;       // per-thread force accumulators (3 n threads)
+  std::vector<double> vpred;         // velocities predicted at the step end for the dashpots (3 n)
+  double t_si = 0.0;                 // time, s
+  long step = 0;                     // steps taken
+  bool forces_current = false;       // fx/fy/torque belong to the current positions
+};
+
+// Grains at rest at the given centres with the given radii (masses from the density).
+State make_state(const Model& model, const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& r);
+inline std::size_t size(const State& s) { return s.x.size(); }
+
+// Advance n time steps. External forces/torques in the state are held constant throughout.
+// Throws Error(Exit::unstable) when a grain position becomes non-finite.
+void step(const Model& model, State& state, long n = 1);
+// Switch a wall on or off (e.g. remove the gate at t = 0).
+void set_wall_active(const Model& model, State& state, const std::string& name, bool active);
+
+// Kinetic energy (translation + rotation), J/m.
+double kinetic_energy(const State& s);
+// Elastic energy stored in the normal and tangential springs, J/m.
+double elastic_energy(const Model& model, State& s);
+// Grain pairs in contact now (overlap > 0), i < j.
+std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s);
+// Number of wall contacts of each grain now.
+std::vector<int> wall_contact_counts(const Model& model, State& s);
+// 64-bit FNV-1a hash of positions, velocities, angles, angular velocities and time.
+std::uint64_t state_hash(const State& s);
+// Hash as 16 hex digits.
+std::string hash_hex(std::uint64_t h);
+
+}  // namespace runout::dem

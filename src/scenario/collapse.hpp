@@ -1,0 +1,47 @@
+// The dry granular column collapse: deposit (or load) the column, remove the gate at t = 0,
+// follow the runout front until run.t_end or rest.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "scenario/validation.hpp"
+
+namespace runout::scenario {
+
+struct CollapseResult {
+  Table series;                      // series.csv: t, t/tau_c, L_f, (L_f - L_i)/L_i, kinetic energy
+  double tau_c = 0;                  // sqrt(H_i / g), s
+  double length_si = 0, height_si = 0;  // L_i, H_i, m
+  double dt_si = 0;                  // DEM time step, s
+  double packing = 0;                // bulk packing fraction of the deposit
+  double deposit_top_si = 0;         // max(y + r) of the deposit, m
+  double final_runout_si = 0;        // L_f at the end, m
+  double final_runout_normalized = 0;  // (L_f - L_i) / L_i at the end
+  double final_height_si = 0;        // max(y + r) at the end, m
+  double t_end_tau_c = 0;            // when the run stopped, tau_c
+  bool at_rest = false;              // stopped by the rest criterion (not by run.t_end)
+  long grains = 0;
+  long steps = 0;                    // DEM steps of the collapse
+  long deposit_steps = 0;            // DEM steps of the deposition (0 when loaded)
+  bool deposit_from_cache = false;
+  std::string cache_file;
+  std::uint64_t state_hash = 0;      // of the final grain state
+  std::vector<std::string> notes;
+};
+
+// Checks of a collapse config that need no simulation: throws Error(Exit::usage) naming the
+// key (e.g. fluid.enabled = true needs the LBM-DEM coupling, which is not built yet).
+void check_collapse_config(const Config& c);
+
+CollapseResult run_collapse(const Config& c, const ProgressFn& progress);
+
+// DEM validation cases (see validation_cases()).
+CaseResult run_dem_collision(const Config& c, const ProgressFn& progress);
+CaseResult run_dem_energy(const Config& c, const ProgressFn& progress);
+CaseResult run_dem_incline(const Config& c, const ProgressFn& progress);
+CaseResult run_deposition(const Config& c, const ProgressFn& progress);
+CaseResult run_dem_determinism(const Config& c, const ProgressFn& progress);
+
+}  // namespace runout::scenario
