@@ -17,10 +17,13 @@ runout_module(setup
 runout_module(analysis
   SOURCES analysis/runout.cpp
   DEPS core)
+runout_module(coupling
+  SOURCES coupling/coupled.cpp
+  DEPS core lbm dem)
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
-  DEPS core lbm dem setup analysis)
+  DEPS core lbm dem coupling setup analysis)
 runout_module(io
   SOURCES io/files.cpp
   DEPS core

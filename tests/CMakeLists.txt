@@ -3,9 +3,9 @@ include(GoogleTest)
 
 # unit tests: one executable, labelled `unit`
 add_executable(unit_tests
-  unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp)
-target_link_libraries(unit_tests PRIVATE runout_core runout_lbm GTest::gtest_main)
-runout_include_view(unit_tests test_unit core lbm)
+  unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp unit/test_coupling.cpp)
+target_link_libraries(unit_tests PRIVATE runout_core runout_lbm runout_dem runout_coupling GTest::gtest_main)
+runout_include_view(unit_tests test_unit core lbm dem coupling)
 # ctest runs tests side by side (-j2 on 2 cores): OpenMP threads must not spin on a
 # barrier while another test holds the core
 set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")

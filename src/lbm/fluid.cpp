@@ -126,8 +126,15 @@ class FluidT final : public Fluid {
       dispatch(odd);
       boundary_pass(odd);
       ++steps_;
+      if (hold_every_ > 0 && steps_ % hold_every_ == 0) correct_mass();
     }
   }
+
+  void hold_mass(int every) override {
+    hold_every_ = every;
+    mass_target_ = total_mass();
+  }
+  double mass_corrected() const override { return mass_corrected_; }
   long steps() const override { return steps_; }
   const Geometry& geometry() const override { return geo_; }
   const FluidParams& params() const override { return p_; }
@@ -204,6 +211,19 @@ class FluidT final : public Fluid {
   }
 
   std::size_t storage_bytes() const override { return sizeof(T) * Q * stride_; }
+
+  // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum
+  void correct_mass() {
+    const double deficit = mass_target_ - total_mass();
+    const double drho = deficit / double(geo_.fluid_count());
+    mass_corrected_ += deficit;
+    const auto& segs = geo_.segments();
+    const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
+#pragma omp parallel for schedule(static) num_threads(p_.threads)
+    for (std::int64_t s = 0; s < nseg; ++s)
+      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i)
+        for (int k = 0; k < Q; ++k) in_slot(k, i) += T(w[k] * drho);
+  }
 
   void set_discs(const std::vector<Disc>& discs) override {
     const int nx = geo_.nx(), ny = geo_.ny();
@@ -469,6 +489,9 @@ class FluidT final : public Fluid {
   std::array<T*, Q> f_{};
   std::array<std::int64_t, Q> off_{};
   long steps_ = 0;
+  int hold_every_ = 0;
+  double mass_target_ = 0;
+  double mass_corrected_ = 0;
 };
 
 }  // namespace

@@ -87,6 +87,13 @@ class Fluid {
   // force and torque on each disc from the last step (momentum exchange over its links in
   // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303)
   virtual const std::vector<DiscForce>& disc_forces() const = 0;
+  // Hold the total mass at its present value: every `every` steps the deficit is spread
+  // uniformly over the fluid nodes (rho changes, momentum does not). Moving walls (covering,
+  // refilling, interpolated links against a compressible pressure field) otherwise let the
+  // mass drift. 0 switches it off.
+  virtual void hold_mass(int every) = 0;
+  // mass added by hold_mass so far (its sign and size are the drift it removed)
+  virtual double mass_corrected() const = 0;
   // bytes of distribution storage
   virtual std::size_t storage_bytes() const = 0;
 };

@@ -1,0 +1,77 @@
+#include "coupling/coupled.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace runout::coupling {
+
+int substeps(double dt_lbm_si, double dt_dem_max_si) {
+  return std::max(1, int(std::ceil(dt_lbm_si / dt_dem_max_si * (1.0 - 1e-12))));
+}
+
+Coupled::Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params)
+    : fluid_(fluid), model_(model), state_(state), p_(params) {
+  const double ratio = p_.units.dt / model.dt_si;
+  substeps_ = int(std::lround(ratio));
+  if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9 * ratio)
+    throw std::invalid_argument("coupling: the DEM step " + fmt(model.dt_si) + " s must divide the LBM step " +
+                                fmt(p_.units.dt) + " s");
+  discs_.resize(dem::size(state));
+  place_discs();
+  // the mass with the grains in place is the mass to keep
+  if (p_.hold_mass_every > 0) fluid_.hold_mass(p_.hold_mass_every);
+}
+
+void Coupled::step(long n) {
+  const double dx = p_.units.dx;
+  for (long s = 0; s < n; ++s) {
+    // 1. fluid step; the forces on the discs come out of its boundary pass
+    fluid_.step(1);
+    // 2. hydrodynamic force and torque, held constant over the substeps
+    take_forces();
+    // 3. DEM substeps
+    std::vector<double> x0 = state_.x, y0 = state_.y;
+    dem::step(model_, state_, substeps_);
+    double move2 = 0;
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+      const double ddx = state_.x[i] - x0[i], ddy = state_.y[i] - y0[i];
+      move2 = std::max(move2, ddx * ddx + ddy * ddy);
+    }
+    max_move_ = std::sqrt(move2) / dx;
+    if (max_move_ > 0.5)
+      throw unstable_error("coupling: a grain moved " + fmt(max_move_) + " lattice cells in one LBM step (step " +
+                           std::to_string(steps_) + "); the moving-boundary scheme needs < 0.5: use a smaller fluid.tau or fluid.dx");
+    // 4. solid map at the new positions
+    place_discs();
+    ++steps_;
+  }
+}
+
+void Coupled::place_discs() {
+  const double vs = p_.units.velocity_scale(), dt = p_.units.dt, dx = p_.units.dx;
+  for (std::size_t i = 0; i < discs_.size(); ++i) {
+    lbm::Disc& d = discs_[i];
+    d.x = x_to_lattice(state_.x[i]);
+    d.y = y_to_lattice(state_.y[i]);
+    d.r = p_.hydro_radius * state_.radius[i] / dx;
+    d.ux = state_.vx[i] / vs;
+    d.uy = state_.vy[i] / vs;
+    d.omega = state_.omega[i] * dt;
+  }
+  fluid_.set_discs(discs_);
+}
+
+void Coupled::take_forces() {
+  const auto& f = fluid_.disc_forces();
+  const double fs = p_.units.force_scale(), ts = fs * p_.units.dx;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    state_.fx_ext[i] = f[i].fx * fs;
+    state_.fy_ext[i] = f[i].fy * fs;
+    state_.torque_ext[i] = f[i].torque * ts;
+  }
+}
+
+}  // namespace runout::coupling

@@ -1,0 +1,65 @@
+// Fluid and grains coupled: the only module that sees both lbm and dem.
+//
+// One coupled step reads like the algorithm (STYLE.md):
+//   1. fluid step: collide, stream, boundary links; the grains' hydrodynamic circles are
+//      moving walls (interpolated bounce-back) and the momentum exchanged over their links is
+//      the hydrodynamic force and torque on each grain;
+//   2. those forces, converted to SI, become the grains' external forces, held constant over
+//   3. n DEM substeps (contacts, gravity with buoyancy, integration);
+//   4. the solid map is rebuilt from the grains' new positions and velocities (nodes a grain
+//      uncovers are refilled).
+// References: Ladd, J. Fluid Mech. 271 (1994) 285 (moving-boundary LBM for suspensions);
+// Feng, Han & Owen, Int. J. Numer. Meth. Eng. 72 (2007) 1111 (LBM-DEM with sub-cycling);
+// Kumar, Soga, Delenne & Radjai, Phys. Rev. Fluids (2017) (the study's coupling, hydrodynamic
+// radius 0.8 R in 2D so that pores stay open).
+#pragma once
+#include <vector>
+
+#include "core/units.hpp"
+#include "dem/dem.hpp"
+#include "lbm/fluid.hpp"
+
+namespace runout::coupling {
+
+struct Params {
+  FluidUnits units;           // lattice scales (dx, dt, density)
+  double hydro_radius = 0.8;  // fraction of the contact radius the fluid sees
+  double origin_x_si = 0.0;   // SI position of the lattice's left wall (node 0 sits at +dx/2)
+  double origin_y_si = 0.0;   // SI position of the lattice's bottom wall
+  int hold_mass_every = 20;   // fluid steps between corrections of the total mass (0: none)
+};
+
+// DEM substeps per LBM step so that the DEM step stays at or below dt_dem_max.
+int substeps(double dt_lbm_si, double dt_dem_max_si);
+
+class Coupled {
+ public:
+  // The DEM model's dt must be dt_lbm / substeps; the grains are put into the fluid at once.
+  Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params);
+
+  // n coupled steps (each one LBM step and its DEM substeps)
+  void step(long n = 1);
+
+  int substeps() const { return substeps_; }
+  long steps() const { return steps_; }
+  // largest grain displacement during the last LBM step, in lattice cells
+  double max_displacement_cells() const { return max_move_; }
+  // SI <-> lattice positions
+  double x_to_lattice(double x_si) const { return (x_si - p_.origin_x_si) / p_.units.dx - 0.5; }
+  double y_to_lattice(double y_si) const { return (y_si - p_.origin_y_si) / p_.units.dx - 0.5; }
+
+ private:
+  void place_discs();
+  void take_forces();
+
+  lbm::Fluid& fluid_;
+  const dem::Model& model_;
+  dem::State& state_;
+  Params p_;
+  int substeps_;
+  long steps_ = 0;
+  double max_move_ = 0;
+  std::vector<lbm::Disc> discs_;
+};
+
+}  // namespace runout::coupling
