@@ -23,6 +23,7 @@ runout_module(coupling
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
+          scenario/submerged.cpp
   DEPS core lbm dem coupling setup analysis)
 runout_module(io
   SOURCES io/files.cpp

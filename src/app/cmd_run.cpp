@@ -19,14 +19,14 @@ void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
 
 namespace {
 
-// the dry collapse: series.csv and summary.json
+// the collapse, dry or submerged: series.csv and summary.json
 int run_collapse(const Config& c, const std::string& out) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::write_csv(out + "/" + r.series.file, r.series.columns, r.series.rows);
   nlohmann::json j = {{"scenario", "collapse"},
-                      {"fluid", false},
+                      {"fluid", c.fluid.enabled},
                       {"final_runout_normalized", r.final_runout_normalized},
                       {"final_runout", r.final_runout_si},
                       {"initial_length", r.length_si},
@@ -45,6 +45,8 @@ int run_collapse(const Config& c, const std::string& out) {
                       {"deposit_steps", r.deposit_steps},
                       {"dt", r.dt_si},
                       {"steps", r.steps},
+                      {"fluid_steps", r.fluid_steps},
+                      {"fluid_mass_corrected", r.mass_corrected},
                       {"wall_seconds", wall},
                       {"state_hash", dem::hash_hex(r.state_hash)},
                       {"notes", r.notes}};

@@ -30,7 +30,8 @@ void Coupled::step(long n) {
   for (long s = 0; s < n; ++s) {
     // 1. fluid step; the forces on the discs come out of its boundary pass
     fluid_.step(1);
-    // 2. hydrodynamic force and torque, held constant over the substeps
+    // 2. hydrodynamic force and torque, averaged over this and the previous step, held
+    //    constant over the substeps
     take_forces();
     // 3. DEM substeps
     std::vector<double> x0 = state_.x, y0 = state_.y;
@@ -67,11 +68,13 @@ void Coupled::place_discs() {
 void Coupled::take_forces() {
   const auto& f = fluid_.disc_forces();
   const double fs = p_.units.force_scale(), ts = fs * p_.units.dx;
+  if (prev_.size() != f.size()) prev_ = f;
   for (std::size_t i = 0; i < f.size(); ++i) {
-    state_.fx_ext[i] = f[i].fx * fs;
-    state_.fy_ext[i] = f[i].fy * fs;
-    state_.torque_ext[i] = f[i].torque * ts;
+    state_.fx_ext[i] = 0.5 * (f[i].fx + prev_[i].fx) * fs;
+    state_.fy_ext[i] = 0.5 * (f[i].fy + prev_[i].fy) * fs;
+    state_.torque_ext[i] = 0.5 * (f[i].torque + prev_[i].torque) * ts;
   }
+  prev_ = f;
 }
 
 }  // namespace runout::coupling

@@ -4,7 +4,11 @@
 //   1. fluid step: collide, stream, boundary links; the grains' hydrodynamic circles are
 //      moving walls (interpolated bounce-back) and the momentum exchanged over their links is
 //      the hydrodynamic force and torque on each grain;
-//   2. those forces, converted to SI, become the grains' external forces, held constant over
+//   2. those forces, averaged over the last two fluid steps (the momentum exchange of a moving
+//      boundary oscillates from step to step; averaging removes it, Rettinger & Ruede, Comput.
+//      Fluids 154 (2017) 74; without it a grain resting on the bed over a one-cell gap is
+//      pumped by that gap's pressure), converted to SI, become the grains' external forces,
+//      held constant over
 //   3. n DEM substeps (contacts, gravity with buoyancy, integration);
 //   4. the solid map is rebuilt from the grains' new positions and velocities (nodes a grain
 //      uncovers are refilled).
@@ -60,6 +64,7 @@ class Coupled {
   long steps_ = 0;
   double max_move_ = 0;
   std::vector<lbm::Disc> discs_;
+  std::vector<lbm::DiscForce> prev_;  // forces of the previous step
 };
 
 }  // namespace runout::coupling

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <unordered_set>
 #include <algorithm>
@@ -211,6 +212,19 @@ class FluidT final : public Fluid {
   }
 
   std::size_t storage_bytes() const override { return sizeof(T) * Q * stride_; }
+
+  std::uint64_t hash() const override {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const auto& s : geo_.segments())
+      for (std::int64_t i = s.begin; i < s.end; ++i)
+        for (int k = 0; k < Q; ++k) {
+          const T v = in_slot(k, i);
+          unsigned char b[sizeof(T)];
+          std::memcpy(b, &v, sizeof(T));
+          for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+        }
+    return h;
+  }
 
   // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum
   void correct_mass() {
@@ -450,8 +464,11 @@ class FluidT final : public Fluid {
       const T value = T(g);
       if (odd) f_[j][x] = value;
       else f_[i][x + off_[i]] = value;
-      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), unshifted
-      const double fo = fi + w[i], fin = double(value) + w[i];
+      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
+      // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
+      // disc or a wall (where its surface has no links) feels the excess pressure only, not
+      // the lattice's reference pressure rho_0 c_s^2 on its open side
+      const double fo = fi, fin = double(value);
       const double fx = (fo + fin) * cx[i] - (fo - fin) * L.uwx;
       const double fy = (fo + fin) * cy[i] - (fo - fin) * L.uwy;
       olink_force_[l] = {fx, fy, L.bx * fy - L.by * fx};

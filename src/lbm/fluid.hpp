@@ -85,7 +85,8 @@ class Fluid {
   // neighbour; Caiazzo, Prog. Comput. Fluid Dyn. 8 (2008) 3). Walls are left alone.
   virtual void set_discs(const std::vector<Disc>& discs) = 0;
   // force and torque on each disc from the last step (momentum exchange over its links in
-  // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303)
+  // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303), from the
+  // excess pressure: no force at rest even where a disc touches a wall or another disc)
   virtual const std::vector<DiscForce>& disc_forces() const = 0;
   // Hold the total mass at its present value: every `every` steps the deficit is spread
   // uniformly over the fluid nodes (rho changes, momentum does not). Moving walls (covering,
@@ -94,6 +95,8 @@ class Fluid {
   virtual void hold_mass(int every) = 0;
   // mass added by hold_mass so far (its sign and size are the drift it removed)
   virtual double mass_corrected() const = 0;
+  // 64-bit FNV-1a hash of the distributions of the fluid nodes (equal states, equal hashes)
+  virtual std::uint64_t hash() const = 0;
   // bytes of distribution storage
   virtual std::size_t storage_bytes() const = 0;
 };

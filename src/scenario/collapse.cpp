@@ -6,20 +6,18 @@
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
 #include "dem/dem.hpp"
+#include "scenario/submerged.hpp"
 #include "setup/column.hpp"
 
 namespace runout::scenario {
 
 void check_collapse_config(const Config& c) {
-  if (c.fluid.enabled)
-    throw config_error(
-        "config key 'fluid.enabled' = true with run.scenario = \"collapse\": the submerged collapse needs the "
-        "LBM-DEM coupling, which is not built yet; allowed: fluid.enabled = false (the dry collapse)");
   const setup::ColumnSize cs = setup::column_size(c);
   if (cs.length_si < 4 * c.grains.r_max || cs.height_si < 4 * c.grains.r_max)
     throw config_error("config keys column.length/height (or column.area/aspect_ratio) give L_i = " +
                        fmt(cs.length_si) + " m, H_i = " + fmt(cs.height_si) +
                        " m; allowed: both >= 4 grains.r_max = " + fmt(4 * c.grains.r_max) + " m");
+  if (c.fluid.enabled) fluid_domain(c, cs.length_si, cs.height_si);
 }
 
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
@@ -36,6 +34,15 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
   res.grains = long(dep.x.size());
   res.tau_c = std::sqrt(dep.height_si / setup::g_si);
   const double L = dep.length_si;
+
+  if (c.fluid.enabled) {
+    res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt(L) + " m, H_i = " + fmt(dep.height_si) +
+                        " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) + " s" +
+                        (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
+    if (progress) progress(res.notes.back());
+    run_submerged(c, dep, res, progress);
+    return res;
+  }
 
   // the floor runs far beyond any expected runout; the gate vanishes at t = 0
   const auto [gx, gy] = dem::gravity(setup::g_si, c.bed.slope_deg);

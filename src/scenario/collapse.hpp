@@ -24,6 +24,8 @@ struct CollapseResult {
   bool at_rest = false;              // stopped by the rest criterion (not by run.t_end)
   long grains = 0;
   long steps = 0;                    // DEM steps of the collapse
+  long fluid_steps = 0;              // LBM steps of the collapse (submerged)
+  double mass_corrected = 0;         // fluid mass the correction put back, fraction of the total
   long deposit_steps = 0;            // DEM steps of the deposition (0 when loaded)
   bool deposit_from_cache = false;
   std::string cache_file;
@@ -32,7 +34,7 @@ struct CollapseResult {
 };
 
 // Checks of a collapse config that need no simulation: throws Error(Exit::usage) naming the
-// key (e.g. fluid.enabled = true needs the LBM-DEM coupling, which is not built yet).
+// key (column too small; submerged: grains too small for the lattice, Mach number too high).
 void check_collapse_config(const Config& c);
 
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress);

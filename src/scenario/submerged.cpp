@@ -1,0 +1,144 @@
+#include "scenario/submerged.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "analysis/runout.hpp"
+#include "core/error.hpp"
+#include "coupling/coupled.hpp"
+#include "dem/dem.hpp"
+#include "lbm/fluid.hpp"
+#include "setup/column.hpp"
+
+namespace runout::scenario {
+
+FluidDomain fluid_domain(const Config& c, double L, double H) {
+  FluidDomain d;
+  // the velocity scale of the collapse: H_i / tau_c = sqrt(g H_i)
+  d.units = derive_fluid_units(c.fluid, std::sqrt(setup::g_si * H));
+  const double dx = c.fluid.dx;
+  const double r_hydro = c.fluid.hydro_radius * c.grains.r_min / dx;
+  if (r_hydro < 2.0)
+    throw config_error("config keys grains.r_min = " + fmt(c.grains.r_min) + " m, fluid.hydro_radius = " +
+                       fmt(c.fluid.hydro_radius) + " and fluid.dx = " + fmt(dx) + " m give the smallest grain a " +
+                       "hydrodynamic radius of " + fmt(r_hydro) + " lattice cells; allowed: >= 2 (use fluid.dx <= " +
+                       fmt(c.fluid.hydro_radius * c.grains.r_min / 2.0) + ")");
+  d.length_si = c.fluid.domain_length * L;
+  d.height_si = c.fluid.domain_height * H;
+  d.nx = int(std::lround(d.length_si / dx));
+  d.ny = int(std::lround(d.height_si / dx));
+  d.length_si = d.nx * dx;
+  d.height_si = d.ny * dx;
+  const double nodes = double(d.nx) * d.ny;
+  if (nodes > 2.0e9)
+    throw config_error("the fluid domain would have " + fmt(nodes) + " nodes (fluid.domain_length, fluid.domain_height, "
+                       "fluid.dx); allowed: <= 2e9");
+  d.substeps = coupling::substeps(d.units.dt, setup::dem_time_step(c));
+  d.dt_dem_si = d.units.dt / d.substeps;
+  return d;
+}
+
+void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress) {
+  const double L = dep.length_si, H = dep.height_si;
+  const FluidDomain fd = fluid_domain(c, L, H);
+
+  // grains: the column's walls, an end wall where the fluid ends, submerged weight
+  auto walls = setup::column_walls(L, dep.top_si + 4 * c.grains.r_max, fd.length_si);
+  walls.push_back({fd.length_si, 0.0, fd.length_si, fd.height_si, "end"});
+  const auto [gx, gy] = dem::gravity(setup::g_si, c.bed.slope_deg);
+  dem::Model model = dem::make_model(setup::material(c), walls, gx, gy, fd.dt_dem_si, setup::dem_skin(c), c.run.threads);
+  model.fluid_density_si = c.fluid.density;
+  res.dt_si = model.dt_si;
+  dem::State s = dem::make_state(model, dep.x, dep.y, dep.r);
+
+  // fluid: walls on the bed, left and right, free-slip lid; no gravity in the fluid, so its
+  // pressure deviation is the excess pore pressure
+  lbm::Geometry geo(fd.nx, fd.ny);
+  lbm::BoundaryValue lid;
+  lid.normal_axis = 1;
+  geo.set_side('N', lbm::Node::free_slip, lid);
+  lbm::FluidParams fp;
+  fp.tau = c.fluid.tau;
+  fp.collision = lbm::parse_collision(c.fluid.collision);
+  fp.magic = c.fluid.magic;
+  fp.smagorinsky = c.fluid.smagorinsky;
+  fp.single_precision = c.fluid.precision == "float";
+  fp.threads = c.run.threads;
+  auto fluid = lbm::make_fluid(std::move(geo), fp);
+  fluid->init_equilibrium([](int, int, double&, double&, double&) {});
+  coupling::Params cp{fd.units, c.fluid.hydro_radius, 0.0, 0.0, c.fluid.hold_mass_every};
+  coupling::Coupled coupled(*fluid, model, s, cp);
+  const double mass0 = fluid->total_mass();
+
+  const double tau_c = res.tau_c;
+  const long per_row = std::max(1L, long(std::llround(c.run.series_every * tau_c / fd.units.dt)));
+  const long total = long(std::ceil(c.run.t_end * tau_c / fd.units.dt));
+  res.notes.push_back("fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes (" +
+                      fmt(fd.length_si) + " x " + fmt(fd.height_si) + " m), dx " + fmt(fd.units.dx) + " m, dt " +
+                      fmt(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + c.fluid.collision + ", expected Mach " +
+                      fmt(std::round(fd.units.mach * 1e3) / 1e3) + ", " + std::to_string(fd.substeps) +
+                      " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(total) + " LBM steps to t_end");
+  if (progress) progress(res.notes.back());
+
+  // settle with the gate in place (the grains now carry their submerged weight)
+  const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
+  coupled.step(settle);
+  dem::set_wall_active(model, s, "gate", false);
+  const double t0 = s.t_si;
+
+  double m_mean = 0, d_mean = 0;
+  for (std::size_t i = 0; i < dem::size(s); ++i) {
+    m_mean += s.mass[i] / double(res.grains);
+    d_mean += 2 * s.radius[i] / double(res.grains);
+  }
+  const double ke_rest = c.run.rest_ke * m_mean * setup::g_si * d_mean;
+  res.series.file = "series.csv";
+  res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy", "mass_corrected"};
+  auto sample = [&]() {
+    const auto contacts = dem::contact_pairs(model, s);
+    const analysis::Front f = analysis::runout_front(s.x, s.radius, contacts, 3);
+    const double lf = f.grain >= 0 ? f.position : 0.0, t = s.t_si - t0;
+    res.final_runout_si = lf;
+    res.final_runout_normalized = (lf - L) / L;
+    res.series.rows.push_back({t, t / tau_c, lf, (lf - L) / L, dem::kinetic_energy(s), fluid->mass_corrected() / mass0});
+  };
+  sample();
+  const auto wall0 = std::chrono::steady_clock::now();
+  long done = 0;
+  double next_report = 0.5;
+  while (done < total && (c.run.max_steps == 0 || done < c.run.max_steps)) {
+    const long n = std::min(per_row, total - done);
+    coupled.step(n);
+    done += n;
+    res.steps += n * fd.substeps;
+    sample();
+    if (!fluid->finite())
+      throw unstable_error("submerged collapse: the fluid went non-finite at LBM step " + std::to_string(done) +
+                           " (t = " + fmt(res.series.rows.back()[1]) + " tau_c)");
+    const double t_tc = res.series.rows.back()[1];
+    if (progress && t_tc >= next_report) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const double mlups = double(fd.nx) * fd.ny * done / wall / 1e6;
+      progress("submerged collapse: t = " + fmt(std::round(t_tc * 100) / 100) + " tau_c, runout " +
+               fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
+               fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
+               fmt(std::round(wall / done * (total - done))) + " s");
+      next_report += 0.5;
+    }
+    if (t_tc > 1.0 && c.run.rest_ke > 0 && res.series.rows.back()[4] / double(res.grains) < ke_rest) {
+      res.at_rest = true;
+      break;
+    }
+  }
+  res.fluid_steps = done;
+  res.t_end_tau_c = (s.t_si - t0) / tau_c;
+  res.final_height_si = analysis::top(s.y, s.radius);
+  // grains and fluid together
+  res.state_hash = (dem::state_hash(s) ^ fluid->hash()) * 1099511628211ull;
+  res.mass_corrected = fluid->mass_corrected() / mass0;
+  res.notes.push_back("fluid mass: the correction put back " + fmt(res.mass_corrected) +
+                      " of the total; drift left " + fmt((fluid->total_mass() - mass0) / mass0));
+}
+
+}  // namespace runout::scenario

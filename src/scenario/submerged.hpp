@@ -1,0 +1,31 @@
+// The fluid side of a submerged collapse: the domain derived from the config, and the run.
+#pragma once
+#include "core/config.hpp"
+#include "core/units.hpp"
+#include "scenario/collapse.hpp"
+
+namespace runout::setup {
+struct Deposit;
+}
+
+namespace runout::scenario {
+
+// The lattice of a submerged collapse: the bed at y = 0, the left wall at x = 0, fluid above
+// the column to domain_height H_i and beyond it to domain_length L_i; free-slip lid.
+struct FluidDomain {
+  int nx = 0, ny = 0;          // lattice nodes
+  double length_si = 0;        // m
+  double height_si = 0;        // m
+  FluidUnits units;            // dx, dt, scales; expected velocity sqrt(g H_i)
+  int substeps = 1;            // DEM steps per LBM step
+  double dt_dem_si = 0;        // DEM step, s (LBM step / substeps)
+};
+
+// Derive and check (config errors name the key: grains too small for the lattice, Mach
+// number too high, domain too small).
+FluidDomain fluid_domain(const Config& c, double length_si, double height_si);
+
+// Run the submerged collapse of a deposit, filling the result like the dry run does.
+void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress);
+
+}  // namespace runout::scenario
