@@ -35,9 +35,10 @@ int main_cli(int argc, char** argv) {
 
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
-  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem"}))->required();
-  b->add_option("--size", bench.size, "lattice NXxNY")->capture_default_str();
-  b->add_option("--grains", bench.grains, "dem: grains in the settled column (about)")->check(CLI::Range(50L, 10000000L))->capture_default_str();
+  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled"}))->required();
+  b->add_option("--size", bench.size, "lattice NXxNY (lbm: 2048x2048, coupled: 2000x1000)");
+  b->add_option("--grains", bench.grains, "grains in the settled column, about (dem: 10000, coupled: 5000)")
+      ->check(CLI::Range(50L, 10000000L));
   b->add_option("--steps", bench.steps, "time steps per repetition")->check(CLI::Range(2L, 100000000L))->capture_default_str();
   b->add_option("--threads", bench.threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
   b->add_option("--repeat", bench.repeat, "repetitions (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();

@@ -11,6 +11,8 @@
 #include "core/log.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
+#include "scenario/collapse.hpp"
+#include "scenario/submerged.hpp"
 #include "lbm/fluid.hpp"
 #include "setup/column.hpp"
 #include "lbm/lattice.hpp"
@@ -34,7 +36,7 @@ double median(std::vector<double> v) {
 
 // pure fluid, fully periodic, a decaying shear wave so every node does real work
 int bench_lbm(const BenchArgs& a) {
-  const auto [nx, ny] = parse_size(a.size);
+  const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
   lbm::FluidParams p;
   p.tau = 0.6;
   p.collision = lbm::parse_collision(a.collision);
@@ -94,7 +96,7 @@ int bench_dem(const BenchArgs& a) {
   c.run.threads = a.threads;
   const double r0 = c.grains.r_min, r1 = c.grains.r_max;
   const double mean_area = std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0));
-  c.column.area = double(a.grains) * mean_area / 0.84;
+  c.column.area = double(a.grains > 0 ? a.grains : 10000) * mean_area / 0.84;
   c.column.aspect_ratio = 0.2;
   const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
   const auto [gx, gy] = dem::gravity(setup::g_si, 0.0);
@@ -130,12 +132,61 @@ int bench_dem(const BenchArgs& a) {
   return 0;
 }
 
+// the study's own benchmark size: a 2000 x 1000 lattice (dx = 0.1 mm) with about 5,000 grains
+// of the paper's sizes collapsing under water; lattice updates per second including the DEM
+// substeps and the coupling
+int bench_coupled(const BenchArgs& a) {
+  const auto [nx, ny] = parse_size(a.size.empty() ? "2000x1000" : a.size);
+  Config c = default_config({"fluid.enabled=true"});
+  c.run.threads = a.threads;
+  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
+  const double mean_area = std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0));
+  // a column of aspect ratio 0.5 fits the lattice with room to collapse
+  c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
+  c.column.aspect_ratio = 0.5;
+  const setup::ColumnSize cs = setup::column_size(c);
+  c.fluid.domain_length = nx * c.fluid.dx / cs.length_si;
+  c.fluid.domain_height = ny * c.fluid.dx / cs.height_si;
+  if (c.fluid.domain_length < 1.2 || c.fluid.domain_height < 1.2)
+    throw config_error("bench coupled: --size " + std::to_string(nx) + "x" + std::to_string(ny) + " is too small for " +
+                       std::to_string(a.grains) + " grains (the domain must be 1.2 x the column)");
+  scenario::check_collapse_config(c);
+  const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
+  scenario::SubmergedSystem sys(c, d);
+  dem::set_wall_active(sys.model, sys.grains, "gate", false);
+  sys.coupled->step(20);  // warm up
+  const double cells = double(sys.domain.nx) * sys.domain.ny;
+  std::vector<double> mlups;
+  for (int k = 0; k < a.repeat; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.coupled->step(a.steps);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mlups.push_back(cells * double(a.steps) / sec / 1e6);
+  }
+  if (!sys.fluid->finite()) throw unstable_error("bench coupled: the fluid went non-finite");
+  const double m = median(mlups);
+  const long n = long(d.x.size());
+  if (a.json) {
+    nlohmann::json j = {{"bench", "coupled"}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
+                        {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
+                        {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("coupled %dx%d, %ld grains, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
+                sys.domain.nx, sys.domain.ny, n, sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
+    for (double v : mlups) std::printf(" %.1f", v);
+    std::printf(")\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
   if (a.what == "lbm") return bench_lbm(a);
   if (a.what == "dem") return bench_dem(a);
-  throw config_error("bench '" + a.what + "': allowed: lbm, dem");
+  if (a.what == "coupled") return bench_coupled(a);
+  throw config_error("bench '" + a.what + "': allowed: lbm, dem, coupled");
 }
 
 }  // namespace runout::app

@@ -22,9 +22,9 @@ struct ValidateArgs {
 };
 struct BenchArgs {
   std::string what = "lbm";
-  std::string size = "2048x2048";
+  std::string size;  // empty: the bench's own default (lbm 2048x2048, coupled 2000x1000)
   long steps = 100;
-  long grains = 10000;
+  long grains = 0;   // 0: the bench's own default (dem 10000, coupled 5000)
   int threads = 2;
   int repeat = 5;
   bool single = false;

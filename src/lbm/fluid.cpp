@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <omp.h>
 #include <unordered_set>
 #include <algorithm>
 
@@ -240,35 +241,44 @@ class FluidT final : public Fluid {
   }
 
   void set_discs(const std::vector<Disc>& discs) override {
-    const int nx = geo_.nx(), ny = geo_.ny();
     if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
-    // uncover the old discs' nodes, remembering which disc covered them
-    std::vector<std::pair<std::int64_t, std::int32_t>> old;
-    old.reserve(covered_.size());
-    for (auto p : covered_) {
-      old.emplace_back(p, owner_[p]);
-      owner_[p] = -1;
-      geo_.set_covered(p, false);
+    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
+    // incremental when every disc is still there and moved less than a cell: only the nodes
+    // near its edge can change; otherwise uncover everything and start over
+    bool incremental = discs.size() == discs_.size();
+    for (std::size_t n = 0; incremental && n < discs.size(); ++n)
+      incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
+                    std::abs(discs[n].r - discs_[n].r) < 0.5;
+    if (!incremental) {
+      for (std::size_t n = 0; n < discs_.size(); ++n)
+        for_box(discs_[n], 1, [&](std::int64_t p, double) {
+          if (owner_[p] != std::int32_t(n)) return;
+          owner_[p] = -1;
+          geo_.set_covered(p, false);
+          uncovered.emplace_back(p, std::int32_t(n));
+        });
     }
-    covered_.clear();
-    // cover the nodes whose centre lies inside a new disc (walls stay walls)
     for (std::size_t n = 0; n < discs.size(); ++n) {
       const Disc& d = discs[n];
-      const int x0 = std::max(0, int(std::floor(d.x - d.r))), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)));
-      const int y0 = std::max(0, int(std::floor(d.y - d.r))), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)));
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          const double ddx = x - d.x, ddy = y - d.y;
-          const auto p = geo_.index(x, y);
-          if (ddx * ddx + ddy * ddy >= d.r * d.r || geo_.type_at(p) != Node::fluid) continue;
+      const std::int32_t id = std::int32_t(n);
+      // near the edge only (|dist - r| < 1.5), unless the disc is new
+      const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0, hi = d.r + 1.5;
+      for_box(d, 1, [&](std::int64_t p, double dist2) {
+        if (dist2 < lo * lo || dist2 > hi * hi) return;
+        const bool inside = dist2 < d.r * d.r;
+        if (owner_[p] == id && !inside) {
+          owner_[p] = -1;
+          geo_.set_covered(p, false);
+          uncovered.emplace_back(p, id);
+        } else if (inside && owner_[p] < 0 && geo_.type_at(p) == Node::fluid) {
+          owner_[p] = id;
           geo_.set_covered(p, true);
-          owner_[p] = std::int32_t(n);
-          covered_.push_back(p);
         }
+      });
     }
     geo_.refresh();
-    refill(old);
     discs_ = discs;
+    refill(uncovered);
     build_disc_links();
   }
 
@@ -280,48 +290,81 @@ class FluidT final : public Fluid {
     return (steps_ & 1) ? f_[opp[k]][i - off_[k]] : f_[k][i];
   }
 
-  // links from fluid nodes into the discs, with the wall distance q along the link
-  void build_disc_links() {
-    olinks_.clear();
+  // call fn(padded index, squared distance to the centre) for the domain nodes of the disc's
+  // bounding box grown by `margin` cells
+  template <class Fn>
+  void for_box(const Disc& d, int margin, Fn&& fn) const {
     const int nx = geo_.nx(), ny = geo_.ny();
-    for (std::size_t n = 0; n < discs_.size(); ++n) {
-      const Disc& d = discs_[n];
-      const int x0 = std::max(0, int(std::floor(d.x - d.r)) - 1), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)) + 1);
-      const int y0 = std::max(0, int(std::floor(d.y - d.r)) - 1), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)) + 1);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          const auto p = geo_.index(x, y);
-          if (!geo_.is_fluid(p)) continue;
+    const int x0 = std::max(0, int(std::floor(d.x - d.r)) - margin), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)) + margin);
+    const int y0 = std::max(0, int(std::floor(d.y - d.r)) - margin), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)) + margin);
+    for (int y = y0; y <= y1; ++y) {
+      const double ddy = y - d.y;
+      for (int x = x0; x <= x1; ++x) {
+        const double ddx = x - d.x;
+        fn(geo_.index(x, y), ddx * ddx + ddy * ddy);
+      }
+    }
+  }
+
+  // links from fluid nodes into the discs, with the wall distance q along the link; each
+  // thread builds the links of a contiguous range of discs, joined in disc order
+  void build_disc_links() {
+    const std::int64_t nd = static_cast<std::int64_t>(discs_.size());
+    const int nt = std::max(1, std::min<int>(p_.threads, int(nd / 64) + 1));
+    std::vector<std::vector<DiscLink>> part(nt);
+    std::vector<std::vector<std::int64_t>> count(nt);
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      const std::int64_t n0 = nd * t / nt, n1 = nd * (t + 1) / nt;
+      auto& out = part[t];
+      auto& cnt = count[t];
+      const std::int64_t stride = geo_.stride();
+      for (std::int64_t n = n0; n < n1; ++n) {
+        const std::size_t before = out.size();
+        const Disc& d = discs_[n];
+        const std::int32_t id = std::int32_t(n);
+        const double hi = d.r + 1.5;
+        for_box(d, 1, [&](std::int64_t p, double dist2) {
+          if (dist2 > hi * hi || !geo_.is_fluid(p)) return;
+          const double ddx = double(p % stride - 1) - d.x, ddy = double(p / stride - 1) - d.y;
           for (int i = 1; i < Q; ++i) {
-            const int xn = x + cx[i], yn = y + cy[i];
-            if (xn < 0 || yn < 0 || xn >= nx || yn >= ny || owner_[geo_.index(xn, yn)] != std::int32_t(n)) continue;
+            if (owner_[p + off_[i]] != id) continue;
             // first crossing of x + t c_i with the circle, t in (0, 1]
-            const double ddx = x - d.x, ddy = y - d.y;
             const double a = cx[i] * cx[i] + cy[i] * cy[i], b = 2 * (ddx * cx[i] + ddy * cy[i]);
             const double c = ddx * ddx + ddy * ddy - d.r * d.r;
             const double disc = std::max(0.0, b * b - 4 * a * c);
             const double q = std::clamp((-b - std::sqrt(disc)) / (2 * a), 1e-6, 1.0);
             const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
-            const auto second = geo_.index(x - cx[i], y - cy[i]);
             DiscLink l;
             l.node = p;
-            l.second = geo_.is_fluid(second) ? second : -1;
-            l.disc = std::int32_t(n);
             l.dir = std::uint8_t(i);
-            l.q = q;
-            l.uwx = d.ux - d.omega * by;
-            l.uwy = d.uy + d.omega * bx;
-            l.bx = bx;
-            l.by = by;
-            olinks_.push_back(l);
+            l.has_second = geo_.is_fluid(p - off_[i]);
+            l.q = float(q);
+            l.uwx = float(d.ux - d.omega * by);
+            l.uwy = float(d.uy + d.omega * bx);
+            l.bx = float(bx);
+            l.by = float(by);
+            out.push_back(l);
           }
-        }
+        });
+        cnt.push_back(std::int64_t(out.size() - before));
+      }
     }
-    olink_force_.assign(olinks_.size(), {0.0, 0.0, 0.0});
+    olinks_.clear();
+    olink_begin_.assign(discs_.size() + 1, 0);
+    std::int64_t n = 0;
+    for (int t = 0; t < nt; ++t) {
+      for (auto c : count[t]) {
+        olink_begin_[n + 1] = olink_begin_[n] + c;
+        ++n;
+      }
+      olinks_.insert(olinks_.end(), part[t].begin(), part[t].end());
+    }
     disc_forces_.assign(discs_.size(), DiscForce{});
   }
 
-  // nodes a disc has left: equilibrium at the old wall velocity plus the non-equilibrium
+  // nodes a disc has left: equilibrium at the disc's wall velocity plus the non-equilibrium
   // part of the fluid neighbour furthest from the disc
   void refill(const std::vector<std::pair<std::int64_t, std::int32_t>>& old) {
     if (old.empty()) return;
@@ -330,6 +373,7 @@ class FluidT final : public Fluid {
       if (geo_.is_fluid(p)) uncovered.insert(p);
     for (const auto& [p, o] : old) {
       if (!geo_.is_fluid(p)) continue;
+      if (std::size_t(o) >= discs_.size()) continue;  // that disc is gone: keep rest values
       const Disc& d = discs_[std::size_t(o)];
       const double x = double(p % geo_.stride() - 1), y = double(p / geo_.stride() - 1);
       const double ux = d.ux - d.omega * (y - d.y), uy = d.uy + d.omega * (x - d.x);
@@ -412,6 +456,7 @@ class FluidT final : public Fluid {
       T value = T(0);
       switch (L.kind) {
         case Node::wall:
+        case Node::object:  // not made by finalize (disc links are separate): bounce back
           value = post(i, x);
           break;
         case Node::velocity: {
@@ -445,59 +490,56 @@ class FluidT final : public Fluid {
       if (odd) f_[j][x] = value;
       else f_[i][x + off_[i]] = value;
     }
-    if (olinks_.empty()) return;
-    const std::int64_t no = static_cast<std::int64_t>(olinks_.size());
-#pragma omp parallel for schedule(static) num_threads(p_.threads) if (no > 4096)
-    for (std::int64_t l = 0; l < no; ++l) {
-      const DiscLink& L = olinks_[l];
-      const int i = L.dir, j = opp[i];
-      const std::int64_t x = L.node;
-      const double fi = post(i, x), q = L.q;
-      double rho = 1;
-      for (int k = 0; k < Q; ++k) rho += post(k, x);
-      const double cu3 = 3.0 * w[i] * rho * (cx[i] * L.uwx + cy[i] * L.uwy);
-      // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
-      double g;
-      if (q >= 0.5) g = fi / (2 * q) + (2 * q - 1) / (2 * q) * double(post(j, x)) - cu3 / q;
-      else if (L.second >= 0) g = 2 * q * fi + (1 - 2 * q) * double(post(i, L.second)) - 2 * cu3;
-      else g = fi - 2 * cu3;
-      const T value = T(g);
-      if (odd) f_[j][x] = value;
-      else f_[i][x + off_[i]] = value;
-      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
-      // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
-      // disc or a wall (where its surface has no links) feels the excess pressure only, not
-      // the lattice's reference pressure rho_0 c_s^2 on its open side
-      const double fo = fi, fin = double(value);
-      const double fx = (fo + fin) * cx[i] - (fo - fin) * L.uwx;
-      const double fy = (fo + fin) * cy[i] - (fo - fin) * L.uwy;
-      olink_force_[l] = {fx, fy, L.bx * fy - L.by * fx};
-    }
-    // per disc, in link order (deterministic whatever the thread count)
-    for (auto& f : disc_forces_) f = DiscForce{};
-    for (std::size_t l = 0; l < olinks_.size(); ++l) {
-      auto& f = disc_forces_[std::size_t(olinks_[l].disc)];
-      f.fx += olink_force_[l][0];
-      f.fy += olink_force_[l][1];
-      f.torque += olink_force_[l][2];
+    if (discs_.empty()) return;
+    // disc by disc: its links in order, its force summed as it goes (deterministic whatever
+    // the thread count)
+    const std::int64_t nd = static_cast<std::int64_t>(discs_.size());
+#pragma omp parallel for schedule(static) num_threads(p_.threads) if (olinks_.size() > 4096)
+    for (std::int64_t n = 0; n < nd; ++n) {
+      double fx_sum = 0, fy_sum = 0, t_sum = 0;
+      for (std::int64_t l = olink_begin_[n]; l < olink_begin_[n + 1]; ++l) {
+        const DiscLink& L = olinks_[l];
+        const int i = L.dir, j = opp[i];
+        const std::int64_t x = L.node;
+        const double fi = post(i, x), q = L.q;
+        // moving-wall term with the reference density (Ladd 1994)
+        const double cu3 = 3.0 * w[i] * (cx[i] * L.uwx + cy[i] * L.uwy);
+        // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
+        double g;
+        if (q >= 0.5) g = fi / (2 * q) + (2 * q - 1) / (2 * q) * double(post(j, x)) - cu3 / q;
+        else if (L.has_second) g = 2 * q * fi + (1 - 2 * q) * double(post(i, x - off_[i])) - 2 * cu3;
+        else g = fi - 2 * cu3;
+        const T value = T(g);
+        if (odd) f_[j][x] = value;
+        else f_[i][x + off_[i]] = value;
+        // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
+        // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
+        // disc or a wall (where its surface has no links) feels the excess pressure only, not
+        // the lattice's reference pressure rho_0 c_s^2 on its open side
+        const double fo = fi, fin = double(value);
+        const double fx = (fo + fin) * cx[i] - (fo - fin) * L.uwx;
+        const double fy = (fo + fin) * cy[i] - (fo - fin) * L.uwy;
+        fx_sum += fx;
+        fy_sum += fy;
+        t_sum += L.bx * fy - L.by * fx;
+      }
+      disc_forces_[n] = {fx_sum, fy_sum, t_sum};
     }
   }
 
   struct DiscLink {
     std::int64_t node;    // fluid node
-    std::int64_t second;  // the fluid node behind it (x - c_i), or -1
-    std::int32_t disc;
     std::uint8_t dir;     // from the fluid node into the disc
-    double q;             // wall distance along the link, in (0, 1]
-    double uwx, uwy;      // wall velocity at the crossing point
-    double bx, by;        // crossing point relative to the disc centre
+    bool has_second;      // the node behind it (x - c_i) is fluid
+    float q;              // wall distance along the link, in (0, 1]
+    float uwx, uwy;       // wall velocity at the crossing point
+    float bx, by;         // crossing point relative to the disc centre
   };
   std::vector<Disc> discs_;
-  std::vector<DiscLink> olinks_;
-  std::vector<std::array<double, 3>> olink_force_;
+  std::vector<DiscLink> olinks_;            // grouped by disc
+  std::vector<std::int64_t> olink_begin_;   // first link of each disc (n_discs + 1)
   std::vector<DiscForce> disc_forces_;
   std::vector<std::int32_t> owner_;   // padded: index of the disc covering the node, or -1
-  std::vector<std::int64_t> covered_;  // nodes covered by discs
 
   Geometry geo_;
   FluidParams p_;

@@ -39,18 +39,16 @@ FluidDomain fluid_domain(const Config& c, double L, double H) {
   return d;
 }
 
-void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress) {
-  const double L = dep.length_si, H = dep.height_si;
-  const FluidDomain fd = fluid_domain(c, L, H);
-
+SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
+    : domain(fluid_domain(c, dep.length_si, dep.height_si)) {
+  const FluidDomain& fd = domain;
   // grains: the column's walls, an end wall where the fluid ends, submerged weight
-  auto walls = setup::column_walls(L, dep.top_si + 4 * c.grains.r_max, fd.length_si);
+  auto walls = setup::column_walls(dep.length_si, dep.top_si + 4 * c.grains.r_max, fd.length_si);
   walls.push_back({fd.length_si, 0.0, fd.length_si, fd.height_si, "end"});
   const auto [gx, gy] = dem::gravity(setup::g_si, c.bed.slope_deg);
-  dem::Model model = dem::make_model(setup::material(c), walls, gx, gy, fd.dt_dem_si, setup::dem_skin(c), c.run.threads);
+  model = dem::make_model(setup::material(c), walls, gx, gy, fd.dt_dem_si, setup::dem_skin(c), c.run.threads);
   model.fluid_density_si = c.fluid.density;
-  res.dt_si = model.dt_si;
-  dem::State s = dem::make_state(model, dep.x, dep.y, dep.r);
+  grains = dem::make_state(model, dep.x, dep.y, dep.r);
 
   // fluid: walls on the bed, left and right, free-slip lid; no gravity in the fluid, so its
   // pressure deviation is the excess pore pressure
@@ -65,11 +63,23 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   fp.smagorinsky = c.fluid.smagorinsky;
   fp.single_precision = c.fluid.precision == "float";
   fp.threads = c.run.threads;
-  auto fluid = lbm::make_fluid(std::move(geo), fp);
+  fluid = lbm::make_fluid(std::move(geo), fp);
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   coupling::Params cp{fd.units, c.fluid.hydro_radius, 0.0, 0.0, c.fluid.hold_mass_every};
-  coupling::Coupled coupled(*fluid, model, s, cp);
-  const double mass0 = fluid->total_mass();
+  coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, cp);
+  mass0 = fluid->total_mass();
+}
+
+void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress) {
+  const double L = dep.length_si;
+  SubmergedSystem sys(c, dep);
+  const FluidDomain& fd = sys.domain;
+  const dem::Model& model = sys.model;
+  dem::State& s = sys.grains;
+  lbm::Fluid* fluid = sys.fluid.get();
+  coupling::Coupled& coupled = *sys.coupled;
+  const double mass0 = sys.mass0;
+  res.dt_si = model.dt_si;
 
   const double tau_c = res.tau_c;
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * tau_c / fd.units.dt)));

@@ -1,12 +1,14 @@
 // The fluid side of a submerged collapse: the domain derived from the config, and the run.
 #pragma once
+#include <memory>
+
 #include "core/config.hpp"
 #include "core/units.hpp"
+#include "coupling/coupled.hpp"
+#include "dem/dem.hpp"
+#include "lbm/fluid.hpp"
 #include "scenario/collapse.hpp"
-
-namespace runout::setup {
-struct Deposit;
-}
+#include "setup/column.hpp"
 
 namespace runout::scenario {
 
@@ -24,6 +26,18 @@ struct FluidDomain {
 // Derive and check (config errors name the key: grains too small for the lattice, Mach
 // number too high, domain too small).
 FluidDomain fluid_domain(const Config& c, double length_si, double height_si);
+
+// Grains of a deposit in the fluid domain, coupled, gate still in place.
+struct SubmergedSystem {
+  FluidDomain domain;
+  dem::Model model;
+  dem::State grains;
+  std::unique_ptr<lbm::Fluid> fluid;
+  std::unique_ptr<coupling::Coupled> coupled;
+  double mass0 = 0;  // fluid mass with the grains in place
+
+  SubmergedSystem(const Config& c, const setup::Deposit& dep);
+};
 
 // Run the submerged collapse of a deposit, filling the result like the dry run does.
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress);
