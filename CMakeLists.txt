@@ -23,6 +23,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+# rendering (DESIGN.md section 4): OSMesa only, never libGL; Debian's static ImGui; stb
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
 if(RUNOUT_WERROR)

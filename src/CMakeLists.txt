@@ -14,9 +14,35 @@ runout_module(io
   SOURCES io/files.cpp
   DEPS core
   LIBS nlohmann_json::nlohmann_json)
+runout_module(snapshot
+  SOURCES snapshot/snapshot.cpp
+  DEPS core
+  LIBS Threads::Threads)
+
+# shaders/ and assets/ are embedded into the render library at build time (render/assets.hpp)
+set(RUNOUT_EMBEDDED
+  shaders/field.vert shaders/field.frag shaders/disc.vert shaders/disc.frag
+  shaders/overlay.vert shaders/overlay.frag
+  assets/colormaps/viridis.csv assets/colormaps/rdbu.csv)
+set(RUNOUT_EMBEDDED_CPP "${CMAKE_BINARY_DIR}/generated/render_assets.cpp")
+list(TRANSFORM RUNOUT_EMBEDDED PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_EMBEDDED_ABS)
+add_custom_command(
+  OUTPUT "${RUNOUT_EMBEDDED_CPP}"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${RUNOUT_EMBEDDED_CPP}
+          "-DFILES=${RUNOUT_EMBEDDED}" -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${RUNOUT_EMBEDDED_ABS} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding shaders and colormaps"
+  VERBATIM)
+runout_module(render
+  SOURCES render/gl.cpp render/context_osmesa.cpp render/assets.cpp render/style.cpp
+          render/renderer.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
+  DEPS core snapshot
+  LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
+
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-  DEPS core lbm scenario io
+          app/bench_render.cpp
+  DEPS core lbm scenario io snapshot render
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX)
 
 add_executable(runout app/main.cpp)

@@ -35,8 +35,8 @@ int main_cli(int argc, char** argv) {
 
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
-  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm"}))->required();
-  b->add_option("--size", bench.size, "lattice NXxNY")->capture_default_str();
+  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "render"}))->required();
+  auto* size = b->add_option("--size", bench.size, "lbm: lattice NXxNY; render: field grid NXxNY (default 1600x400)")->capture_default_str();
   b->add_option("--steps", bench.steps, "time steps per repetition")->check(CLI::Range(2L, 100000000L))->capture_default_str();
   b->add_option("--threads", bench.threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
   b->add_option("--repeat", bench.repeat, "repetitions (the median is reported)")->check(CLI::Range(1, 1000))->capture_default_str();
@@ -44,6 +44,10 @@ int main_cli(int argc, char** argv) {
   b->add_option("--collision", bench.collision, "collision operator")
       ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
       ->capture_default_str();
+  b->add_option("--grains", bench.grains, "render: grains in the synthetic snapshot")->check(CLI::Range(0L, 10000000L))->capture_default_str();
+  b->add_option("--width", bench.width, "render: frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  b->add_option("--height", bench.height, "render: frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  b->add_option("--save", bench.save, "render: write the last frame to this PNG file");
   b->add_flag("--json", bench.json, "print one JSON object");
 
   try {
@@ -56,7 +60,10 @@ int main_cli(int argc, char** argv) {
   try {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
-    if (*b) return cmd_bench(bench);
+    if (*b) {
+      if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
+      return cmd_bench(bench);
+    }
   } catch (const Error& e) {
     std::fprintf(stderr, "runout: error: %s\n", e.what());
     return int(e.code());

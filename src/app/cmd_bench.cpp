@@ -88,7 +88,8 @@ int bench_lbm(const BenchArgs& a) {
 
 int cmd_bench(const BenchArgs& a) {
   if (a.what == "lbm") return bench_lbm(a);
-  throw config_error("bench '" + a.what + "': allowed: lbm");
+  if (a.what == "render") return bench_render(a);
+  throw config_error("bench '" + a.what + "': allowed: lbm, render");
 }
 
 }  // namespace runout::app

@@ -29,11 +29,18 @@ struct BenchArgs {
   bool single = false;
   std::string collision = "trt";
   bool json = false;
+  // bench render
+  long grains = 30000;
+  int width = 1920;
+  int height = 1080;
+  std::string field_size;  // field grid NXxNY (empty: 1600x400)
+  std::string save;        // write the last frame to this PNG (empty: none)
 };
 
 int cmd_run(const RunArgs& a);
 int cmd_validate(const ValidateArgs& a);
 int cmd_bench(const BenchArgs& a);
+int bench_render(const BenchArgs& a);
 
 // Run the command line; returns the process exit code (DESIGN.md section 1).
 int main_cli(int argc, char** argv);

@@ -1,0 +1,545 @@
+#include "render/renderer.hpp"
+
+#include <imgui.h>
+#include <imgui_internal.h>  // ImDrawListSharedData: draw lists without an ImGui context
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "render/assets.hpp"
+#include "render/gl.hpp"
+
+namespace runout::render {
+
+Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays) {
+  // bands kept free for the overlays: title and time on top, scale bar and colorbar below
+  const double top = overlays ? 0.13 * height : 0.0;
+  const double bottom = overlays ? 0.17 * height : 0.0;
+  const double side = overlays ? 0.03 * width : 0.0;
+  const double aw = std::max(1.0, width - 2.0 * side), ah = std::max(1.0, height - top - bottom);
+  Layout l;
+  l.s = std::min(aw / d.width(), ah / d.height());
+  const double pw = l.s * d.width(), ph = l.s * d.height();
+  const double px0 = side + 0.5 * (aw - pw), py0 = top + 0.5 * (ah - ph);
+  l.ox = px0 - l.s * d.x0;
+  l.oy = py0 + ph + l.s * d.y0;
+  l.plot_x0 = float(px0);
+  l.plot_y0 = float(py0);
+  l.plot_x1 = float(px0 + pw);
+  l.plot_y1 = float(py0 + ph);
+  return l;
+}
+
+namespace {
+
+GLuint compile(const Gl& gl, GLenum type, std::string_view path) {
+  const std::string_view src = asset(path);
+  const GLuint sh = gl.CreateShader(type);
+  const GLchar* p = src.data();
+  const GLint n = GLint(src.size());
+  gl.ShaderSource(sh, 1, &p, &n);
+  gl.CompileShader(sh);
+  GLint ok = 0;
+  gl.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    gl.GetShaderInfoLog(sh, sizeof log, nullptr, log);
+    gl.DeleteShader(sh);
+    throw io_error(std::string(path) + ": shader does not compile: " + log);
+  }
+  return sh;
+}
+
+GLuint program(const Gl& gl, std::string_view vert, std::string_view frag) {
+  const GLuint vs = compile(gl, GL_VERTEX_SHADER, vert), fs = compile(gl, GL_FRAGMENT_SHADER, frag);
+  const GLuint p = gl.CreateProgram();
+  gl.AttachShader(p, vs);
+  gl.AttachShader(p, fs);
+  gl.LinkProgram(p);
+  gl.DeleteShader(vs);
+  gl.DeleteShader(fs);
+  GLint ok = 0;
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw io_error(std::string(vert) + " + " + std::string(frag) + ": program does not link: " + log);
+  }
+  return p;
+}
+
+ImU32 rgba(int r, int g, int b, int a = 255) { return IM_COL32(r, g, b, a); }
+ImU32 rgba(const Rgb& c, int a = 255) { return IM_COL32(c[0], c[1], c[2], a); }
+
+// a round length near `target` metres: 1, 2 or 5 times a power of ten
+double nice_length(double target) {
+  const double p = std::pow(10.0, std::floor(std::log10(target)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * p <= target) return m * p;
+  return p;
+}
+
+std::string length_label(double m) {
+  char b[32];
+  if (m >= 1.0) std::snprintf(b, sizeof b, "%g m", m);
+  else if (m >= 0.01) std::snprintf(b, sizeof b, "%g cm", m * 100.0);
+  else std::snprintf(b, sizeof b, "%g mm", m * 1000.0);
+  return b;
+}
+
+std::string value_label(double v) {
+  char b[32];
+  if (v == 0.0) return "0";
+  const double a = std::fabs(v);
+  if (a >= 1e4 || a < 1e-2) std::snprintf(b, sizeof b, "%.2e", v);
+  else std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+struct GrainInstance {
+  float x, y, r, angle;
+  std::uint8_t colour[4];
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  Gl gl;
+  int w, h;
+  GLuint fbo = 0, colour_tex = 0;
+  GLuint field_prog = 0, disc_prog = 0, overlay_prog = 0;
+  GLuint empty_vao = 0, disc_vao = 0, disc_vbo = 0, overlay_vao = 0, overlay_vbo = 0, overlay_ibo = 0;
+  GLuint field_tex = 0, atlas_tex = 0;
+  GLuint cmap_tex[2] = {0, 0};  // viridis, rdbu
+  int field_tex_nx = 0, field_tex_ny = 0;
+  std::vector<GrainInstance> instances;
+  std::vector<float> field_upload;
+  ImFontAtlas atlas;
+  ImFont* font = nullptr;
+  float font_px = 13.0f;
+  ImDrawListSharedData shared;
+  std::string renderer_name;
+
+  Impl(GlContext& ctx, int width, int height) : gl(load_gl(ctx.loader())), w(width), h(height) {
+    if (w < 16 || h < 16) throw config_error("renderer: frame size must be at least 16x16");
+    const char* name = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
+    renderer_name = name ? name : "?";
+
+    // offscreen colour target of exactly the frame size
+    gl.GenTextures(1, &colour_tex);
+    gl.BindTexture(GL_TEXTURE_2D, colour_tex);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.GenFramebuffers(1, &fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_tex, 0);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw io_error("OpenGL: the offscreen framebuffer is incomplete");
+
+    field_prog = program(gl, "shaders/field.vert", "shaders/field.frag");
+    disc_prog = program(gl, "shaders/disc.vert", "shaders/disc.frag");
+    overlay_prog = program(gl, "shaders/overlay.vert", "shaders/overlay.frag");
+
+    gl.GenVertexArrays(1, &empty_vao);
+
+    // grain instances: centre, radius, angle, colour (one per instance)
+    gl.GenVertexArrays(1, &disc_vao);
+    gl.GenBuffers(1, &disc_vbo);
+    gl.BindVertexArray(disc_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, disc_vbo);
+    const GLsizei stride = sizeof(GrainInstance);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GrainInstance, x)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GrainInstance, r)));
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GrainInstance, angle)));
+    gl.EnableVertexAttribArray(3);
+    gl.VertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(offsetof(GrainInstance, colour)));
+    for (GLuint a = 0; a < 4; ++a) gl.VertexAttribDivisor(a, 1);
+
+    // ImGui vertices
+    gl.GenVertexArrays(1, &overlay_vao);
+    gl.GenBuffers(1, &overlay_vbo);
+    gl.GenBuffers(1, &overlay_ibo);
+    gl.BindVertexArray(overlay_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, overlay_ibo);
+    const GLsizei vs = sizeof(ImDrawVert);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+    gl.BindVertexArray(0);
+
+    // colormaps as 256 x 1 textures
+    const char* names[2] = {"viridis", "rdbu"};
+    for (int k = 0; k < 2; ++k) {
+      const Colormap& c = colormap(names[k]);
+      gl.GenTextures(1, &cmap_tex[k]);
+      gl.BindTexture(GL_TEXTURE_2D, cmap_tex[k]);
+      gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, 256, 1, 0, GL_RGB, GL_UNSIGNED_BYTE, c.table.data());
+      set_sampling(GL_LINEAR);
+    }
+    gl.GenTextures(1, &field_tex);
+
+    // font atlas: ImGui's built-in font at a size that follows the frame height
+    font_px = std::max(13.0f, std::round(float(h) / 36.0f));
+    ImFontConfig cfg;
+    cfg.SizePixels = font_px;
+    cfg.OversampleH = 2;
+    cfg.OversampleV = 2;
+    font = atlas.AddFontDefault(&cfg);
+    unsigned char* pixels = nullptr;
+    int aw = 0, ah = 0;
+    atlas.GetTexDataAsRGBA32(&pixels, &aw, &ah);
+    if (!pixels || !font) throw io_error("ImGui: cannot build the font atlas");
+    gl.GenTextures(1, &atlas_tex);
+    gl.BindTexture(GL_TEXTURE_2D, atlas_tex);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, aw, ah, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+    set_sampling(GL_LINEAR);
+    atlas.SetTexID(reinterpret_cast<ImTextureID>(std::intptr_t(atlas_tex)));
+    shared.Font = font;
+    shared.FontSize = font_px;
+    shared.TexUvWhitePixel = atlas.TexUvWhitePixel;
+    shared.TexUvLines = atlas.TexUvLines;
+    shared.CurveTessellationTol = 1.25f;
+    shared.SetCircleTessellationMaxError(0.30f);
+    shared.ClipRectFullscreen = ImVec4(0.0f, 0.0f, float(w), float(h));
+    shared.InitialFlags = ImDrawListFlags_AntiAliasedLines | ImDrawListFlags_AntiAliasedLinesUseTex |
+                          ImDrawListFlags_AntiAliasedFill | ImDrawListFlags_AllowVtxOffset;
+    if (const GLenum e = gl.GetError(); e != GL_NO_ERROR) throw io_error("OpenGL error " + std::to_string(e) + " while setting up the renderer");
+  }
+
+  ~Impl() {
+    GLuint tex[] = {colour_tex, field_tex, atlas_tex, cmap_tex[0], cmap_tex[1]};
+    gl.DeleteTextures(5, tex);
+    GLuint bufs[] = {disc_vbo, overlay_vbo, overlay_ibo};
+    gl.DeleteBuffers(3, bufs);
+    GLuint vaos[] = {empty_vao, disc_vao, overlay_vao};
+    gl.DeleteVertexArrays(3, vaos);
+    gl.DeleteProgram(field_prog);
+    gl.DeleteProgram(disc_prog);
+    gl.DeleteProgram(overlay_prog);
+    gl.DeleteFramebuffers(1, &fbo);
+  }
+
+  void set_sampling(GLint filter) {
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+
+  GLuint cmap_for(const std::string& name) const { return name == "rdbu" ? cmap_tex[1] : cmap_tex[0]; }
+
+  void scissor_plot(const Layout& l) {
+    const int x0 = int(std::floor(l.plot_x0)), x1 = int(std::ceil(l.plot_x1));
+    const int y0 = int(std::floor(l.plot_y0)), y1 = int(std::ceil(l.plot_y1));
+    gl.Enable(GL_SCISSOR_TEST);
+    gl.Scissor(x0, h - y1, x1 - x0, y1 - y0);  // GL counts rows from the bottom
+  }
+
+  void draw_field(const snapshot::Snapshot& s, const RenderOptions& opt, const Layout& l, ValueRange range) {
+    const auto values = field_values(s, opt.field);
+    const auto& f = s.field;
+    if (values.empty() || f.nodes() == 0) return;
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, field_tex);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    if (f.nx != field_tex_nx || f.ny != field_tex_ny) {
+      gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.nx, f.ny, 0, GL_RED, GL_FLOAT, values.data());
+      set_sampling(GL_LINEAR);
+      field_tex_nx = f.nx;
+      field_tex_ny = f.ny;
+    } else {
+      gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, f.nx, f.ny, GL_RED, GL_FLOAT, values.data());
+    }
+    gl.ActiveTexture(GL_TEXTURE1);
+    gl.BindTexture(GL_TEXTURE_2D, cmap_for(field_style(opt.field).colormap));
+    gl.UseProgram(field_prog);
+    gl.Uniform1i(gl.GetUniformLocation(field_prog, "u_field"), 0);
+    gl.Uniform1i(gl.GetUniformLocation(field_prog, "u_cmap"), 1);
+    if (!(range.hi > range.lo)) range.hi = range.lo + 1.0f;
+    gl.Uniform2f(gl.GetUniformLocation(field_prog, "u_range"), range.lo, range.hi);
+    gl.Uniform4f(gl.GetUniformLocation(field_prog, "u_nan_colour"), 60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
+    gl.Uniform2f(gl.GetUniformLocation(field_prog, "u_screen"), float(w), float(h));
+    // node (i, j) at the centre of texel (i, j): the quad reaches half a spacing beyond
+    const auto tl = l.to_px(f.x0 - 0.5 * f.dx, f.y0 + (f.ny - 0.5) * f.dy);
+    const auto br = l.to_px(f.x0 + (f.nx - 0.5) * f.dx, f.y0 - 0.5 * f.dy);
+    gl.Uniform4f(gl.GetUniformLocation(field_prog, "u_rect"), float(tl[0]), float(tl[1]), float(br[0]), float(br[1]));
+    gl.BindVertexArray(empty_vao);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.ActiveTexture(GL_TEXTURE0);
+  }
+
+  void draw_grains(const snapshot::Snapshot& s, const RenderOptions& opt, const Layout& l) {
+    const auto& g = s.grains;
+    const std::size_t n = g.size();
+    if (n == 0) return;
+    instances.resize(n);
+    const Colormap& vir = colormap("viridis");
+    float vmax = 1.0f;
+    if (opt.grain_colour == GrainColour::speed) {
+      if (opt.grain_speed_range) {
+        vmax = opt.grain_speed_range->hi;
+      } else {
+        std::vector<float> sp(n);
+        for (std::size_t i = 0; i < n; ++i) sp[i] = float(std::hypot(g.vx[i], g.vy[i]));
+        vmax = abs_quantile(sp, 0.99);
+      }
+      if (!(vmax > 0.0f)) vmax = 1.0f;
+    }
+    const float vmin = opt.grain_colour == GrainColour::speed && opt.grain_speed_range ? opt.grain_speed_range->lo : 0.0f;
+    for (std::size_t i = 0; i < n; ++i) {
+      GrainInstance& gi = instances[i];
+      gi.x = float(g.x[i]);
+      gi.y = float(g.y[i]);
+      gi.r = float(g.r[i]);
+      gi.angle = float(g.angle[i]);
+      const Rgb c = opt.grain_colour == GrainColour::layer
+                        ? layer_colour(g.layer[i])
+                        : vir.at((std::hypot(g.vx[i], g.vy[i]) - vmin) / double(vmax - vmin));
+      gi.colour[0] = c[0];
+      gi.colour[1] = c[1];
+      gi.colour[2] = c[2];
+      gi.colour[3] = 255;
+    }
+    gl.BindVertexArray(disc_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, disc_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(n * sizeof(GrainInstance)), instances.data(), GL_STREAM_DRAW);
+    gl.UseProgram(disc_prog);
+    gl.Uniform4f(gl.GetUniformLocation(disc_prog, "u_map"), float(l.ox), float(l.oy), float(l.s), opt.min_grain_px);
+    gl.Uniform2f(gl.GetUniformLocation(disc_prog, "u_screen"), float(w), float(h));
+    gl.Enable(GL_BLEND);
+    gl.BlendEquation(GL_FUNC_ADD);
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
+    gl.Disable(GL_BLEND);
+  }
+
+  // fluid velocity arrows on a coarse grid, longest where the speed reaches its 99th percentile
+  void add_arrows(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l) {
+    const auto& f = s.field;
+    if (f.ux.empty() || f.uy.empty() || f.nodes() == 0) return;
+    const int cols = 48;
+    const double step = s.domain.width() / cols;
+    const float uref = abs_quantile(f.speed.empty() ? std::span<const float>(f.ux) : std::span<const float>(f.speed), 0.99);
+    if (!(uref > 0.0f)) return;
+    const double len_px = 0.9 * step * l.s;
+    for (double y = s.domain.y0 + 0.5 * step; y < s.domain.y1; y += step)
+      for (double x = s.domain.x0 + 0.5 * step; x < s.domain.x1; x += step) {
+        const int i = int(std::lround((x - f.x0) / f.dx)), j = int(std::lround((y - f.y0) / f.dy));
+        if (i < 0 || j < 0 || i >= f.nx || j >= f.ny) continue;
+        const std::size_t k = std::size_t(i) + std::size_t(f.nx) * std::size_t(j);
+        const double u = f.ux[k], v = f.uy[k], sp = std::hypot(u, v);
+        if (!std::isfinite(sp) || sp < 0.05 * uref) continue;
+        const double a = len_px * std::min(1.0, sp / uref) / sp;
+        const auto p = l.to_px(x, y);
+        const ImVec2 p0(float(p[0] - 0.5 * a * u), float(p[1] + 0.5 * a * v));
+        const ImVec2 p1(float(p[0] + 0.5 * a * u), float(p[1] - 0.5 * a * v));
+        const ImVec2 d(float(u / sp), float(-v / sp)), nrm(-d.y, d.x);
+        const float hs = std::max(3.0f, 0.18f * float(len_px));
+        const ImU32 col = rgba(255, 255, 255, 200);
+        dl.AddLine(p0, p1, col, std::max(1.0f, font_px / 12.0f));
+        dl.AddTriangleFilled(ImVec2(p1.x + d.x * hs * 0.5f, p1.y + d.y * hs * 0.5f),
+                             ImVec2(p1.x - d.x * hs * 0.5f + nrm.x * hs * 0.4f, p1.y - d.y * hs * 0.5f + nrm.y * hs * 0.4f),
+                             ImVec2(p1.x - d.x * hs * 0.5f - nrm.x * hs * 0.4f, p1.y - d.y * hs * 0.5f - nrm.y * hs * 0.4f), col);
+      }
+  }
+
+  void text(ImDrawList& dl, float size, ImVec2 pos, ImU32 col, const std::string& t, float align_x = 0.0f) {
+    if (align_x != 0.0f) pos.x -= align_x * font->CalcTextSizeA(size, 1e9f, 0.0f, t.c_str()).x;
+    // a dark halo keeps text readable over any field colour
+    const ImU32 halo = rgba(0, 0, 0, 160);
+    for (const ImVec2 o : {ImVec2(1, 1), ImVec2(-1, 1), ImVec2(1, -1), ImVec2(-1, -1)})
+      dl.AddText(font, size, ImVec2(pos.x + o.x, pos.y + o.y), halo, t.c_str());
+    dl.AddText(font, size, pos, col, t.c_str());
+  }
+
+  void add_overlays(ImDrawList& dl, const snapshot::Snapshot& s, const RenderOptions& opt, const Layout& l, ValueRange range) {
+    const float fs = font_px, big = 1.4f * font_px;
+    const ImU32 white = rgba(240, 240, 240);
+    const float m = 0.03f * float(w);
+    char b[256];
+    // title and time
+    text(dl, big, ImVec2(m, 0.02f * h), white, s.title.empty() ? std::string("runout") : s.title);
+    std::snprintf(b, sizeof b, "t = %.3f s   t/tau_c = %.2f", s.t, s.t_tau);
+    text(dl, big, ImVec2(float(w) - m, 0.02f * h), white, b, 1.0f);
+    std::snprintf(b, sizeof b, "slope %.1f deg, %s, step %ld", s.slope_deg, s.submerged ? "submerged" : "dry", s.step);
+    text(dl, fs, ImVec2(m, 0.02f * h + 1.25f * big), rgba(200, 200, 200), b);
+    if (s.length_initial > 0.0) {
+      std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3f", s.runout_normalized());
+      text(dl, fs, ImVec2(float(w) - m, 0.02f * h + 1.25f * big), rgba(200, 200, 200), b, 1.0f);
+    }
+
+    // runout marker (solid, L_f) and initial length (dashed, L_i)
+    dl.PushClipRect(ImVec2(l.plot_x0, l.plot_y0 - 2.0f * fs), ImVec2(l.plot_x1, l.plot_y1), true);
+    const float lw = std::max(1.5f, fs / 10.0f);
+    if (s.runout > 0.0) {
+      const float x = float(l.to_px(s.domain.x0 + s.runout, 0.0)[0]);
+      dl.AddLine(ImVec2(x, l.plot_y0), ImVec2(x, l.plot_y1), rgba(255, 220, 40), lw);
+      text(dl, fs, ImVec2(x + 0.3f * fs, l.plot_y0 + 0.2f * fs), rgba(255, 220, 40), "L_f");
+    }
+    if (s.length_initial > 0.0) {
+      const float x = float(l.to_px(s.domain.x0 + s.length_initial, 0.0)[0]);
+      const float dash = fs * 0.6f;
+      for (float y = l.plot_y0; y < l.plot_y1; y += 2.0f * dash)
+        dl.AddLine(ImVec2(x, y), ImVec2(x, std::min(y + dash, l.plot_y1)), rgba(255, 255, 255, 200), lw);
+      text(dl, fs, ImVec2(x + 0.3f * fs, l.plot_y0 + 1.3f * fs), rgba(255, 255, 255), "L_i");
+    }
+    dl.PopClipRect();
+    // frame around the domain
+    dl.AddRect(ImVec2(l.plot_x0 - 1, l.plot_y0 - 1), ImVec2(l.plot_x1 + 1, l.plot_y1 + 1), rgba(160, 160, 160), 0.0f, 0, 1.0f);
+
+    // scale bar, bottom left
+    const double len = nice_length(0.2 * s.domain.width());
+    const float sx0 = l.plot_x0, sx1 = float(l.plot_x0 + len * l.s);
+    const float sy = l.plot_y1 + 0.05f * h;
+    dl.AddRectFilled(ImVec2(sx0, sy), ImVec2(sx1, sy + 0.25f * fs), white);
+    dl.AddLine(ImVec2(sx0, sy - 0.3f * fs), ImVec2(sx0, sy + 0.55f * fs), white, lw);
+    dl.AddLine(ImVec2(sx1, sy - 0.3f * fs), ImVec2(sx1, sy + 0.55f * fs), white, lw);
+    text(dl, fs, ImVec2(0.5f * (sx0 + sx1), sy + 0.6f * fs), white, length_label(len), 0.5f);
+
+    // colorbar, bottom right: label and unit above, ticks below
+    if (opt.field != Field::none && !field_values(s, opt.field).empty()) {
+      const FieldStyle st = field_style(opt.field);
+      const Colormap& cm = colormap(st.colormap);
+      const float cx1 = l.plot_x1, cx0 = cx1 - 0.3f * float(w);
+      const float cy0 = l.plot_y1 + 0.06f * h, cy1 = cy0 + 0.9f * fs;
+      const int segs = 128;
+      for (int k = 0; k < segs; ++k) {
+        const float a = cx0 + (cx1 - cx0) * float(k) / segs, bb = cx0 + (cx1 - cx0) * float(k + 1) / segs;
+        const ImU32 c0 = rgba(cm.at(double(k) / segs)), c1 = rgba(cm.at(double(k + 1) / segs));
+        dl.AddRectFilledMultiColor(ImVec2(a, cy0), ImVec2(bb + 0.5f, cy1), c0, c1, c1, c0);
+      }
+      dl.AddRect(ImVec2(cx0 - 1, cy0 - 1), ImVec2(cx1 + 1, cy1 + 1), rgba(200, 200, 200));
+      std::snprintf(b, sizeof b, "%s [%s]", st.label, st.unit);
+      text(dl, fs, ImVec2(0.5f * (cx0 + cx1), cy0 - 1.2f * fs), white, b, 0.5f);
+      const double mid = 0.5 * (double(range.lo) + double(range.hi));
+      text(dl, fs, ImVec2(cx0, cy1 + 0.2f * fs), white, value_label(range.lo), 0.0f);
+      text(dl, fs, ImVec2(0.5f * (cx0 + cx1), cy1 + 0.2f * fs), white, value_label(mid), 0.5f);
+      text(dl, fs, ImVec2(cx1, cy1 + 0.2f * fs), white, value_label(range.hi), 1.0f);
+    }
+  }
+
+  void render_draw_list(const ImDrawList& dl) {
+    if (dl.VtxBuffer.Size == 0) return;
+    gl.BindVertexArray(overlay_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(dl.VtxBuffer.Size) * GLsizeiptr(sizeof(ImDrawVert)), dl.VtxBuffer.Data, GL_STREAM_DRAW);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, overlay_ibo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(dl.IdxBuffer.Size) * GLsizeiptr(sizeof(ImDrawIdx)), dl.IdxBuffer.Data, GL_STREAM_DRAW);
+    gl.UseProgram(overlay_prog);
+    gl.Uniform1i(gl.GetUniformLocation(overlay_prog, "u_atlas"), 0);
+    gl.Uniform2f(gl.GetUniformLocation(overlay_prog, "u_screen"), float(w), float(h));
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.Enable(GL_BLEND);
+    gl.BlendEquation(GL_FUNC_ADD);
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.Enable(GL_SCISSOR_TEST);
+    const GLenum idx = sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
+    for (const ImDrawCmd& c : dl.CmdBuffer) {
+      if (c.UserCallback || c.ElemCount == 0) continue;
+      const int x0 = std::max(0, int(c.ClipRect.x)), y0 = std::max(0, int(c.ClipRect.y));
+      const int x1 = std::min(w, int(std::ceil(c.ClipRect.z))), y1 = std::min(h, int(std::ceil(c.ClipRect.w)));
+      if (x1 <= x0 || y1 <= y0) continue;
+      gl.Scissor(x0, h - y1, x1 - x0, y1 - y0);
+      gl.BindTexture(GL_TEXTURE_2D, GLuint(reinterpret_cast<std::intptr_t>(c.GetTexID())));
+      gl.DrawElementsBaseVertex(GL_TRIANGLES, GLsizei(c.ElemCount), idx,
+                                reinterpret_cast<void*>(std::size_t(c.IdxOffset) * sizeof(ImDrawIdx)), GLint(c.VtxOffset));
+    }
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.Disable(GL_BLEND);
+  }
+
+  void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {
+    const Layout l = make_layout(s.domain, w, h, opt.overlays);
+    const ValueRange range = opt.range ? *opt.range : auto_range(s, opt.field);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.Viewport(0, 0, w, h);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.ClearColor(30 / 255.0f, 30 / 255.0f, 34 / 255.0f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    // plot background, then field and grains clipped to the domain
+    scissor_plot(l);
+    gl.ClearColor(60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    if (opt.field != Field::none) draw_field(s, opt, l, range);
+    if (opt.grains) draw_grains(s, opt, l);
+    gl.Disable(GL_SCISSOR_TEST);
+    if (opt.arrows || opt.overlays) {
+      ImDrawList dl(&shared);
+      dl._ResetForNewFrame();
+      dl.PushClipRectFullScreen();
+      dl.PushTextureID(atlas.TexID);
+      if (opt.arrows) {
+        dl.PushClipRect(ImVec2(l.plot_x0, l.plot_y0), ImVec2(l.plot_x1, l.plot_y1), true);
+        add_arrows(dl, s, l);
+        dl.PopClipRect();
+      }
+      if (opt.overlays) add_overlays(dl, s, opt, l, range);
+      render_draw_list(dl);
+    }
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+    if (const GLenum e = gl.GetError(); e != GL_NO_ERROR) throw io_error("OpenGL error " + std::to_string(e) + " while drawing a frame");
+  }
+
+  void read_back(Image& out) {
+    if (out.width != w || out.height != h) out = Image(w, h);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data());
+    // GL rows run bottom-up: flip into top-first order
+    const std::size_t row = std::size_t(w) * 3;
+    std::vector<std::uint8_t> tmp(row);
+    for (int y = 0; y < h / 2; ++y) {
+      std::uint8_t* a = out.rgb.data() + std::size_t(y) * row;
+      std::uint8_t* b = out.rgb.data() + std::size_t(h - 1 - y) * row;
+      std::memcpy(tmp.data(), a, row);
+      std::memcpy(a, b, row);
+      std::memcpy(b, tmp.data(), row);
+    }
+  }
+
+  void present(int ww, int wh) {
+    const double sc = std::min(double(ww) / w, double(wh) / h);
+    const int dw = int(w * sc), dh = int(h * sc), dx = (ww - dw) / 2, dy = (wh - dh) / 2;
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl.Viewport(0, 0, ww, wh);
+    gl.ClearColor(0, 0, 0, 1);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.BlitFramebuffer(0, 0, w, h, dx, dy, dx + dw, dy + dh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+  }
+};
+
+Renderer::Renderer(GlContext& ctx, int width, int height) : impl_(std::make_unique<Impl>(ctx, width, height)) {}
+Renderer::~Renderer() = default;
+void Renderer::draw(const snapshot::Snapshot& s, const RenderOptions& opt) { impl_->draw(s, opt); }
+void Renderer::finish() { impl_->gl.Finish(); }
+void Renderer::read_back(Image& out) { impl_->read_back(out); }
+Image Renderer::read_back() {
+  Image im;
+  impl_->read_back(im);
+  return im;
+}
+void Renderer::present(int w, int h) { impl_->present(w, h); }
+int Renderer::width() const { return impl_->w; }
+int Renderer::height() const { return impl_->h; }
+const char* Renderer::gl_renderer() const { return impl_->renderer_name.c_str(); }
+
+}  // namespace runout::render

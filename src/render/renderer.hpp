@@ -1,0 +1,81 @@
+// The frame renderer: one snapshot in, one RGB image out, through OpenGL 3.3 core on any
+// GlContext (OSMesa offscreen, or a window). It reads nothing but the snapshot.
+//
+// Layers, back to front: the field (a float texture through a colormap shader; style.hpp
+// documents the colormaps and value ranges), the grains (instanced discs coloured by
+// initial layer or by speed, with an orientation mark), optional fluid velocity arrows,
+// and the overlays (title, time in s and t/tau_c, runout marker at L_f with L_i dashed,
+// colorbar with units, scale bar). Overlays are ImGui draw lists (ImDrawList, no ImGui
+// context, so renderers on several threads do not share state) drawn by our own small
+// backend on the loaded GL functions, so they look the same offscreen and on screen.
+//
+// Everything is drawn into an offscreen framebuffer of exactly width x height pixels;
+// read_back() returns it top row first. The domain keeps its aspect ratio (one scale
+// for x and y), x to the right, y up.
+#pragma once
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "render/context.hpp"
+#include "render/image.hpp"
+#include "render/style.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace runout::render {
+
+enum class GrainColour { layer, speed };
+
+struct RenderOptions {
+  Field field = Field::vorticity;           // background field (Field::none: plain)
+  std::optional<ValueRange> range;          // fixed colour range of the field (else auto_range)
+  GrainColour grain_colour = GrainColour::layer;
+  std::optional<ValueRange> grain_speed_range;  // m/s, for GrainColour::speed (else [0, 99th pct])
+  bool grains = true;                       // draw the grains
+  bool arrows = false;                      // fluid velocity arrows (needs field.ux, field.uy)
+  bool overlays = true;                     // title, time, runout, colorbar, scale bar
+  float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)
+};
+
+// Where the domain lands in a frame: pixel = (ox + s x, oy - s y), pixels y down.
+struct Layout {
+  double s = 1.0;             // pixels per metre
+  double ox = 0.0, oy = 0.0;  // pixel position of world (0, 0)
+  float plot_x0 = 0, plot_y0 = 0, plot_x1 = 0, plot_y1 = 0;  // the domain's pixel rectangle
+  std::array<double, 2> to_px(double x, double y) const { return {ox + s * x, oy - s * y}; }
+};
+// the largest domain rectangle of the right aspect ratio that leaves room for the overlays
+// (a band at the top for title and time, at the right for the colorbar, at the bottom for
+// the scale bar), centred in what remains
+Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays);
+
+class Renderer {
+ public:
+  // `ctx` must be current on the calling thread, and stay current for every call
+  Renderer(GlContext& ctx, int width, int height);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // render one frame into the offscreen framebuffer (returns once the GL commands are
+  // issued; call finish() to wait for them)
+  void draw(const snapshot::Snapshot& s, const RenderOptions& opt);
+  // wait until the GL has executed everything issued
+  void finish();
+  // the last frame, top row first, into `out` (resized as needed)
+  void read_back(Image& out);
+  Image read_back();
+  // copy the frame into framebuffer 0 (a window's back buffer) of w x h pixels, letterboxed
+  void present(int w, int h);
+
+  int width() const;
+  int height() const;
+  // the GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)")
+  const char* gl_renderer() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace runout::render
