@@ -8,6 +8,19 @@ target_link_libraries(unit_tests PRIVATE runout_core runout_lbm GTest::gtest_mai
 runout_include_view(unit_tests test_unit core lbm)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# snapshot and exchange channels (threaded; also the target the tsan preset checks)
+add_executable(snapshot_tests unit/test_channels.cpp)
+target_link_libraries(snapshot_tests PRIVATE runout_snapshot GTest::gtest_main)
+runout_include_view(snapshot_tests test_snapshot snapshot)
+gtest_discover_tests(snapshot_tests PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+# renderer and frame files, offscreen (OSMesa; no display), labelled `render`
+add_executable(render_tests render/test_render.cpp render/test_frames.cpp)
+target_link_libraries(render_tests PRIVATE runout_render GTest::gtest_main)
+runout_include_view(render_tests test_render render)
+target_compile_definitions(render_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+gtest_discover_tests(render_tests PROPERTIES LABELS render TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
 # validation cases through the command line, labelled `validation`
 function(runout_validation name)
   add_test(NAME validate_${name} COMMAND runout validate ${ARGN} --out ${CMAKE_CURRENT_BINARY_DIR}/validation_${name})

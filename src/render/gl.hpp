@@ -13,6 +13,7 @@ namespace runout::render {
   X(PFNGLGETSTRINGPROC, GetString)                                          \
   X(PFNGLGETERRORPROC, GetError)                                            \
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                      \
+  X(PFNGLGETFLOATVPROC, GetFloatv)                                          \
   X(PFNGLVIEWPORTPROC, Viewport)                                            \
   X(PFNGLSCISSORPROC, Scissor)                                              \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                        \

@@ -122,6 +122,7 @@ struct Renderer::Impl {
   ImFontAtlas atlas;
   ImFont* font = nullptr;
   float font_px = 13.0f;
+  float max_point_px = 0.0f;  // largest point sprite size the GL allows
   ImDrawListSharedData shared;
   std::string renderer_name;
 
@@ -191,6 +192,9 @@ struct Renderer::Impl {
       set_sampling(GL_LINEAR);
     }
     gl.GenTextures(1, &field_tex);
+    GLfloat range[2] = {0.0f, 0.0f};
+    gl.GetFloatv(GL_POINT_SIZE_RANGE, range);
+    max_point_px = range[1];
 
     // font atlas: ImGui's built-in font at a size that follows the frame height
     font_px = std::max(13.0f, std::round(float(h) / 36.0f));
@@ -289,6 +293,7 @@ struct Renderer::Impl {
     if (n == 0) return;
     instances.resize(n);
     const Colormap& vir = colormap("viridis");
+    float rmax_px = 0.0f;
     float vmax = 1.0f;
     if (opt.grain_colour == GrainColour::speed) {
       if (opt.grain_speed_range) {
@@ -306,6 +311,7 @@ struct Renderer::Impl {
       gi.x = float(g.x[i]);
       gi.y = float(g.y[i]);
       gi.r = float(g.r[i]);
+      rmax_px = std::max(rmax_px, gi.r);
       gi.angle = float(g.angle[i]);
       const Rgb c = opt.grain_colour == GrainColour::layer
                         ? layer_colour(g.layer[i])
@@ -324,7 +330,17 @@ struct Renderer::Impl {
     gl.Enable(GL_BLEND);
     gl.BlendEquation(GL_FUNC_ADD);
     gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
+    // one point sprite per disc while every disc fits the point size limit, else quads
+    rmax_px = std::max(float(l.s) * rmax_px, opt.min_grain_px);
+    const bool points = 2.0f * (rmax_px + 1.0f) <= max_point_px;
+    gl.Uniform1i(gl.GetUniformLocation(disc_prog, "u_points"), points ? 1 : 0);
+    if (points) {
+      gl.Enable(GL_PROGRAM_POINT_SIZE);
+      gl.DrawArraysInstanced(GL_POINTS, 0, 1, GLsizei(n));
+      gl.Disable(GL_PROGRAM_POINT_SIZE);
+    } else {
+      gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
+    }
     gl.Disable(GL_BLEND);
   }
 
@@ -350,8 +366,10 @@ struct Renderer::Impl {
         const ImVec2 p1(float(p[0] + 0.5 * a * u), float(p[1] - 0.5 * a * v));
         const ImVec2 d(float(u / sp), float(-v / sp)), nrm(-d.y, d.x);
         const float hs = std::max(3.0f, 0.18f * float(len_px));
-        const ImU32 col = rgba(255, 255, 255, 200);
-        dl.AddLine(p0, p1, col, std::max(1.0f, font_px / 12.0f));
+        const ImU32 col = rgba(255, 255, 255, 220);
+        const float lw = std::max(1.0f, font_px / 12.0f);
+        dl.AddLine(p0, p1, rgba(0, 0, 0, 160), lw + 2.0f);  // dark edge: visible on white too
+        dl.AddLine(p0, p1, col, lw);
         dl.AddTriangleFilled(ImVec2(p1.x + d.x * hs * 0.5f, p1.y + d.y * hs * 0.5f),
                              ImVec2(p1.x - d.x * hs * 0.5f + nrm.x * hs * 0.4f, p1.y - d.y * hs * 0.5f + nrm.y * hs * 0.4f),
                              ImVec2(p1.x - d.x * hs * 0.5f - nrm.x * hs * 0.4f, p1.y - d.y * hs * 0.5f - nrm.y * hs * 0.4f), col);
@@ -372,15 +390,16 @@ struct Renderer::Impl {
     const ImU32 white = rgba(240, 240, 240);
     const float m = 0.03f * float(w);
     char b[256];
-    // title and time
-    text(dl, big, ImVec2(m, 0.02f * h), white, s.title.empty() ? std::string("runout") : s.title);
+    // title and time, just above the domain
+    const float ty = std::max(0.02f * h, l.plot_y0 - 0.12f * h);
+    text(dl, big, ImVec2(m, ty), white, s.title.empty() ? std::string("runout") : s.title);
     std::snprintf(b, sizeof b, "t = %.3f s   t/tau_c = %.2f", s.t, s.t_tau);
-    text(dl, big, ImVec2(float(w) - m, 0.02f * h), white, b, 1.0f);
+    text(dl, big, ImVec2(float(w) - m, ty), white, b, 1.0f);
     std::snprintf(b, sizeof b, "slope %.1f deg, %s, step %ld", s.slope_deg, s.submerged ? "submerged" : "dry", s.step);
-    text(dl, fs, ImVec2(m, 0.02f * h + 1.25f * big), rgba(200, 200, 200), b);
+    text(dl, fs, ImVec2(m, ty + 1.25f * big), rgba(200, 200, 200), b);
     if (s.length_initial > 0.0) {
       std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3f", s.runout_normalized());
-      text(dl, fs, ImVec2(float(w) - m, 0.02f * h + 1.25f * big), rgba(200, 200, 200), b, 1.0f);
+      text(dl, fs, ImVec2(float(w) - m, ty + 1.25f * big), rgba(200, 200, 200), b, 1.0f);
     }
 
     // runout marker (solid, L_f) and initial length (dashed, L_i)

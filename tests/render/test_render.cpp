@@ -1,0 +1,322 @@
+// The renderer on fixed synthetic snapshots, offscreen through OSMesa (no display needed):
+// pixel checks on where things land and which colours they take, and a golden image.
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "core/error.hpp"
+#include "render/context.hpp"
+#include "render/frames.hpp"
+#include "render/renderer.hpp"
+#include "render/style.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace fs = std::filesystem;
+using namespace runout;
+using render::Field;
+using render::Image;
+using render::Rgb;
+
+namespace {
+
+constexpr int W = 960, H = 540;
+
+// one OSMesa context and renderer for the whole test program (this thread only)
+struct Gpu {
+  std::unique_ptr<render::GlContext> ctx = render::make_offscreen_context();
+  render::Renderer r{*ctx, W, H};
+};
+Gpu& gpu() {
+  static Gpu g;
+  return g;
+}
+
+Image draw(const snapshot::Snapshot& s, const render::RenderOptions& o) {
+  gpu().r.draw(s, o);
+  return gpu().r.read_back();
+}
+
+int max_channel_diff(const std::uint8_t* p, const Rgb& c) {
+  return std::max({std::abs(p[0] - c[0]), std::abs(p[1] - c[1]), std::abs(p[2] - c[2])});
+}
+
+std::string rgb_str(const std::uint8_t* p) {
+  return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]);
+}
+
+// a domain 1.0 m x 0.25 m with five large grains of known layers and a vorticity field
+// that is zero except a +5 plateau around (0.75, 0.18) and a -5 plateau around (0.90, 0.18)
+snapshot::Snapshot scene() {
+  snapshot::Snapshot s;
+  s.domain = {0.0, 0.0, 1.0, 0.25};
+  s.title = "pixel test";
+  s.t = 0.25;
+  s.tau_c = 0.1;
+  s.t_tau = 2.5;
+  s.runout = 0.6;
+  s.length_initial = 0.3;
+  s.height_initial = 0.06;
+  s.submerged = true;
+  const struct { double x, y, r; int layer; } g[] = {
+      {0.10, 0.03, 0.02, 0}, {0.20, 0.03, 0.02, 1}, {0.30, 0.03, 0.02, 2}, {0.10, 0.20, 0.02, 3}, {0.50, 0.12, 0.04, 0}};
+  s.grains.resize(5);
+  for (int i = 0; i < 5; ++i) {
+    s.grains.x[i] = g[i].x;
+    s.grains.y[i] = g[i].y;
+    s.grains.r[i] = g[i].r;
+    s.grains.layer[i] = std::uint16_t(g[i].layer);
+    s.grains.angle[i] = 0.0;  // the orientation mark points along +x
+    s.grains.vx[i] = 0.1 * i;
+  }
+  auto& f = s.field;
+  f.nx = 200;
+  f.ny = 50;
+  f.dx = f.dy = 0.005;
+  f.x0 = f.y0 = 0.0025;
+  f.vorticity.assign(f.nodes(), 0.0f);
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      const double x = f.x0 + i * f.dx, y = f.y0 + j * f.dy;
+      float& v = f.vorticity[std::size_t(i + f.nx * j)];
+      if (std::hypot(x - 0.75, y - 0.18) < 0.03) v = 5.0f;
+      if (std::hypot(x - 0.90, y - 0.18) < 0.03) v = -5.0f;
+    }
+  return s;
+}
+
+const std::uint8_t* at(const Image& im, const render::Layout& l, double x, double y) {
+  const auto p = l.to_px(x, y);
+  return im.pixel(int(p[0]), int(p[1]));
+}
+
+}  // namespace
+
+TEST(Render, LayoutKeepsAspectRatioAndYUp) {
+  const snapshot::Extent d{0.0, 0.0, 1.0, 0.25};
+  const auto l = render::make_layout(d, W, H, true);
+  EXPECT_NEAR((l.plot_x1 - l.plot_x0) / (l.plot_y1 - l.plot_y0), 4.0, 0.02);
+  EXPECT_NEAR(l.to_px(0.0, 0.0)[1], l.plot_y1, 1e-3);  // y = 0 at the bottom of the plot
+  EXPECT_NEAR(l.to_px(0.0, 0.25)[1], l.plot_y0, 1e-3);
+  EXPECT_NEAR(l.to_px(1.0, 0.0)[0], l.plot_x1, 1e-3);
+  EXPECT_GE(l.plot_x0, 0.0f);
+  EXPECT_LE(l.plot_x1, float(W));
+}
+
+TEST(Render, GrainsWhereTheyAreInTheirLayerColours) {
+  const auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.overlays = false;
+  const Image im = draw(s, o);
+  ASSERT_EQ(im.width, W);
+  ASSERT_EQ(im.height, H);
+  const auto l = render::make_layout(s.domain, W, H, false);
+  for (std::size_t i = 0; i < s.grains.size(); ++i) {
+    // half a radius below the centre: off the orientation mark (along +x) and the rim
+    const double x = s.grains.x[i], y = s.grains.y[i] - 0.5 * s.grains.r[i];
+    const auto* p = at(im, l, x, y);
+    EXPECT_LE(max_channel_diff(p, render::layer_colour(s.grains.layer[i])), 4) << "grain " << i << ": " << rgb_str(p);
+  }
+  // the top-left grain is at the top left: its mirror image about the mid-height is field
+  const auto* mirror = at(im, l, 0.10, 0.25 - 0.20 - 0.01);
+  EXPECT_GT(max_channel_diff(mirror, render::layer_colour(3)), 40) << rgb_str(mirror);
+  // the orientation mark: darker than the grain right of the centre, not left of it
+  const auto* mark = at(im, l, 0.50 + 0.5 * 0.04, 0.12);
+  const auto* plain = at(im, l, 0.50 - 0.5 * 0.04, 0.12);
+  EXPECT_LT(int(mark[0]) + mark[1] + mark[2], (int(plain[0]) + plain[1] + plain[2]) / 2);
+}
+
+TEST(Render, DiscsAreRoundAtTheRightSize) {
+  const auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.overlays = false;
+  const Image im = draw(s, o);
+  const auto l = render::make_layout(s.domain, W, H, false);
+  const auto c = l.to_px(0.50, 0.12);
+  const Rgb col = render::layer_colour(0);
+  const auto run = [&](int dx, int dy) {
+    // from 8 px out (clear of the orientation mark's width at the centre) to the rim
+    int n = 7;
+    for (int k = 8; k < 200; ++k) {
+      const int x = int(c[0]) + k * dx, y = int(c[1]) + k * dy;
+      if (x < 0 || y < 0 || x >= W || y >= H) break;
+      if (max_channel_diff(im.pixel(x, y), col) > 100) break;
+      ++n;
+    }
+    return n;
+  };
+  // downwards and upwards vs left (the right half carries the mark)
+  const int down = run(0, 1), up = run(0, -1), left = run(-1, 0);
+  const double r_px = 0.04 * l.s;
+  EXPECT_NEAR(down, r_px, 2.5);
+  EXPECT_NEAR(up, r_px, 2.5);
+  EXPECT_NEAR(left, r_px, 2.5);
+}
+
+TEST(Render, FieldExtremesTakeTheColormapEndpoints) {
+  const auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.overlays = false;
+  o.grains = false;
+  const auto range = render::auto_range(s, Field::vorticity);
+  EXPECT_EQ(range.lo, -range.hi);  // symmetric about zero
+  const Image im = draw(s, o);
+  const auto l = render::make_layout(s.domain, W, H, false);
+  const auto& cm = render::colormap("rdbu");
+  const auto* hi = at(im, l, 0.75, 0.18);
+  const auto* lo = at(im, l, 0.90, 0.18);
+  const auto* zero = at(im, l, 0.30, 0.20);
+  EXPECT_LE(max_channel_diff(hi, cm.table.back()), 2) << rgb_str(hi);
+  EXPECT_LE(max_channel_diff(lo, cm.table.front()), 2) << rgb_str(lo);
+  EXPECT_LE(max_channel_diff(zero, cm.at(0.5)), 3) << rgb_str(zero);  // white at zero
+  // a fixed range maps 5 to three quarters of the colormap
+  o.range = render::ValueRange{-10.0f, 10.0f};
+  const Image im2 = draw(s, o);
+  EXPECT_LE(max_channel_diff(at(im2, l, 0.75, 0.18), cm.at(0.75)), 3);
+}
+
+TEST(Render, GrainsColouredBySpeed) {
+  auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.overlays = false;
+  o.grain_colour = render::GrainColour::speed;
+  o.grain_speed_range = render::ValueRange{0.0f, 0.4f};
+  const Image im = draw(s, o);
+  const auto l = render::make_layout(s.domain, W, H, false);
+  const auto& vir = render::colormap("viridis");
+  // grain 4 moves at 0.4 m/s (top of the range), grain 0 is at rest
+  EXPECT_LE(max_channel_diff(at(im, l, 0.50, 0.12 - 0.02), vir.table.back()), 4);
+  EXPECT_LE(max_channel_diff(at(im, l, 0.10, 0.03 - 0.01), vir.table.front()), 4);
+}
+
+TEST(Render, LargeDiscsBeyondThePointSizeLimitStillDraw) {
+  auto s = scene();
+  s.grains.resize(1);
+  s.grains.x[0] = 0.5;
+  s.grains.y[0] = 0.125;
+  s.grains.r[0] = 0.12;  // about 100 mm: ~110 px radius here, 220 px sprite; then 2x
+  s.grains.layer[0] = 1;
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.overlays = false;
+  for (double r : {0.12, 0.124}) {
+    s.grains.r[0] = r;
+    s.domain = {0.25, 0.0, 0.75, 0.25};  // zoom in: 2 px per mm
+    const Image im = draw(s, o);
+    const auto l = render::make_layout(s.domain, W, H, false);
+    const auto* p = at(im, l, 0.5, 0.125 - 0.8 * r);
+    EXPECT_LE(max_channel_diff(p, render::layer_colour(1)), 4) << "r=" << r << " " << rgb_str(p);
+  }
+}
+
+TEST(Render, OverlaysPresent) {
+  const auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.overlays = false;
+  const Image bare = draw(s, o);
+  o.overlays = true;
+  const Image full = draw(s, o);
+  const auto l = render::make_layout(s.domain, W, H, true);
+  // title band: bright text pixels only with overlays
+  const auto bright_in = [](const Image& im, int x0, int y0, int x1, int y1) {
+    long n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const auto* p = im.pixel(x, y);
+        n += (p[0] > 180 && p[1] > 180 && p[2] > 180);
+      }
+    return n;
+  };
+  const int band = int(l.plot_y0) - 2;  // above the domain
+  EXPECT_GT(bright_in(full, 0, 0, W / 2, band), 100);  // title
+  EXPECT_GT(bright_in(full, W / 2, 0, W, band), 100);  // time
+  EXPECT_EQ(bright_in(bare, 0, 0, W, band), 0);
+  // colorbar below the plot at the right: its ends are the colormap's ends
+  const auto& cm = render::colormap("rdbu");
+  const int cy = int(l.plot_y1 + 0.06f * H + 0.45f * std::round(H / 36.0f));
+  const int cx1 = int(l.plot_x1) - 3, cx0 = int(l.plot_x1 - 0.3f * W) + 3;
+  EXPECT_LE(max_channel_diff(full.pixel(cx0, cy), cm.table.front()), 12) << rgb_str(full.pixel(cx0, cy));
+  EXPECT_LE(max_channel_diff(full.pixel(cx1, cy), cm.table.back()), 12) << rgb_str(full.pixel(cx1, cy));
+  // runout marker: a yellow vertical line at L_f through the plot
+  const int xf = int(std::lround(l.to_px(s.runout, 0.0)[0]));
+  int yellow = 0;
+  for (int y = int(l.plot_y0) + 40; y < int(l.plot_y1); ++y) {
+    bool hit = false;
+    for (int dx = -1; dx <= 1; ++dx) {
+      const auto* p = full.pixel(xf + dx, y);
+      hit = hit || (p[0] > 200 && p[1] > 170 && p[2] < 120);
+    }
+    yellow += hit;
+  }
+  EXPECT_GT(yellow, int(0.8 * (l.plot_y1 - l.plot_y0 - 40)));
+  // scale bar: a white bar under the plot's left end
+  EXPECT_GT(bright_in(full, int(l.plot_x0), int(l.plot_y1 + 0.03 * H), int(l.plot_x0 + 0.15 * W), int(l.plot_y1 + 0.09 * H)), 200);
+}
+
+TEST(Render, ReadBackIsTopRowFirst) {
+  // a grain near the top of the domain lands in the upper half of the image rows
+  auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.overlays = false;
+  const Image im = draw(s, o);
+  const Rgb c = render::layer_colour(3);
+  long upper = 0, lower = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W / 6; ++x)  // grain 3 only (grain 1 shares its colour further right)
+      if (max_channel_diff(im.pixel(x, y), c) <= 4) (y < H / 2 ? upper : lower)++;
+  EXPECT_GT(upper, 100);
+  EXPECT_EQ(lower, 0);
+}
+
+// Golden image: the synthetic snapshot with field, 3000 grains, arrows and overlays.
+// Tolerance: mean absolute difference <= 1.0 (0-255 scale, over all channels) and at most
+// 0.5 % of pixels with any channel off by more than 48; small enough to catch a moved
+// grain band, overlay or colormap change, loose enough for rasterizer rounding.
+// RUNOUT_UPDATE_GOLDEN=1 rewrites the golden file.
+TEST(Render, GoldenImage) {
+  snapshot::SyntheticSpec spec;
+  spec.grains = 3000;
+  spec.nx = 240;
+  spec.ny = 60;
+  const auto s = snapshot::synthetic(spec);
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.arrows = true;
+  const Image im = draw(s, o);
+  const fs::path golden = fs::path(RUNOUT_GOLDEN_DIR) / "render_synthetic_vorticity.png";
+  if (std::getenv("RUNOUT_UPDATE_GOLDEN")) {
+    render::write_png(golden, im);
+    GTEST_SKIP() << "golden image rewritten: " << golden;
+  }
+  int gw = 0, gh = 0, gc = 0;
+  std::unique_ptr<unsigned char, void (*)(void*)> g(stbi_load(golden.c_str(), &gw, &gh, &gc, 3), stbi_image_free);
+  ASSERT_TRUE(g) << "cannot read " << golden;
+  ASSERT_EQ(gw, W);
+  ASSERT_EQ(gh, H);
+  double sum = 0.0;
+  long off = 0;
+  for (std::size_t p = 0; p < std::size_t(W) * H; ++p) {
+    int m = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int d = std::abs(int(im.rgb[3 * p + c]) - int(g.get()[3 * p + c]));
+      sum += d;
+      m = std::max(m, d);
+    }
+    off += m > 48;
+  }
+  const double mad = sum / (3.0 * W * H), frac = double(off) / (double(W) * H);
+  if (mad > 1.0 || frac > 0.005) render::write_png("render_synthetic_vorticity.actual.png", im);
+  EXPECT_LE(mad, 1.0) << "actual frame written to render_synthetic_vorticity.actual.png";
+  EXPECT_LE(frac, 0.005);
+}
