@@ -19,7 +19,16 @@ add_executable(render_tests render/test_render.cpp render/test_frames.cpp)
 target_link_libraries(render_tests PRIVATE runout_render GTest::gtest_main)
 runout_include_view(render_tests test_render render)
 target_compile_definitions(render_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
-gtest_discover_tests(render_tests PROPERTIES LABELS render TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+# ENVIRONMENT_MODIFICATION: prove the headless path needs no display at all
+gtest_discover_tests(render_tests PROPERTIES LABELS render TIMEOUT 120 DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
+
+# the headless binaries must not link libGL (it would shadow OSMesa's GL symbols)
+foreach(t runout render_tests)
+  add_test(NAME no_libgl_${t}
+           COMMAND sh -c "readelf -d \"$1\" | grep NEEDED > /dev/null && ! readelf -d \"$1\" | grep -E 'NEEDED.*(libGL\\.so|libGLX|libOpenGL|libEGL)'" _ $<TARGET_FILE:${t}>)
+  set_tests_properties(no_libgl_${t} PROPERTIES LABELS render)
+endforeach()
 
 # validation cases through the command line, labelled `validation`
 function(runout_validation name)
