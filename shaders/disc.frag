@@ -9,7 +9,7 @@ uniform int u_points;
 out vec4 o_colour;
 void main() {
   // gl_PointCoord runs from the sprite's top-left corner, y down like our pixels
-  vec2 p = u_points == 1 ? (gl_PointCoord - 0.5) * 2.0 * (v_r + 1.0) : v_local;
+  vec2 p = u_points == 1 ? (gl_PointCoord - 0.5) * (2.0 * v_r + 1.0) : v_local;
   float d = length(p);
   float alpha = clamp(v_r + 0.5 - d, 0.0, 1.0);
   if (alpha <= 0.0) discard;

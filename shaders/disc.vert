@@ -23,11 +23,11 @@ void main() {
   v_colour = a_colour;
   vec2 px = centre;
   if (u_points == 1) {
-    gl_PointSize = 2.0 * (r + 1.0);  // one pixel of margin for the anti-aliased rim
+    gl_PointSize = 2.0 * r + 1.0;  // half a pixel of margin: the anti-aliased rim ends at r + 0.5
     v_local = vec2(0.0);
   } else {
     vec2 c = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-    v_local = c * (r + 1.0);
+    v_local = c * (r + 0.5);
     px += v_local;
   }
   gl_Position = vec4(2.0 * px.x / u_screen.x - 1.0, 1.0 - 2.0 * px.y / u_screen.y, 0.0, 1.0);

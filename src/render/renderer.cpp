@@ -332,13 +332,17 @@ struct Renderer::Impl {
     gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     // one point sprite per disc while every disc fits the point size limit, else quads
     rmax_px = std::max(float(l.s) * rmax_px, opt.min_grain_px);
-    const bool points = 2.0f * (rmax_px + 1.0f) <= max_point_px;
+    const bool points = 2.0f * rmax_px + 1.0f <= max_point_px;
     gl.Uniform1i(gl.GetUniformLocation(disc_prog, "u_points"), points ? 1 : 0);
     if (points) {
+      // one vertex per disc (divisor 0): llvmpipe's vertex pipeline then runs in batches
+      // instead of once per instance
+      for (GLuint a = 0; a < 4; ++a) gl.VertexAttribDivisor(a, 0);
       gl.Enable(GL_PROGRAM_POINT_SIZE);
-      gl.DrawArraysInstanced(GL_POINTS, 0, 1, GLsizei(n));
+      gl.DrawArrays(GL_POINTS, 0, GLsizei(n));
       gl.Disable(GL_PROGRAM_POINT_SIZE);
     } else {
+      for (GLuint a = 0; a < 4; ++a) gl.VertexAttribDivisor(a, 1);
       gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
     }
     gl.Disable(GL_BLEND);
@@ -378,10 +382,10 @@ struct Renderer::Impl {
 
   void text(ImDrawList& dl, float size, ImVec2 pos, ImU32 col, const std::string& t, float align_x = 0.0f) {
     if (align_x != 0.0f) pos.x -= align_x * font->CalcTextSizeA(size, 1e9f, 0.0f, t.c_str()).x;
-    // a dark halo keeps text readable over any field colour
-    const ImU32 halo = rgba(0, 0, 0, 160);
-    for (const ImVec2 o : {ImVec2(1, 1), ImVec2(-1, 1), ImVec2(1, -1), ImVec2(-1, -1)})
-      dl.AddText(font, size, ImVec2(pos.x + o.x, pos.y + o.y), halo, t.c_str());
+    // a dark drop shadow keeps text readable over light field colours (one copy: every
+    // glyph quad costs fill on llvmpipe)
+    const float o = std::max(1.0f, std::round(size / 15.0f));
+    dl.AddText(font, size, ImVec2(pos.x + o, pos.y + o), rgba(0, 0, 0, 200), t.c_str());
     dl.AddText(font, size, pos, col, t.c_str());
   }
 

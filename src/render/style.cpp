@@ -92,7 +92,7 @@ std::span<const float> field_values(const snapshot::Snapshot& s, Field f) {
 }
 
 float abs_quantile(std::span<const float> v, double q) {
-  const std::size_t cap = std::size_t(1) << 18;
+  const std::size_t cap = std::size_t(1) << 15;
   const std::size_t stride = v.size() > cap ? (v.size() + cap - 1) / cap : 1;
   std::vector<float> a;
   a.reserve(v.size() / stride + 1);

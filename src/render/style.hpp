@@ -8,7 +8,7 @@
 //   speed      [0, s], s = 99th percentile of |u|         viridis
 //   solid      [0, 1]                                     viridis
 // Values outside the range take the end colours. A zero scale falls back to 1.
-// Percentiles skip NaN and sample at most 2^18 nodes (evenly strided) of large grids.
+// Percentiles skip NaN and sample at most 2^15 nodes (evenly strided) of large grids.
 #pragma once
 #include <array>
 #include <cstdint>
