@@ -39,6 +39,12 @@ runout_module(render
   DEPS core snapshot
   LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
 
+# the window context: a separate library so headless binaries link neither GLFW nor X11
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+add_library(runout_render_glfw STATIC render/context_glfw.cpp)
+target_link_libraries(runout_render_glfw PUBLIC runout_render PkgConfig::GLFW3)
+runout_include_view(runout_render_glfw render_glfw render)
+
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
           app/bench_render.cpp

@@ -23,6 +23,15 @@ target_compile_definitions(render_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRE
 gtest_discover_tests(render_tests PROPERTIES LABELS render TIMEOUT 120 DISCOVERY_TIMEOUT 60
                      ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
 
+# the same renderer in a GLFW window, under a virtual X server
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_executable(render_window_tests render/test_window.cpp)
+target_link_libraries(render_window_tests PRIVATE runout_render_glfw GTest::gtest_main)
+runout_include_view(render_window_tests test_render_window render)
+target_compile_definitions(render_window_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+add_test(NAME render_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:render_window_tests>)
+set_tests_properties(render_window PROPERTIES LABELS render TIMEOUT 120)
+
 # the headless binaries must not link libGL (it would shadow OSMesa's GL symbols)
 foreach(t runout render_tests)
   add_test(NAME no_libgl_${t}
