@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "render/frames.hpp"
@@ -42,8 +43,18 @@ Image load_png(const fs::path& p) {
   return im;
 }
 
+// an empty directory of this test process under the temporary directory (never the
+// working directory: the tests may be run from the source tree)
+struct TempRoot {
+  fs::path path = fs::path(testing::TempDir()) / ("runout_frames_test_" + std::to_string(getpid()));
+  ~TempRoot() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::current_path() / ("frames_test_" + name);
+  static TempRoot root;  // removed when the test program ends
+  const fs::path d = root.path / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

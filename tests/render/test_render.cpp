@@ -316,7 +316,8 @@ TEST(Render, GoldenImage) {
     off += m > 48;
   }
   const double mad = sum / (3.0 * W * H), frac = double(off) / (double(W) * H);
-  if (mad > 1.0 || frac > 0.005) render::write_png("render_synthetic_vorticity.actual.png", im);
-  EXPECT_LE(mad, 1.0) << "actual frame written to render_synthetic_vorticity.actual.png";
+  const fs::path actual = fs::path(testing::TempDir()) / "render_synthetic_vorticity.actual.png";
+  if (mad > 1.0 || frac > 0.005) render::write_png(actual, im);
+  EXPECT_LE(mad, 1.0) << "actual frame written to " << actual;
   EXPECT_LE(frac, 0.005);
 }
