@@ -280,9 +280,10 @@ TEST(Render, ReadBackIsTopRowFirst) {
 }
 
 // Golden image: the synthetic snapshot with field, 3000 grains, arrows and overlays.
-// Tolerance: mean absolute difference <= 1.0 (0-255 scale, over all channels) and at most
-// 0.5 % of pixels with any channel off by more than 48; small enough to catch a moved
-// grain band, overlay or colormap change, loose enough for rasterizer rounding.
+// Tolerance: mean absolute difference <= 0.5 (0-255 scale, over all channels) and at most
+// 0.1 % of pixels (518) with any channel off by more than 48: a missing title line, colorbar,
+// marker or grain band, or a colormap change fails; rasterizer rounding (a different Mesa
+// build, a changed text shadow) stays well below (measured 0.19 and 0.024 %).
 // RUNOUT_UPDATE_GOLDEN=1 rewrites the golden file.
 TEST(Render, GoldenImage) {
   snapshot::SyntheticSpec spec;
@@ -316,8 +317,9 @@ TEST(Render, GoldenImage) {
     off += m > 48;
   }
   const double mad = sum / (3.0 * W * H), frac = double(off) / (double(W) * H);
+  std::printf("golden: mean abs difference %.4f, fraction of pixels off by > 48: %.5f\n", mad, frac);
   const fs::path actual = fs::path(testing::TempDir()) / "render_synthetic_vorticity.actual.png";
-  if (mad > 1.0 || frac > 0.005) render::write_png(actual, im);
-  EXPECT_LE(mad, 1.0) << "actual frame written to " << actual;
-  EXPECT_LE(frac, 0.005);
+  if (mad > 0.5 || frac > 0.001) render::write_png(actual, im);
+  EXPECT_LE(mad, 0.5) << "actual frame written to " << actual;
+  EXPECT_LE(frac, 0.001);
 }

@@ -56,8 +56,8 @@ TEST(Window, SameFrameAsOffscreenAndPresentedUnchanged) {
   ASSERT_EQ(gw, W);
   ASSERT_EQ(gh, H);
   const auto [mad, frac] = compare(im.rgb.data(), g.get(), std::size_t(W) * H);
-  EXPECT_LE(mad, 1.0);  // the tolerance of Render.GoldenImage
-  EXPECT_LE(frac, 0.005);
+  EXPECT_LE(mad, 0.5);  // the tolerance of Render.GoldenImage
+  EXPECT_LE(frac, 0.001);
 
   // present into the window's back buffer, read it back (bottom-up) and compare 1:1
   int fw = 0, fh = 0;
