@@ -55,7 +55,7 @@ int bench_render(const BenchArgs& a) {
   auto ctx = render::make_offscreen_context();
   render::Renderer r(*ctx, a.width, a.height);
   render::RenderOptions opt;
-  opt.field = render::Field::vorticity;
+  opt.field = render::parse_field(a.field);
   opt.overlays = true;
   render::Image im;
   // warm up: first-use shader compilation and texture allocation
@@ -82,7 +82,7 @@ int bench_render(const BenchArgs& a) {
   if (a.json) {
     nlohmann::json j = {{"bench", "render"},       {"width", a.width},
                         {"height", a.height},      {"grains", snap.grains.size()},
-                        {"field_nx", spec.nx},     {"field_ny", spec.ny},
+                        {"field", a.field}, {"field_nx", spec.nx},     {"field_ny", spec.ny},
                         {"repeat", a.repeat},      {"gl_renderer", r.gl_renderer()},
                         {"draw_ms", d},            {"readback_ms", rb},
                         {"encode_ms", e},          {"draw_cpu_ms", dc},
@@ -91,10 +91,10 @@ int bench_render(const BenchArgs& a) {
                         {"png_level", render::kPngLevel}, {"png_bytes", png_bytes}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("render %dx%d, %zu grains, vorticity field %dx%d, overlays, on %s; median of %d:\n"
+    std::printf("render %dx%d, %zu grains, %s field %dx%d, overlays, on %s; median of %d:\n"
                 "  draw %.1f ms + read-back %.1f ms = %.1f ms; PNG encode %.1f ms on one thread (level %d, %zu bytes)\n"
                 "  draw CPU time, all threads: %.1f ms\n",
-                a.width, a.height, snap.grains.size(), spec.nx, spec.ny, r.gl_renderer(), a.repeat, d, rb, d + rb, e,
+                a.width, a.height, snap.grains.size(), a.field.c_str(), spec.nx, spec.ny, r.gl_renderer(), a.repeat, d, rb, d + rb, e,
                 render::kPngLevel, png_bytes, dc);
   }
   return 0;

@@ -48,6 +48,9 @@ int main_cli(int argc, char** argv) {
   b->add_option("--width", bench.width, "render: frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
   b->add_option("--height", bench.height, "render: frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
   b->add_option("--save", bench.save, "render: write the last frame to this PNG file");
+  b->add_option("--field", bench.field, "render: background field")
+      ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid", "none"}))
+      ->capture_default_str();
   b->add_flag("--json", bench.json, "print one JSON object");
 
   try {

@@ -35,6 +35,7 @@ struct BenchArgs {
   int height = 1080;
   std::string field_size;  // field grid NXxNY (empty: 1600x400)
   std::string save;        // write the last frame to this PNG (empty: none)
+  std::string field = "vorticity";  // field drawn under the grains
 };
 
 int cmd_run(const RunArgs& a);
