@@ -86,15 +86,21 @@ TEST(Frames, PngRoundTripIsLossless) {
   EXPECT_THROW(render::write_png(d / "missing_dir" / "a.png", im), Error);
 }
 
+fs::path numbered(const fs::path& dir, int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "f%d.png", k);
+  return dir / name;
+}
+
 TEST(Frames, PngPoolWritesEveryFrame) {
   const auto d = fresh_dir("pool");
   {
     render::PngPool pool(2, 2);
-    for (int k = 0; k < 7; ++k) pool.submit(d / ("f" + std::to_string(k) + ".png"), pattern(64, 48, k));
+    for (int k = 0; k < 7; ++k) pool.submit(numbered(d, k), pattern(64, 48, k));
     pool.finish();
     EXPECT_EQ(pool.written(), 7);
   }
-  for (int k = 0; k < 7; ++k) EXPECT_EQ(load_png(d / ("f" + std::to_string(k) + ".png")).rgb, pattern(64, 48, k).rgb) << k;
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(load_png(numbered(d, k)).rgb, pattern(64, 48, k).rgb) << k;
 }
 
 TEST(Frames, PngPoolReportsAFailedWrite) {
