@@ -11,6 +11,37 @@ runout_include_view(unit_tests test_unit core lbm dem coupling)
 set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# snapshot and exchange channels (threaded; also the target the tsan preset checks)
+add_executable(snapshot_tests unit/test_channels.cpp)
+target_link_libraries(snapshot_tests PRIVATE runout_snapshot GTest::gtest_main)
+runout_include_view(snapshot_tests test_snapshot snapshot)
+gtest_discover_tests(snapshot_tests PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+# renderer and frame files, offscreen (OSMesa; no display), labelled `render`
+add_executable(render_tests render/test_render.cpp render/test_frames.cpp)
+target_link_libraries(render_tests PRIVATE runout_render GTest::gtest_main)
+runout_include_view(render_tests test_render render)
+target_compile_definitions(render_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+# ENVIRONMENT_MODIFICATION: prove the headless path needs no display at all
+gtest_discover_tests(render_tests PROPERTIES LABELS render TIMEOUT 120 DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
+
+# the same renderer in a GLFW window, under a virtual X server
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_executable(render_window_tests render/test_window.cpp)
+target_link_libraries(render_window_tests PRIVATE runout_render_glfw GTest::gtest_main)
+runout_include_view(render_window_tests test_render_window render)
+target_compile_definitions(render_window_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+add_test(NAME render_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:render_window_tests>)
+set_tests_properties(render_window PROPERTIES LABELS render TIMEOUT 120)
+
+# the headless binaries must not link libGL (it would shadow OSMesa's GL symbols)
+foreach(t runout render_tests)
+  add_test(NAME no_libgl_${t}
+           COMMAND sh -c "readelf -d \"$1\" | grep NEEDED > /dev/null && ! readelf -d \"$1\" | grep -E 'NEEDED.*(libGL\\.so|libGLX|libOpenGL|libEGL)'" _ $<TARGET_FILE:${t}>)
+  set_tests_properties(no_libgl_${t} PROPERTIES LABELS render)
+endforeach()
+
 # validation cases through the command line, labelled `validation`; one thread each, since
 # ctest already runs two at a time
 function(runout_validation name)

@@ -35,9 +35,9 @@ int main_cli(int argc, char** argv) {
 
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
-  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled"}))->required();
-  b->add_option("--size", bench.size, "lattice NXxNY (lbm: 2048x2048, coupled: 2000x1000)");
-  b->add_option("--grains", bench.grains, "grains in the settled column, about (dem: 10000, coupled: 5000)")
+  b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled", "render"}))->required();
+  auto* size = b->add_option("--size", bench.size, "lbm: lattice NXxNY (2048x2048); coupled: lattice (2000x1000); render: field grid (1600x400)");
+  b->add_option("--grains", bench.grains, "grains, about (dem: 10000, coupled: 5000, render: 30000)")
       ->check(CLI::Range(50L, 10000000L));
   b->add_option("--steps", bench.steps, "time steps per repetition")->check(CLI::Range(2L, 100000000L))->capture_default_str();
   b->add_option("--threads", bench.threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
@@ -45,6 +45,12 @@ int main_cli(int argc, char** argv) {
   b->add_flag("--float", bench.single, "store distributions in single precision");
   b->add_option("--collision", bench.collision, "collision operator")
       ->check(CLI::IsMember({"bgk", "trt", "mrt"}))
+      ->capture_default_str();
+  b->add_option("--width", bench.width, "render: frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  b->add_option("--height", bench.height, "render: frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  b->add_option("--save", bench.save, "render: write the last frame to this PNG file");
+  b->add_option("--field", bench.field, "render: background field")
+      ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid", "none"}))
       ->capture_default_str();
   b->add_flag("--json", bench.json, "print one JSON object");
 
@@ -58,7 +64,10 @@ int main_cli(int argc, char** argv) {
   try {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
-    if (*b) return cmd_bench(bench);
+    if (*b) {
+      if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
+      return cmd_bench(bench);
+    }
   } catch (const Error& e) {
     std::fprintf(stderr, "runout: error: %s\n", e.what());
     return int(e.code());

@@ -186,7 +186,8 @@ int cmd_bench(const BenchArgs& a) {
   if (a.what == "lbm") return bench_lbm(a);
   if (a.what == "dem") return bench_dem(a);
   if (a.what == "coupled") return bench_coupled(a);
-  throw config_error("bench '" + a.what + "': allowed: lbm, dem, coupled");
+  if (a.what == "render") return bench_render(a);
+  throw config_error("bench '" + a.what + "': allowed: lbm, dem, coupled, render");
 }
 
 }  // namespace runout::app

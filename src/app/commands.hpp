@@ -24,17 +24,24 @@ struct BenchArgs {
   std::string what = "lbm";
   std::string size;  // empty: the bench's own default (lbm 2048x2048, coupled 2000x1000)
   long steps = 100;
-  long grains = 0;   // 0: the bench's own default (dem 10000, coupled 5000)
+  long grains = 0;   // 0: the bench's own default (dem 10000, coupled 5000, render 30000)
   int threads = 2;
   int repeat = 5;
   bool single = false;
   std::string collision = "trt";
   bool json = false;
+  // bench render
+  int width = 1920;
+  int height = 1080;
+  std::string field_size;  // field grid NXxNY (empty: 1600x400)
+  std::string save;        // write the last frame to this PNG (empty: none)
+  std::string field = "vorticity";  // field drawn under the grains
 };
 
 int cmd_run(const RunArgs& a);
 int cmd_validate(const ValidateArgs& a);
 int cmd_bench(const BenchArgs& a);
+int bench_render(const BenchArgs& a);
 
 // Run the command line; returns the process exit code (DESIGN.md section 1).
 int main_cli(int argc, char** argv);
