@@ -17,22 +17,22 @@ runout_module(setup
 runout_module(analysis
   SOURCES analysis/runout.cpp
   DEPS core)
+runout_module(snapshot
+  SOURCES snapshot/snapshot.cpp
+  DEPS core
+  LIBS Threads::Threads)
 runout_module(coupling
   SOURCES coupling/coupled.cpp
   DEPS core lbm dem)
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
-          scenario/submerged.cpp
-  DEPS core lbm dem coupling setup analysis)
+          scenario/submerged.cpp scenario/frames.cpp
+  DEPS core lbm dem coupling setup analysis snapshot)
 runout_module(io
   SOURCES io/files.cpp
   DEPS core
   LIBS nlohmann_json::nlohmann_json)
-runout_module(snapshot
-  SOURCES snapshot/snapshot.cpp
-  DEPS core
-  LIBS Threads::Threads)
 
 # shaders/ and assets/ are embedded into the render library at build time (render/assets.hpp)
 set(RUNOUT_EMBEDDED

@@ -62,3 +62,10 @@ runout_validation(cylinder cylinder)
 # the module walls of DESIGN.md, checked on the sources
 add_test(NAME module_walls COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-walls ${CMAKE_SOURCE_DIR}/src)
 set_tests_properties(module_walls PROPERTIES LABELS unit)
+
+# configs/tiny.toml end to end with frames and video (label `smoke`)
+add_test(NAME smoke_tiny_frames
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/tiny_frames.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_tiny)
+set_tests_properties(smoke_tiny_frames PROPERTIES LABELS smoke TIMEOUT 600
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")

@@ -9,7 +9,10 @@
 #include "core/log.hpp"
 #include "io/files.hpp"
 #include "dem/dem.hpp"
+#include "render/recorder.hpp"
+#include "render/style.hpp"
 #include "scenario/collapse.hpp"
+#include "snapshot/channels.hpp"
 #include "scenario/validation.hpp"
 
 namespace runout::app {
@@ -19,10 +22,32 @@ void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
 
 namespace {
 
-// the collapse, dry or submerged: series.csv and summary.json
-int run_collapse(const Config& c, const std::string& out) {
+// the collapse, dry or submerged: series.csv and summary.json, and frames or video rendered
+// on the recorder's thread from the snapshots the solver hands over (a bounded queue: the
+// solver waits rather than drop a frame)
+int run_collapse(const Config& c, const std::string& out, const RunArgs& a) {
+  snapshot::BoundedQueue<snapshot::SnapshotPtr> queue(4);
+  std::unique_ptr<render::FrameRecorder> recorder;
+  scenario::FrameSink sink;
+  if (a.frames || a.video) {
+    render::RecorderOptions ro;
+    ro.out_dir = out;
+    ro.fields.clear();
+    for (const auto& f : c.output.fields) ro.fields.push_back(render::parse_field(f));
+    ro.width = c.output.width;
+    ro.height = c.output.height;
+    ro.png = a.frames;
+    ro.video = a.video;
+    recorder = std::make_unique<render::FrameRecorder>(ro, queue);  // checks ffmpeg now
+    sink = [&queue](snapshot::SnapshotPtr s) { return queue.push(std::move(s)); };
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); });
+  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, sink);
+  if (recorder) {
+    queue.close();
+    recorder->join();
+    log::info("recorder: " + std::to_string(recorder->frames()) + " snapshots rendered");
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::write_csv(out + "/" + r.series.file, r.series.columns, r.series.rows);
   nlohmann::json j = {{"scenario", "collapse"},
@@ -66,12 +91,14 @@ int cmd_run(const RunArgs& a) {
   Config c = load_config(a.config, a.sets);
   if (a.threads > 0) c.run.threads = a.threads;
   if (c.run.scenario == "collapse") scenario::check_collapse_config(c);  // before anything is written
+  if ((a.frames || a.video) && c.run.scenario != "collapse")
+    throw config_error("--frames and --video need run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;
   if (fs::exists(out) && !fs::is_empty(out) && !a.force)
     throw io_error("run directory '" + out + "' already exists and is not empty; use --force to overwrite or --out for another");
   io::make_dir(out);
   io::write_text(out + "/config.toml", to_toml(c));
-  if (c.run.scenario == "collapse") return run_collapse(c, out);
+  if (c.run.scenario == "collapse") return run_collapse(c, out, a);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = scenario::run_validation(c.run.scenario, c, false, [](const std::string& s) { log::info(s); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -11,6 +11,8 @@ struct RunArgs {
   std::vector<std::string> sets;
   int threads = 0;  // 0: from the config
   bool force = false;
+  bool frames = false;  // frames/<field>_NNNNNN.png
+  bool video = false;   // <field>.mp4
 };
 struct ValidateArgs {
   std::string name;

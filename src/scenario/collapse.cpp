@@ -20,7 +20,7 @@ void check_collapse_config(const Config& c) {
   if (c.fluid.enabled) fluid_domain(c, cs.length_si, cs.height_si);
 }
 
-CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
+CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames) {
   check_collapse_config(c);
   CollapseResult res;
   const setup::Deposit dep = setup::deposit_column(c, progress);
@@ -40,7 +40,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
                         " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) + " s" +
                         (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
     if (progress) progress(res.notes.back());
-    run_submerged(c, dep, res, progress);
+    run_submerged(c, dep, res, progress, frames);
     return res;
   }
 
@@ -77,12 +77,35 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
     res.series.rows.push_back({s.t_si, s.t_si / res.tau_c, lf, (lf - L) / L, dem::kinetic_energy(s)});
   };
   sample();
+  // snapshots for the recorder: grains only, in a window of 3 L_i x 2 H_i
+  const auto layers = initial_layers(dep.y, dep.height_si);
+  double next_frame = 0;
+  auto frame = [&]() {
+    if (!frames || s.t_si < next_frame - 0.5 * model.dt_si) return;
+    auto snap = std::make_shared<snapshot::Snapshot>();
+    copy_grains(s, layers, snap->grains);
+    snap->domain = {0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
+    snap->t = s.t_si;
+    snap->t_tau = s.t_si / res.tau_c;
+    snap->tau_c = res.tau_c;
+    snap->runout = res.final_runout_si;
+    snap->length_initial = L;
+    snap->height_initial = dep.height_si;
+    snap->step = res.steps;
+    snap->slope_deg = c.bed.slope_deg;
+    snap->submerged = false;
+    snap->title = "dry collapse, L_i = " + fmt(L) + " m, " + std::to_string(res.grains) + " grains";
+    if (!frames(std::move(snap))) throw io_error("the frame recorder stopped");
+    next_frame += c.output.frame_every * res.tau_c;
+  };
+  frame();
   double next_report = 0.5;
   while (s.t_si < t_end - 0.5 * model.dt_si) {
     const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
     dem::step(model, s, n);
     res.steps += n;
     sample();
+    frame();
     if (progress && s.t_si / res.tau_c >= next_report) {
       progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "scenario/frames.hpp"
 #include "scenario/validation.hpp"
 
 namespace runout::scenario {
@@ -37,7 +38,9 @@ struct CollapseResult {
 // key (column too small; submerged: grains too small for the lattice, Mach number too high).
 void check_collapse_config(const Config& c);
 
-CollapseResult run_collapse(const Config& c, const ProgressFn& progress);
+// Deposit (or load) the column, remove the gate, run to run.t_end or rest; every
+// output.frame_every tau_c a snapshot goes to `frames` (when given).
+CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames = nullptr);
 
 // DEM validation cases (see validation_cases()).
 CaseResult run_dem_collision(const Config& c, const ProgressFn& progress);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
@@ -70,7 +72,47 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   mass0 = fluid->total_mass();
 }
 
-void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress) {
+void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, snapshot::FieldGrid& f) {
+  lbm::Moments m;
+  sys.fluid->moments(m);
+  const auto& geo = sys.fluid->geometry();
+  const FluidUnits& u = sys.domain.units;
+  const int nx = m.nx, ny = m.ny;
+  f.nx = (nx + k - 1) / k;
+  f.ny = (ny + k - 1) / k;
+  f.x0 = f.y0 = 0.5 * u.dx;
+  f.dx = f.dy = k * u.dx;
+  const std::size_t n = f.nodes();
+  for (auto* v : {&f.vorticity, &f.pressure, &f.speed, &f.solid, &f.ux, &f.uy}) v->assign(n, 0.0f);
+  const double vs = u.velocity_scale(), pnorm = u.pressure_scale() / (c.fluid.density * setup::g_si * H);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto fluid = [&](int x, int y) { return geo.type(x, y) == lbm::Node::fluid; };
+  const auto at = [&](const std::vector<double>& a, int x, int y) { return a[std::size_t(x) + std::size_t(nx) * y]; };
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      const int x = i * k, y = j * k;
+      const std::size_t o = std::size_t(i) + std::size_t(f.nx) * j;
+      if (!fluid(x, y)) {
+        f.solid[o] = 1.0f;
+        f.vorticity[o] = f.pressure[o] = nan;
+        continue;
+      }
+      const double ux = at(m.ux, x, y) * vs, uy = at(m.uy, x, y) * vs;
+      f.ux[o] = float(ux);
+      f.uy[o] = float(uy);
+      f.speed[o] = float(std::hypot(ux, uy));
+      f.pressure[o] = float((at(m.rho, x, y) - 1.0) / 3.0 * pnorm);
+      // central differences, one-sided next to solids and the domain edge
+      const int xm = x > 0 && fluid(x - 1, y) ? x - 1 : x, xp = x + 1 < nx && fluid(x + 1, y) ? x + 1 : x;
+      const int ym = y > 0 && fluid(x, y - 1) ? y - 1 : y, yp = y + 1 < ny && fluid(x, y + 1) ? y + 1 : y;
+      const double dvdx = xp > xm ? (at(m.uy, xp, y) - at(m.uy, xm, y)) / (xp - xm) : 0.0;
+      const double dudy = yp > ym ? (at(m.ux, x, yp) - at(m.ux, x, ym)) / (yp - ym) : 0.0;
+      f.vorticity[o] = float((dvdx - dudy) * vs / u.dx);
+    }
+}
+
+void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
+                   const FrameSink& frames) {
   const double L = dep.length_si;
   SubmergedSystem sys(c, dep);
   const FluidDomain& fd = sys.domain;
@@ -114,6 +156,31 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
     res.series.rows.push_back({t, t / tau_c, lf, (lf - L) / L, dem::kinetic_energy(s), fluid->mass_corrected() / mass0});
   };
   sample();
+  // snapshots for the recorder: grains and the fluid fields (at most ~2000 nodes across)
+  const auto layers = initial_layers(dep.y, dep.height_si);
+  const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
+  double next_frame = 0;
+  auto frame = [&](long lbm_step) {
+    const double t = s.t_si - t0;
+    if (!frames || t < next_frame - 0.5 * fd.units.dt) return;
+    auto snap = std::make_shared<snapshot::Snapshot>();
+    copy_grains(s, layers, snap->grains);
+    fill_fields(sys, c, dep.height_si, field_stride, snap->field);
+    snap->domain = {0.0, 0.0, fd.length_si, fd.height_si};
+    snap->t = t;
+    snap->t_tau = t / tau_c;
+    snap->tau_c = tau_c;
+    snap->runout = res.final_runout_si;
+    snap->length_initial = L;
+    snap->height_initial = dep.height_si;
+    snap->step = lbm_step;
+    snap->slope_deg = c.bed.slope_deg;
+    snap->submerged = true;
+    snap->title = "submerged collapse, L_i = " + fmt(L) + " m, " + std::to_string(res.grains) + " grains";
+    if (!frames(std::move(snap))) throw io_error("the frame recorder stopped");
+    next_frame += c.output.frame_every * tau_c;
+  };
+  frame(0);
   const auto wall0 = std::chrono::steady_clock::now();
   long done = 0;
   double next_report = 0.5;
@@ -123,6 +190,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
     done += n;
     res.steps += n * fd.substeps;
     sample();
+    frame(done);
     if (!fluid->finite())
       throw unstable_error("submerged collapse: the fluid went non-finite at LBM step " + std::to_string(done) +
                            " (t = " + fmt(res.series.rows.back()[1]) + " tau_c)");

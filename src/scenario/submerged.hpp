@@ -9,6 +9,7 @@
 #include "lbm/fluid.hpp"
 #include "scenario/collapse.hpp"
 #include "setup/column.hpp"
+#include "snapshot/snapshot.hpp"
 
 namespace runout::scenario {
 
@@ -40,6 +41,11 @@ struct SubmergedSystem {
 };
 
 // Run the submerged collapse of a deposit, filling the result like the dry run does.
-void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress);
+void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
+                   const FrameSink& frames = nullptr);
+
+// The fluid fields of the system as a snapshot grid (every `stride`-th node): excess pore
+// pressure over gamma_w H_i, vorticity (1/s), speed (m/s), velocity, solid (1 inside grains).
+void fill_fields(const SubmergedSystem& sys, const Config& c, double height_si, int stride, snapshot::FieldGrid& f);
 
 }  // namespace runout::scenario

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# configs/tiny.toml end to end: the submerged collapse with --frames --video, then checks
+# on what it wrote: summary keys, >= 10 frames per field, MP4s that ffprobe can read.
+set -euo pipefail
+runout="$1" config="$2" out="$3"
+rm -rf "$out"
+"$runout" run "$config" --out "$out" --frames --video --threads 1
+python3 - "$out" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+for k in ["final_runout_normalized", "tau_c", "grains", "steps", "wall_seconds", "state_hash", "fluid_steps"]:
+    assert k in s, "summary.json lacks " + k
+assert s["fluid"] is True and s["grains"] > 100 and s["fluid_steps"] > 1000, s
+assert abs(s["fluid_mass_corrected"]) < 0.05, s
+print("summary ok:", s["grains"], "grains, runout", s["final_runout_normalized"])
+PY
+for f in vorticity pressure; do
+  n=$(ls "$out"/frames/${f}_*.png | wc -l)
+  [ "$n" -ge 10 ] || { echo "only $n $f frames"; exit 1; }
+  frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,pix_fmt,nb_read_frames -of csv=p=0 "$out/$f.mp4")
+  echo "$f: $n PNG frames; mp4 $frames"
+  case "$frames" in h264,yuv420p,$n) ;; *) echo "unexpected mp4: $frames (want h264,yuv420p,$n)"; exit 1 ;; esac
+done
