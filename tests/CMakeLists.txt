@@ -69,3 +69,11 @@ add_test(NAME smoke_tiny_frames
                  ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_tiny)
 set_tests_properties(smoke_tiny_frames PROPERTIES LABELS smoke TIMEOUT 600
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+
+# every shipped config loads, passes its checks and has a plan (label `unit`)
+file(GLOB RUNOUT_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/configs/*.toml ${PROJECT_SOURCE_DIR}/configs/paper/*.toml
+     ${PROJECT_SOURCE_DIR}/configs/validation/*.toml)
+add_test(NAME shipped_configs_check
+         COMMAND sh -c "for f in \"$@\"; do \"$0\" run \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# configs ok\""
+                 $<TARGET_FILE:runout> ${RUNOUT_SHIPPED_CONFIGS})
+set_tests_properties(shipped_configs_check PROPERTIES LABELS unit)

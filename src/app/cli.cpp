@@ -25,6 +25,7 @@ int main_cli(int argc, char** argv) {
   r->add_flag("--force", run.force, "overwrite an existing run directory");
   r->add_flag("--frames", run.frames, "write frames/<field>_NNNNNN.png every output.frame_every tau_c");
   r->add_flag("--video", run.video, "write <field>.mp4 (needs the ffmpeg program)");
+  r->add_flag("--check", run.check, "check the config, print what the run would do and its expected time, run nothing");
 
   ValidateArgs val;
   auto* v = app.add_subcommand("validate", "run a validation case against its published or analytic reference");

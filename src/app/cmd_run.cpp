@@ -12,6 +12,7 @@
 #include "render/recorder.hpp"
 #include "render/style.hpp"
 #include "scenario/collapse.hpp"
+#include "scenario/submerged.hpp"
 #include "snapshot/channels.hpp"
 #include "scenario/validation.hpp"
 
@@ -91,6 +92,11 @@ int cmd_run(const RunArgs& a) {
   Config c = load_config(a.config, a.sets);
   if (a.threads > 0) c.run.threads = a.threads;
   if (c.run.scenario == "collapse") scenario::check_collapse_config(c);  // before anything is written
+  if (a.check) {
+    if (c.run.scenario == "collapse") std::printf("%s: %s\n", a.config.c_str(), scenario::collapse_plan(c).c_str());
+    else std::printf("%s: config ok (scenario %s)\n", a.config.c_str(), c.run.scenario.c_str());
+    return 0;
+  }
   if ((a.frames || a.video) && c.run.scenario != "collapse")
     throw config_error("--frames and --video need run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;

@@ -13,6 +13,7 @@ struct RunArgs {
   bool force = false;
   bool frames = false;  // frames/<field>_NNNNNN.png
   bool video = false;   // <field>.mp4
+  bool check = false;   // check the config and print the plan, run nothing
 };
 struct ValidateArgs {
   std::string name;

@@ -22,6 +22,7 @@ void check_collapse_config(const Config& c) {
 
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames) {
   check_collapse_config(c);
+  if (progress) progress("plan: " + collapse_plan(c));
   CollapseResult res;
   const setup::Deposit dep = setup::deposit_column(c, progress);
   res.length_si = dep.length_si;

@@ -72,6 +72,33 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   mass0 = fluid->total_mass();
 }
 
+std::string collapse_plan(const Config& c) {
+  check_collapse_config(c);
+  const setup::ColumnSize cs = setup::column_size(c);
+  const double L = cs.length_si, H = cs.height_si, tau_c = std::sqrt(H / setup::g_si);
+  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
+  const double mean_area = r1 > r0 ? M_PI * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0)) : M_PI * r0 * r0;
+  const double grains = 0.84 * L * H / mean_area;
+  std::string out = "column L_i = " + fmt(L) + " m, H_i = " + fmt(H) + " m, about " + fmt(std::round(grains)) +
+                    " grains, tau_c = " + fmt(tau_c) + " s, t_end = " + fmt(c.run.t_end) + " tau_c";
+  const double dem_steps = c.run.t_end * tau_c / setup::dem_time_step(c);
+  double seconds = grains * dem_steps / kExpectedDemSteps;
+  if (c.fluid.enabled) {
+    const FluidDomain fd = fluid_domain(c, L, H);
+    const double steps = std::ceil(c.run.t_end * tau_c / fd.units.dt);
+    const double nodes = double(fd.nx) * fd.ny;
+    seconds += nodes * steps / (kExpectedCoupledMlups * 1e6);
+    out += "; fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes, " + fmt(steps) +
+           " LBM steps, " + std::to_string(fd.substeps) + " DEM substeps each, expected Mach " +
+           fmt(std::round(fd.units.mach * 1000) / 1000) + ", distributions " +
+           fmt(std::round(nodes * 9 * (c.fluid.precision == "float" ? 4 : 8) / 1e8) / 10) + " GB";
+  }
+  out += "; expected wall time at most " + fmt(std::round(seconds / 36.0) / 100) + " h (" +
+         fmt(kExpectedCoupledMlups) + " MLUPS coupled, " + fmt(kExpectedDemSteps) +
+         " DEM particle-steps/s; earlier stop at rest)";
+  return out;
+}
+
 void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, snapshot::FieldGrid& f) {
   lbm::Moments m;
   sys.fluid->moments(m);

@@ -44,6 +44,14 @@ struct SubmergedSystem {
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const FrameSink& frames = nullptr);
 
+// Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
+inline constexpr double kExpectedCoupledMlups = 40.0;     // coupled LBM-DEM lattice updates
+inline constexpr double kExpectedDemSteps = 3.0e7;        // DEM particle-steps per second
+
+// What a collapse config will do, before doing it: column, grains (estimated), lattice,
+// steps and the expected wall time. Throws like check_collapse_config.
+std::string collapse_plan(const Config& c);
+
 // The fluid fields of the system as a snapshot grid (every `stride`-th node): excess pore
 // pressure over gamma_w H_i, vorticity (1/s), speed (m/s), velocity, solid (1 inside grains).
 void fill_fields(const SubmergedSystem& sys, const Config& c, double height_si, int stride, snapshot::FieldGrid& f);
