@@ -67,6 +67,8 @@ struct RunConfig {
   double series_every = 0.02;       // interval of series.csv rows, tau_c
   double rest_ke = 1e-5;            // collapse stops once the mean kinetic energy per grain is
                                     // below rest_ke m g d (after t = 1 tau_c)
+  double contact_gap = 0.05;        // runout: grains closer than this (fraction of r_min)
+                                    // count as in contact
   int threads = 2;                  // OpenMP threads
   long max_steps = 0;               // hard cap on LBM steps (0 = none)
 };
@@ -226,7 +228,9 @@ void describe(Config& c, V& v) {
   v("run.t_end", c.run.t_end, pos("tau_c", "end time"));
   v("run.series_every", c.run.series_every, pos("tau_c", "interval of series.csv rows"));
   v("run.rest_ke", c.run.rest_ke,
-    nonneg("", "collapse stops when the mean kinetic energy per grain < rest_ke m g d (t > 1 tau_c; 0: never)"));
+    nonneg("", "collapse stops when the mean kinetic energy per grain of the main mass < rest_ke m g d (t > 1 tau_c; 0: never)"));
+  v("run.contact_gap", c.run.contact_gap,
+    range("", "runout: surfaces closer than this fraction of r_min count as a contact", 0.0, 0.2, false, false));
   v("run.threads", c.run.threads, range("", "OpenMP threads", 1.0, 1024.0, false, false));
   v("run.max_steps", c.run.max_steps, nonneg("", "hard cap on LBM steps (0: none)"));
 

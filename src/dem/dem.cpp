@@ -574,14 +574,15 @@ double elastic_energy(const Model& model, State& s) {
   return e;
 }
 
-std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s) {
+std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s, double gap_si) {
   ensure_list(model, s);
+  const double gap = std::clamp(gap_si, 0.0, model.skin_si);
   const ContactTable& c = s.contacts;
   std::vector<std::pair<int, int>> out;
   for (std::size_t p = 0; p < c.pi.size(); ++p) {
     const int i = c.pi[p], j = c.pj[p];
     const double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
-    const double rs = s.radius[i] + s.radius[j];
+    const double rs = s.radius[i] + s.radius[j] + gap;
     if (dx * dx + dy * dy < rs * rs) out.emplace_back(i, j);
   }
   return out;

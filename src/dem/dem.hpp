@@ -133,8 +133,9 @@ void set_wall_active(const Model& model, State& state, const std::string& name, 
 double kinetic_energy(const State& s);
 // Elastic energy stored in the normal and tangential springs, J/m.
 double elastic_energy(const Model& model, State& s);
-// Grain pairs in contact now (overlap > 0), i < j.
-std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s);
+// Grain pairs in contact now (overlap > 0), i < j; with gap_si > 0 also pairs whose surfaces
+// are closer than gap_si (at most the Verlet skin).
+std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s, double gap_si = 0.0);
 // Number of wall contacts of each grain now.
 std::vector<int> wall_contact_counts(const Model& model, State& s);
 // 64-bit FNV-1a hash of positions, velocities, angles, angular velocities and time.

@@ -61,9 +61,21 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
   res.series.file = "series.csv";
   res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy"};
+  // contacts for the runout: overlaps, and surfaces closer than run.contact_gap r_min (a
+  // flowing front touches intermittently); the main mass's kinetic energy for the rest check
+  const double gap = std::min(c.run.contact_gap * c.grains.r_min, model.skin_si);
+  double ke_main = 0;
+  std::vector<int> sizes;
   auto sample = [&]() {
-    const auto contacts = dem::contact_pairs(model, s);
+    const auto contacts = dem::contact_pairs(model, s, gap);
     const analysis::Front f = analysis::runout_front(s.x, s.radius, contacts, 3);
+    const std::vector<int> label = analysis::clusters(dem::size(s), contacts, sizes);
+    const int main = int(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+    ke_main = 0;
+    for (std::size_t i = 0; i < dem::size(s); ++i)
+      if (label[i] == main)
+        ke_main += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.5 * s.inertia[i] * s.omega[i] * s.omega[i];
+    ke_main /= double(sizes[main]);
     const double lf = f.grain >= 0 ? f.position : 0.0;
     res.final_runout_si = lf;
     res.final_runout_normalized = (lf - L) / L;
@@ -81,7 +93,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress) {
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");
       next_report += 0.5;
     }
-    if (s.t_si > res.tau_c && c.run.rest_ke > 0 && res.series.rows.back()[4] / double(res.grains) < ke_rest) {
+    if (s.t_si > res.tau_c && c.run.rest_ke > 0 && ke_main < ke_rest) {
       res.at_rest = true;
       break;
     }

@@ -183,8 +183,27 @@ CaseResult run_dem_incline(const Config& c, const ProgressFn&) {
                                expected, 0.005);
     res.metrics.push_back(mm);
   }
-  res.notes.push_back("disc r = " + fmt(r) + " m on a frictionless incline of " + fmt(b_deg) +
-                      " deg; acceleration from the velocity change between t = 0.02 s and 0.1 s; tolerance 0.5 %");
+  // (c) with friction (tan 28 deg > tan(20 deg) / 3) the disc rolls without slipping:
+  // a = g sin b / (1 + I / (m r^2)) = 2/3 g sin b; checks the tangential spring and torques
+  {
+    const dem::Material fmat = setup::material(c);
+    const double ux = std::cos(b), uy = -std::sin(b), nx = std::sin(b), ny = std::cos(b);
+    const std::vector<dem::Wall> walls = {{-0.1 * ux, -0.1 * uy, 1.0 * ux, 1.0 * uy, "incline"}};
+    const dem::Model model = dem::make_model(fmat, walls, 0, -g, setup::dem_time_step(c), setup::dem_skin(c), 1);
+    const double delta_eq = m * g * std::cos(b) / fmat.kn_si;
+    dem::State s = dem::make_state(model, {(r - delta_eq) * nx}, {(r - delta_eq) * ny}, {r});
+    auto along = [&]() { return s.vx[0] * ux + s.vy[0] * uy; };
+    dem::step(model, s, long(std::llround(t1 / model.dt_si)));
+    const double v1 = along(), ta = s.t_si;
+    dem::step(model, s, long(std::llround((t2 - t1) / model.dt_si)));
+    const double a = (along() - v1) / (s.t_si - ta);
+    res.metrics.push_back(relative("acceleration_rolling", a, expected * 2.0 / 3.0, 0.005));
+    // rolling without slip: v = -omega r
+    res.metrics.push_back(relative("rolling_no_slip", -s.omega[0] * r, along(), 0.005));
+  }
+  res.notes.push_back("disc r = " + fmt(r) + " m on an incline of " + fmt(b_deg) +
+                      " deg: frictionless slides at g sin b, with friction rolls at 2/3 g sin b; acceleration from "
+                      "the velocity change between t = 0.02 s and 0.1 s; tolerance 0.5 %");
   return res;
 }
 

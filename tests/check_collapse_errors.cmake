@@ -1,0 +1,23 @@
+# A collapse with fluid.enabled = true (needs the coupling, not built yet) and a bad key:
+# exit 2, a message naming the key, nothing written.
+file(REMOVE_RECURSE "${OUT}")
+function(expect_usage_error what expect)
+  execute_process(COMMAND "${RUNOUT}" run "${CONFIG}" --out "${OUT}" ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${what}: exit ${rc}, expected 2: ${err}")
+  endif()
+  string(FIND "${err}" "${expect}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${what}: message lacks '${expect}': ${err}")
+  endif()
+  if(EXISTS "${OUT}")
+    message(FATAL_ERROR "${what}: ${OUT} was written")
+  endif()
+  message("${what}: ${err}")
+endfunction()
+expect_usage_error("submerged collapse" "fluid.enabled" --set fluid.enabled=true)
+expect_usage_error("coupling named" "coupling" --set fluid.enabled=true)
+expect_usage_error("bad steps_per_contact" "grains.steps_per_contact" --set grains.steps_per_contact=2)
+expect_usage_error("bad scenario" "run.scenario" --set run.scenario=colapse)
+expect_usage_error("tiny column" "column.length" --set column.length=0.001)

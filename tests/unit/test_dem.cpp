@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "dem/dem.hpp"
+
+using namespace runout;
+
+namespace {
+dem::Material frictionless() {
+  dem::Material m;
+  m.mu = 0.0;
+  return m;
+}
+dem::Model model_of(const dem::Material& mat, std::vector<dem::Wall> walls = {}, double gy = 0.0, int threads = 1) {
+  return dem::make_model(mat, std::move(walls), 0.0, gy, dem::time_step(mat, 0.5e-3, 40), 1e-4, threads);
+}
+}  // namespace
+
+TEST(Dem, DampingRatioMatchesTheRestitutionFormula) {
+  // e = exp(-pi zeta / sqrt(1 - zeta^2))
+  for (double e : {0.1, 0.26, 0.5, 0.9}) {
+    const double z = dem::damping_ratio(e);
+    EXPECT_NEAR(std::exp(-std::numbers::pi * z / std::sqrt(1 - z * z)), e, 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(dem::damping_ratio(1.0), 0.0);
+}
+
+TEST(Dem, DiscMassAndInertiaPerUnitDepth) {
+  const dem::Model m = model_of(dem::Material{});
+  const dem::State s = dem::make_state(m, {0.0}, {0.0}, {1e-3});
+  EXPECT_NEAR(s.mass[0], 2650.0 * std::numbers::pi * 1e-6, 1e-15);
+  EXPECT_NEAR(s.inertia[0], 0.5 * s.mass[0] * 1e-6, 1e-20);
+}
+
+TEST(Dem, GravityRotatesWithTheSlope) {
+  const auto [gx, gy] = dem::gravity(9.81, 30.0);
+  EXPECT_NEAR(gx, 9.81 * 0.5, 1e-12);
+  EXPECT_NEAR(gy, -9.81 * std::sqrt(3.0) / 2, 1e-12);
+}
+
+TEST(Dem, FreeFallAndBuoyancyAndExternalForce) {
+  dem::Model m = model_of(dem::Material{}, {}, -9.81);
+  dem::State s = dem::make_state(m, {0.0}, {0.0}, {1e-3});
+  dem::step(m, s, 1000);
+  EXPECT_NEAR(s.vy[0], -9.81 * s.t_si, 1e-9);
+  // submerged weight (rho_s - rho_f) V g
+  m.fluid_density_si = 1000.0;
+  dem::State b = dem::make_state(m, {0.0}, {0.0}, {1e-3});
+  dem::step(m, b, 1000);
+  EXPECT_NEAR(b.vy[0], -9.81 * (1 - 1000.0 / 2650.0) * b.t_si, 1e-9);
+  // an external force held over the substeps
+  dem::State e = dem::make_state(m, {0.0}, {0.0}, {1e-3});
+  e.fx_ext[0] = 2.0 * e.mass[0];
+  e.torque_ext[0] = 3.0 * e.inertia[0];
+  dem::step(m, e, 1000);
+  EXPECT_NEAR(e.vx[0], 2.0 * e.t_si, 1e-9);
+  EXPECT_NEAR(e.omega[0], 3.0 * e.t_si, 1e-9);
+}
+
+TEST(Dem, CollisionConservesMomentum) {
+  const dem::Model m = model_of(dem::Material{});
+  dem::State s = dem::make_state(m, {0.0, 1.45e-3}, {0.0, 0.3e-3}, {0.5e-3, 0.9e-3});
+  s.vx = {0.3, -0.1};
+  s.vy = {0.05, 0.0};
+  s.omega = {10.0, -5.0};
+  const double px = s.mass[0] * s.vx[0] + s.mass[1] * s.vx[1];
+  const double py = s.mass[0] * s.vy[0] + s.mass[1] * s.vy[1];
+  dem::step(m, s, 400);
+  EXPECT_NEAR(s.mass[0] * s.vx[0] + s.mass[1] * s.vx[1], px, 1e-12 * std::abs(px) + 1e-16);
+  EXPECT_NEAR(s.mass[0] * s.vy[0] + s.mass[1] * s.vy[1], py, 1e-12 * std::abs(px) + 1e-16);
+  EXPECT_LT(s.vx[0], 0.3);  // they did collide
+}
+
+TEST(Dem, RemovedWallNoLongerHolds) {
+  const dem::Model m = model_of(frictionless(), {{0.0, 0.0, 1.0, 0.0, "floor"}}, -9.81);
+  dem::State s = dem::make_state(m, {0.5}, {0.5e-3}, {0.5e-3});
+  dem::step(m, s, 20000);
+  EXPECT_NEAR(s.y[0], 0.5e-3, 1e-5);  // resting on the floor
+  dem::set_wall_active(m, s, "floor", false);
+  dem::step(m, s, 20000);
+  EXPECT_LT(s.y[0], 0.0);  // falls through
+  EXPECT_THROW(dem::set_wall_active(m, s, "gate", false), Error);
+}
+
+TEST(Dem, ContactsAndHashes) {
+  const dem::Model m = model_of(dem::Material{});
+  dem::State s = dem::make_state(m, {0.0, 0.999e-3, 5e-3}, {0.0, 0.0, 0.0}, {0.5e-3, 0.5e-3, 0.5e-3});
+  const auto c = dem::contact_pairs(m, s);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0], std::make_pair(0, 1));
+  dem::State t = s;
+  EXPECT_EQ(dem::state_hash(s), dem::state_hash(t));
+  t.vx[2] = 1e-300;
+  EXPECT_NE(dem::state_hash(s), dem::state_hash(t));
+  EXPECT_EQ(dem::hash_hex(0xabcULL), "0000000000000abc");
+}
+
+TEST(Dem, HistorySurvivesNeighbourListRebuilds) {
+  // a disc on a floor pushed sideways by 0.3 m g (below the Coulomb limit, tan 28 deg), with
+  // the matching torque so it cannot roll: static friction holds it through a tangential
+  // spring stretched by ~1e-8 m. Were the spring reset at a rebuild, the disc would creep by
+  // about that much per rebuild.
+  dem::Material mat;
+  dem::Model m = dem::make_model(mat, {{-1.0, 0.0, 1.0, 0.0, "floor"}}, 0.0, -9.81, dem::time_step(mat, 0.5e-3, 40),
+                                 1e-4, 1);
+  const double r = 0.5e-3;
+  dem::State s = dem::make_state(m, {0.0}, {r}, {r});
+  s.fx_ext[0] = 0.3 * s.mass[0] * 9.81;
+  s.torque_ext[0] = s.fx_ext[0] * r;
+  dem::step(m, s, 40000);
+  const double x0 = s.x[0];
+  EXPECT_LT(std::abs(s.vx[0]), 1e-9);  // at rest
+  const long rb = s.contacts.rebuilds;
+  for (int k = 0; k < 20; ++k) {
+    dem::set_wall_active(m, s, "floor", true);  // invalidates the list: a rebuild follows
+    dem::step(m, s, 500);
+  }
+  EXPECT_GE(s.contacts.rebuilds, rb + 20);
+  EXPECT_NEAR(s.x[0], x0, 1e-10);
+}
+
+TEST(Dem, SameThreadCountSameBits) {
+  auto run = [](int threads) {
+    dem::Material mat;
+    const auto walls = std::vector<dem::Wall>{{0, 0, 0.1, 0, "floor"}, {0, 0, 0, 0.1, "left"}};
+    dem::Model m = dem::make_model(mat, walls, 1.0, -9.81, dem::time_step(mat, 0.5e-3, 40), 1e-4, threads);
+    std::vector<double> x, y, r;
+    for (int a = 0; a < 40; ++a)
+      for (int b = 0; b < 40; ++b) {
+        x.push_back(1e-3 + a * 1.9e-3 + 0.1e-3 * (b % 3));
+        y.push_back(1e-3 + b * 1.9e-3);
+        r.push_back(0.5e-3 + 0.4e-3 * ((a * 7 + b * 13) % 10) / 10.0);
+      }
+    dem::State s = dem::make_state(m, x, y, r);
+    dem::step(m, s, 500);
+    return dem::state_hash(s);
+  };
+  EXPECT_EQ(run(1), run(1));
+  EXPECT_EQ(run(2), run(2));
+}
