@@ -71,6 +71,12 @@ State make_state(const Model& model, const std::vector<double>& x, const std::ve
     s.mass[i] = disc_mass(model.material.density_si, r[i]);
     s.inertia[i] = 0.5 * s.mass[i] * r[i] * r[i];
   }
+  s.inv_mass.resize(n);
+  s.inv_inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.inv_mass[i] = 1.0 / s.mass[i];
+    s.inv_inertia[i] = 1.0 / s.inertia[i];
+  }
   s.wall_active.assign(model.walls.size(), 1);
   return s;
 }
@@ -262,15 +268,12 @@ inline ContactForce contact_law(double delta, double vn, double vt, double w_rel
   f.fn = kn * delta + cn * vn * onset_share(delta, vn, dt);
   const double fn_pos = f.fn > 0 ? f.fn : 0.0;
   // tangential: history spring capped at the Coulomb limit (Cundall & Strack 1979)
-  double x = xi + vt * dt;
-  double ft = -kt * x;
+  const double x = xi + vt * dt;
+  const double ft = -kt * x;
   const double fmax = mu * fn_pos;
-  if (std::abs(ft) > fmax) {
-    ft = std::copysign(fmax, ft);
-    x = -ft / kt;
-  }
-  xi = x;
-  f.ft = ft;
+  const double ftc = std::min(std::max(ft, -fmax), fmax);
+  xi = ftc == ft ? x : -ftc / kt;  // sliding: the spring keeps the Coulomb limit
+  f.ft = ftc;
   f.mr = 0.0;
   // rolling: elastic-plastic spring (Ai et al. 2011)
   if (rolling) {
@@ -295,9 +298,9 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
   const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, dt = model.dt_si, mu_r = mat.mu_roll;
   const bool rolling = mu_r > 0;
   const double band = 0.5 * kBandSpeed * dt;  // gap within which a dashpot share may act
-  double* ax = acc;
-  double* ay = acc + n;
-  double* at = acc + 2 * n;
+  double* __restrict ax = acc;
+  double* __restrict ay = acc + n;
+  double* __restrict at = acc + 2 * n;
   const double* x = s.x.data();
   const double* y = s.y.data();
   // velocities predicted at the end of the step (see step)
@@ -311,12 +314,28 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
   double* xi = s.contacts.xi.data();
   double* roll = s.contacts.roll.data();
   const long np = long(c.pi.size());
-#pragma omp for schedule(static) nowait
-  for (long p = 0; p < np; ++p) {
+  // this thread's contiguous share of the pairs; the pairs are sorted by i, so the forces on
+  // i are summed in registers and stored once per grain
+  const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+  const long lo = np * tid / nth, hi = np * (tid + 1) / nth;
+  int cur = -1;
+  double sx = 0, sy = 0, st = 0;                    // running sums of the forces on cur
+  double xc = 0, yc = 0, vxc = 0, vyc = 0, wrc = 0, rc = 0;  // cur's state
+  for (long p = lo; p < hi; ++p) {
     const int i = pi[p], j = pj[p];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    if (i != cur) {
+      if (cur >= 0) {
+        ax[cur] += sx;
+        ay[cur] += sy;
+        at[cur] += st;
+      }
+      cur = i;
+      sx = sy = st = 0;
+      xc = x[i], yc = y[i], vxc = vx[i], vyc = vy[i], rc = r[i], wrc = w[i] * r[i];
+    }
+    const double dx = x[j] - xc, dy = y[j] - yc;
     const double d2 = dx * dx + dy * dy;
-    const double rs = r[i] + r[j];
+    const double rs = rc + r[j];
     if (d2 >= rs * rs) {
       xi[p] = 0.0;
       roll[p] = 0.0;
@@ -325,32 +344,36 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
       // within half a step of touching: the dashpot's share only
       const double d = std::sqrt(d2);
       const double nx = dx / d, ny = dy / d;
-      const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
+      const double vn = (vxc - vx[j]) * nx + (vyc - vy[j]) * ny;
       const double fn = gap_dashpot(rs - d, vn, cn[p], dt);
-      if (fn == 0.0) continue;
-      ax[i] -= fn * nx;
-      ay[i] -= fn * ny;
+      sx -= fn * nx;
+      sy -= fn * ny;
       ax[j] += fn * nx;
       ay[j] += fn * ny;
       continue;
     }
-    const double d = std::sqrt(d2);
-    const double inv = 1.0 / d;
+    const double inv = 1.0 / std::sqrt(d2);
+    const double d = d2 * inv;
     const double nx = dx * inv, ny = dy * inv;
-    const double rvx = vx[i] - vx[j], rvy = vy[i] - vy[j];
+    const double rvx = vxc - vx[j], rvy = vyc - vy[j];
     const double vn = rvx * nx + rvy * ny;
-    const double vt = -rvx * ny + rvy * nx + (w[i] * r[i] + w[j] * r[j]);
-    const double r_eff = r[i] * r[j] / rs;
-    const ContactForce f = contact_law(rs - d, vn, vt, w[i] - w[j], cn[p], kn, kt, mu, dt, xi[p], rolling, mu_r,
-                                       r_eff, roll[p]);
+    const double vt = -rvx * ny + rvy * nx + (wrc + w[j] * r[j]);
+    const double r_eff = rolling ? rc * r[j] / rs : 0.0;
+    const ContactForce f = contact_law(rs - d, vn, vt, rolling ? w[i] - w[j] : 0.0, cn[p], kn, kt, mu, dt, xi[p],
+                                       rolling, mu_r, r_eff, roll[p]);
     const double fx = -f.fn * nx - f.ft * ny;
     const double fy = -f.fn * ny + f.ft * nx;
-    ax[i] += fx;
-    ay[i] += fy;
+    sx += fx;
+    sy += fy;
+    st += rc * f.ft + f.mr;
     ax[j] -= fx;
     ay[j] -= fy;
-    at[i] += r[i] * f.ft + f.mr;
     at[j] += r[j] * f.ft - f.mr;
+  }
+  if (cur >= 0) {
+    ax[cur] += sx;
+    ay[cur] += sy;
+    at[cur] += st;
   }
   const long nw = long(c.wi.size());
   const int* wi = c.wi.data();
@@ -443,6 +466,75 @@ bool needs_rebuild(const Model& model, const State& s) {
 
 }  // namespace
 
+// One pass of velocity Verlet over grains [lo, hi): with KICK2 the forces of the new
+// positions are reduced from the thread accumulators and the second half kick of the previous
+// step applied; with DRIFT the first half kick and the drift of the next step follow, and the
+// velocities the dashpots will see are predicted. Returns 1 when a grain left half the skin
+// (or became non-finite).
+template <bool KICK2, bool DRIFT>
+int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double lim) {
+  const double h = 0.5 * dt;
+  const int n = int(size(s));
+  double* __restrict x = s.x.data();
+  double* __restrict y = s.y.data();
+  double* __restrict vx = s.vx.data();
+  double* __restrict vy = s.vy.data();
+  double* __restrict w = s.omega.data();
+  double* __restrict th = s.angle.data();
+  double* __restrict fx = s.fx.data();
+  double* __restrict fy = s.fy.data();
+  double* __restrict tq = s.torque.data();
+  double* __restrict vpx = s.vpred.data();
+  double* __restrict vpy = vpx + n;
+  double* __restrict vpw = vpx + 2 * n;
+  const double* __restrict x0 = s.contacts.x0.data();
+  const double* __restrict y0 = s.contacts.y0.data();
+  const double* __restrict im = s.inv_mass.data();
+  const double* __restrict iI = s.inv_inertia.data();
+  const double* __restrict m = s.mass.data();
+  const double* __restrict ex = s.fx_ext.data();
+  const double* __restrict ey = s.fy_ext.data();
+  const double* __restrict et = s.torque_ext.data();
+  const double* __restrict a0 = reduce.base;
+  int moved = 0;
+  for (int i = lo; i < hi; ++i) {
+    if constexpr (KICK2) {
+      // thread order: deterministic for a given thread count
+      double gx = ex[i] + m[i] * reduce.gx, gy = ey[i] + m[i] * reduce.gy, gt = et[i];
+      for (int k = 0; k < reduce.nt; ++k) {
+        const double* a = a0 + std::size_t(3) * n * k;
+        gx += a[i];
+        gy += a[n + i];
+        gt += a[2 * n + i];
+      }
+      fx[i] = gx;
+      fy[i] = gy;
+      tq[i] = gt;
+      vx[i] += h * gx * im[i];
+      vy[i] += h * gy * im[i];
+      w[i] += h * gt * iI[i];
+    }
+    if constexpr (DRIFT) {
+      const double ax = fx[i] * im[i], ay = fy[i] * im[i], aw = tq[i] * iI[i];
+      const double ux = vx[i] + h * ax, uy = vy[i] + h * ay, uw = w[i] + h * aw;
+      vx[i] = ux;
+      vy[i] = uy;
+      w[i] = uw;
+      // the dashpots see the velocity predicted at the end of the step, v(t) + dt a(t)
+      vpx[i] = ux + h * ax;
+      vpy[i] = uy + h * ay;
+      vpw[i] = uw + h * aw;
+      const double nx = x[i] + dt * ux, ny = y[i] + dt * uy;
+      x[i] = nx;
+      y[i] = ny;
+      th[i] += dt * uw;
+      const double dx = nx - x0[i], dy = ny - y0[i];
+      moved |= !(dx * dx + dy * dy <= lim);  // also catches NaN
+    }
+  }
+  return moved;
+}
+
 void step(const Model& model, State& s, long nsteps) {
   const int n = int(size(s));
   const int T = model.threads;
@@ -450,7 +542,7 @@ void step(const Model& model, State& s, long nsteps) {
   if (s.vpred.size() != std::size_t(3) * n) s.vpred.assign(std::size_t(3) * n, 0.0);
   if (s.wall_active.size() != model.walls.size()) s.wall_active.assign(model.walls.size(), 1);
   if (nsteps <= 0) return;
-  const double dt = model.dt_si, h = 0.5 * dt;
+  const double dt = model.dt_si;
   const double lim = 0.25 * model.skin_si * model.skin_si;
   bool finite = true;
   long done = 0;
@@ -477,37 +569,19 @@ void step(const Model& model, State& s, long nsteps) {
     }
     // velocity Verlet; the second half kick of step k-1 and the first half kick and drift of
     // step k share one pass over the grains
+    const int tid = omp_get_thread_num();
+    const int lo = int(long(n) * tid / nt), hi = int(long(n) * (tid + 1) / nt);
     for (long k = 0; k <= nsteps; ++k) {
       const int par = int(k & 1);
-#pragma omp for schedule(static) reduction(| : moved[par:1])
-      for (int i = 0; i < n; ++i) {
-        const double im = 1.0 / s.mass[i], iI = 1.0 / s.inertia[i];
-        if (k > 0) {
-          double fx, fy, tq;
-          reduce(s, i, fx, fy, tq);
-          s.fx[i] = fx;
-          s.fy[i] = fy;
-          s.torque[i] = tq;
-          s.vx[i] += h * fx * im;
-          s.vy[i] += h * fy * im;
-          s.omega[i] += h * tq * iI;
-        }
-        if (k < nsteps) {
-          const double ax = s.fx[i] * im, ay = s.fy[i] * im, aw = s.torque[i] * iI;
-          s.vx[i] += h * ax;
-          s.vy[i] += h * ay;
-          s.omega[i] += h * aw;
-          // the dashpots see the velocity predicted at the end of the step, v(t) + dt a(t)
-          vpx[i] = s.vx[i] + h * ax;
-          vpy[i] = s.vy[i] + h * ay;
-          vpw[i] = s.omega[i] + h * aw;
-          s.x[i] += dt * s.vx[i];
-          s.y[i] += dt * s.vy[i];
-          s.angle[i] += dt * s.omega[i];
-          const double dx = s.x[i] - s.contacts.x0[i], dy = s.y[i] - s.contacts.y0[i];
-          moved[par] |= (dx * dx + dy * dy > lim) || !(std::isfinite(s.x[i]) && std::isfinite(s.y[i]));
-        }
+      int local = 0;
+      if (k == 0) local = integrate<false, true>(s, reduce, lo, hi, dt, lim);
+      else if (k < nsteps) local = integrate<true, true>(s, reduce, lo, hi, dt, lim);
+      else integrate<true, false>(s, reduce, lo, hi, dt, lim);
+      if (local) {
+#pragma omp atomic update
+        moved[par] |= local;
       }
+#pragma omp barrier
       if (k == nsteps) break;
       if (moved[par]) {
 #pragma omp single

@@ -106,6 +106,7 @@ struct State {
   std::vector<double> radius;        // m
   std::vector<double> mass;          // kg/m (rho pi r^2)
   std::vector<double> inertia;       // kg m (m r^2 / 2)
+  std::vector<double> inv_mass, inv_inertia;  // 1/mass, 1/inertia (set by make_state)
   std::vector<double> fx_ext, fy_ext;  // external force added every substep (e.g. fluid), N/m
   std::vector<double> torque_ext;      // external torque added every substep, N m/m
   // per wall
