@@ -425,9 +425,9 @@ struct Reducer {
   int n, nt;
   double gx, gy;
   inline void operator()(const State& s, int i, double& fx, double& fy, double& tq) const {
-    fx = s.fx_ext[i] + s.mass[i] * gx;
-    fy = s.fy_ext[i] + s.mass[i] * gy;
-    tq = s.torque_ext[i];
+    fx = s.mass[i] * gx + (s.external ? s.fx_ext[i] : 0.0);
+    fy = s.mass[i] * gy + (s.external ? s.fy_ext[i] : 0.0);
+    tq = s.external ? s.torque_ext[i] : 0.0;
     for (int k = 0; k < nt; ++k) {
       const double* a = base + std::size_t(3) * n * k;
       fx += a[i];
@@ -471,7 +471,7 @@ bool needs_rebuild(const Model& model, const State& s) {
 // step applied; with DRIFT the first half kick and the drift of the next step follow, and the
 // velocities the dashpots will see are predicted. Returns 1 when a grain left half the skin
 // (or became non-finite).
-template <bool KICK2, bool DRIFT>
+template <bool KICK2, bool DRIFT, bool EXT>
 int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double lim) {
   const double h = 0.5 * dt;
   const int n = int(size(s));
@@ -500,7 +500,12 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   for (int i = lo; i < hi; ++i) {
     if constexpr (KICK2) {
       // thread order: deterministic for a given thread count
-      double gx = ex[i] + m[i] * reduce.gx, gy = ey[i] + m[i] * reduce.gy, gt = et[i];
+      double gx = m[i] * reduce.gx, gy = m[i] * reduce.gy, gt = 0.0;
+      if constexpr (EXT) {
+        gx += ex[i];
+        gy += ey[i];
+        gt += et[i];
+      }
       for (int k = 0; k < reduce.nt; ++k) {
         const double* a = a0 + std::size_t(3) * n * k;
         gx += a[i];
@@ -535,7 +540,37 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   return moved;
 }
 
+namespace {
+void step_plain(const Model& model, State& s, long nsteps);
+}
+
 void step(const Model& model, State& s, long nsteps) {
+  if (s.wall_active.size() != model.walls.size()) s.wall_active.assign(model.walls.size(), 1);
+  while (nsteps > 0) {
+    // steps until the next timed wall removal
+    long chunk = nsteps;
+    for (std::size_t w = 0; w < model.walls.size(); ++w) {
+      if (!s.wall_active[w] || !std::isfinite(model.walls[w].remove_at_si)) continue;
+      const double wait = model.walls[w].remove_at_si - s.t_si;
+      const long k = wait <= 0 ? 0 : long(std::ceil(wait / model.dt_si - 1e-9));
+      chunk = std::min(chunk, k);
+    }
+    if (chunk == 0) {
+      for (std::size_t w = 0; w < model.walls.size(); ++w)
+        if (s.wall_active[w] && model.walls[w].remove_at_si <= s.t_si + 1e-9 * model.dt_si) {
+          s.wall_active[w] = 0;
+          s.contacts.valid = false;
+          s.forces_current = false;
+        }
+      continue;
+    }
+    step_plain(model, s, chunk);
+    nsteps -= chunk;
+  }
+}
+
+namespace {
+void step_plain(const Model& model, State& s, long nsteps) {
   const int n = int(size(s));
   const int T = model.threads;
   if (s.scratch.size() != std::size_t(3) * n * T) s.scratch.assign(std::size_t(3) * n * T, 0.0);
@@ -543,6 +578,7 @@ void step(const Model& model, State& s, long nsteps) {
   if (s.wall_active.size() != model.walls.size()) s.wall_active.assign(model.walls.size(), 1);
   if (nsteps <= 0) return;
   const double dt = model.dt_si;
+  const bool ext = s.external;
   const double lim = 0.25 * model.skin_si * model.skin_si;
   bool finite = true;
   long done = 0;
@@ -574,9 +610,12 @@ void step(const Model& model, State& s, long nsteps) {
     for (long k = 0; k <= nsteps; ++k) {
       const int par = int(k & 1);
       int local = 0;
-      if (k == 0) local = integrate<false, true>(s, reduce, lo, hi, dt, lim);
-      else if (k < nsteps) local = integrate<true, true>(s, reduce, lo, hi, dt, lim);
-      else integrate<true, false>(s, reduce, lo, hi, dt, lim);
+      if (k == 0) local = integrate<false, true, false>(s, reduce, lo, hi, dt, lim);
+      else if (k < nsteps)
+        local = ext ? integrate<true, true, true>(s, reduce, lo, hi, dt, lim)
+                    : integrate<true, true, false>(s, reduce, lo, hi, dt, lim);
+      else if (ext) integrate<true, false, true>(s, reduce, lo, hi, dt, lim);
+      else integrate<true, false, false>(s, reduce, lo, hi, dt, lim);
       if (local) {
 #pragma omp atomic update
         moved[par] |= local;
@@ -607,6 +646,7 @@ void step(const Model& model, State& s, long nsteps) {
     throw unstable_error("dem: a grain position became non-finite at t = " + fmt(s.t_si) +
                          " s; the time step is too large for the contact stiffness (raise grains.steps_per_contact)");
 }
+}  // namespace
 
 double kinetic_energy(const State& s) {
   double e = 0;

@@ -50,6 +50,7 @@ struct Wall {
   double ax_si = 0, ay_si = 0;  // first end point, m
   double bx_si = 0, by_si = 0;  // second end point, m
   std::string name;             // "floor", "left", "gate", ...
+  double remove_at_si = std::numeric_limits<double>::infinity();  // the wall vanishes at this time, s
 };
 
 // Everything fixed while stepping.
@@ -109,6 +110,7 @@ struct State {
   std::vector<double> inv_mass, inv_inertia;  // 1/mass, 1/inertia (set by make_state)
   std::vector<double> fx_ext, fy_ext;  // external force added every substep (e.g. fluid), N/m
   std::vector<double> torque_ext;      // external torque added every substep, N m/m
+  bool external = false;             // set true once fx_ext/fy_ext/torque_ext hold anything
   // per wall
   std::vector<char> wall_active;     // 1: the wall takes part in contacts
   ContactTable contacts;
@@ -124,8 +126,11 @@ State make_state(const Model& model, const std::vector<double>& x, const std::ve
                  const std::vector<double>& r);
 inline std::size_t size(const State& s) { return s.x.size(); }
 
-// Advance n time steps. External forces/torques in the state are held constant throughout.
+// Advance n time steps. External forces/torques in the state (used when state.external is
+// true) are held constant throughout.
 // Throws Error(Exit::unstable) when a grain position becomes non-finite.
+// A wall whose remove_at_si falls inside the n steps is switched off at the first step that
+// starts at or after that time.
 void step(const Model& model, State& state, long n = 1);
 // Switch a wall on or off (e.g. remove the gate at t = 0).
 void set_wall_active(const Model& model, State& state, const std::string& name, bool active);

@@ -53,6 +53,7 @@ TEST(Dem, FreeFallAndBuoyancyAndExternalForce) {
   EXPECT_NEAR(b.vy[0], -9.81 * (1 - 1000.0 / 2650.0) * b.t_si, 1e-9);
   // an external force held over the substeps
   dem::State e = dem::make_state(m, {0.0}, {0.0}, {1e-3});
+  e.external = true;
   e.fx_ext[0] = 2.0 * e.mass[0];
   e.torque_ext[0] = 3.0 * e.inertia[0];
   dem::step(m, e, 1000);
@@ -85,6 +86,20 @@ TEST(Dem, RemovedWallNoLongerHolds) {
   EXPECT_THROW(dem::set_wall_active(m, s, "gate", false), Error);
 }
 
+TEST(Dem, WallVanishesAtItsTime) {
+  std::vector<dem::Wall> walls = {{0.0, 0.0, 1.0, 0.0, "floor"}};
+  walls[0].remove_at_si = 0.05;
+  const dem::Model m = model_of(frictionless(), walls, -9.81);
+  dem::State s = dem::make_state(m, {0.5}, {0.5e-3}, {0.5e-3});
+  dem::step(m, s, long(0.04 / m.dt_si));
+  EXPECT_EQ(s.wall_active[0], 1);
+  EXPECT_NEAR(s.y[0], 0.5e-3, 1e-5);
+  dem::step(m, s, long(0.06 / m.dt_si));
+  EXPECT_EQ(s.wall_active[0], 0);
+  // free fall since t = 0.05 s (to within a step)
+  EXPECT_NEAR(s.vy[0], -9.81 * (s.t_si - 0.05), 9.81 * 2 * m.dt_si + 1e-3);
+}
+
 TEST(Dem, ContactsAndHashes) {
   const dem::Model m = model_of(dem::Material{});
   dem::State s = dem::make_state(m, {0.0, 0.999e-3, 5e-3}, {0.0, 0.0, 0.0}, {0.5e-3, 0.5e-3, 0.5e-3});
@@ -108,6 +123,7 @@ TEST(Dem, HistorySurvivesNeighbourListRebuilds) {
                                  1e-4, 1);
   const double r = 0.5e-3;
   dem::State s = dem::make_state(m, {0.0}, {r}, {r});
+  s.external = true;
   s.fx_ext[0] = 0.3 * s.mass[0] * 9.81;
   s.torque_ext[0] = s.fx_ext[0] * r;
   dem::step(m, s, 40000);
