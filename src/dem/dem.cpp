@@ -301,13 +301,8 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
   double* __restrict ax = acc;
   double* __restrict ay = acc + n;
   double* __restrict at = acc + 2 * n;
-  const double* x = s.x.data();
-  const double* y = s.y.data();
-  // velocities predicted at the end of the step (see step)
-  const double* vx = s.vpred.data();
-  const double* vy = vx + n;
-  const double* w = vx + 2 * n;
-  const double* r = s.radius.data();
+  // packed per grain (one cache line): x, y, predicted vx, vy, omega (see step), r
+  const double* __restrict H = s.vpred.data();
   const int* pi = c.pi.data();
   const int* pj = c.pj.data();
   const double* cn = c.cn.data();
@@ -331,11 +326,11 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
       }
       cur = i;
       sx = sy = st = 0;
-      xc = x[i], yc = y[i], vxc = vx[i], vyc = vy[i], rc = r[i], wrc = w[i] * r[i];
+      xc = H[8 * i + 0], yc = H[8 * i + 1], vxc = H[8 * i + 2], vyc = H[8 * i + 3], rc = H[8 * i + 5], wrc = H[8 * i + 4] * H[8 * i + 5];
     }
-    const double dx = x[j] - xc, dy = y[j] - yc;
+    const double dx = H[8 * j + 0] - xc, dy = H[8 * j + 1] - yc;
     const double d2 = dx * dx + dy * dy;
-    const double rs = rc + r[j];
+    const double rs = rc + H[8 * j + 5];
     if (d2 >= rs * rs) {
       xi[p] = 0.0;
       roll[p] = 0.0;
@@ -344,7 +339,7 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
       // within half a step of touching: the dashpot's share only
       const double d = std::sqrt(d2);
       const double nx = dx / d, ny = dy / d;
-      const double vn = (vxc - vx[j]) * nx + (vyc - vy[j]) * ny;
+      const double vn = (vxc - H[8 * j + 2]) * nx + (vyc - H[8 * j + 3]) * ny;
       const double fn = gap_dashpot(rs - d, vn, cn[p], dt);
       sx -= fn * nx;
       sy -= fn * ny;
@@ -355,11 +350,11 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
     const double inv = 1.0 / std::sqrt(d2);
     const double d = d2 * inv;
     const double nx = dx * inv, ny = dy * inv;
-    const double rvx = vxc - vx[j], rvy = vyc - vy[j];
+    const double rvx = vxc - H[8 * j + 2], rvy = vyc - H[8 * j + 3];
     const double vn = rvx * nx + rvy * ny;
-    const double vt = -rvx * ny + rvy * nx + (wrc + w[j] * r[j]);
-    const double r_eff = rolling ? rc * r[j] / rs : 0.0;
-    const ContactForce f = contact_law(rs - d, vn, vt, rolling ? w[i] - w[j] : 0.0, cn[p], kn, kt, mu, dt, xi[p],
+    const double vt = -rvx * ny + rvy * nx + (wrc + H[8 * j + 4] * H[8 * j + 5]);
+    const double r_eff = rolling ? rc * H[8 * j + 5] / rs : 0.0;
+    const ContactForce f = contact_law(rs - d, vn, vt, rolling ? H[8 * i + 4] - H[8 * j + 4] : 0.0, cn[p], kn, kt, mu, dt, xi[p],
                                        rolling, mu_r, r_eff, roll[p]);
     const double fx = -f.fn * nx - f.ft * ny;
     const double fy = -f.fn * ny + f.ft * nx;
@@ -368,7 +363,7 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
     st += rc * f.ft + f.mr;
     ax[j] -= fx;
     ay[j] -= fy;
-    at[j] += r[j] * f.ft - f.mr;
+    at[j] += H[8 * j + 5] * f.ft - f.mr;
   }
   if (cur >= 0) {
     ax[cur] += sx;
@@ -390,31 +385,31 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
       continue;
     }
     double cx, cy;
-    closest_on_wall(wall, x[i], y[i], cx, cy);
-    const double dx = cx - x[i], dy = cy - y[i];
+    closest_on_wall(wall, H[8 * i + 0], H[8 * i + 1], cx, cy);
+    const double dx = cx - H[8 * i + 0], dy = cy - H[8 * i + 1];
     const double d2 = dx * dx + dy * dy;
     if (d2 == 0.0) continue;
-    if (d2 >= r[i] * r[i]) {
+    if (d2 >= H[8 * i + 5] * H[8 * i + 5]) {
       wxi[p] = 0.0;
       wroll[p] = 0.0;
-      const double rb = r[i] + band;
+      const double rb = H[8 * i + 5] + band;
       if (d2 >= rb * rb) continue;
       const double d = std::sqrt(d2);
       const double nx = dx / d, ny = dy / d;
-      const double fn = gap_dashpot(r[i] - d, vx[i] * nx + vy[i] * ny, c.wcn[p], dt);
+      const double fn = gap_dashpot(H[8 * i + 5] - d, H[8 * i + 2] * nx + H[8 * i + 3] * ny, c.wcn[p], dt);
       ax[i] -= fn * nx;
       ay[i] -= fn * ny;
       continue;
     }
     const double d = std::sqrt(d2);
     const double nx = dx / d, ny = dy / d;
-    const double vn = vx[i] * nx + vy[i] * ny;
-    const double vt = -vx[i] * ny + vy[i] * nx + w[i] * r[i];
-    const ContactForce f = contact_law(r[i] - d, vn, vt, w[i], c.wcn[p], kn, kt, mu, dt, wxi[p], rolling, mu_r,
-                                       r[i], wroll[p]);
+    const double vn = H[8 * i + 2] * nx + H[8 * i + 3] * ny;
+    const double vt = -H[8 * i + 2] * ny + H[8 * i + 3] * nx + H[8 * i + 4] * H[8 * i + 5];
+    const ContactForce f = contact_law(H[8 * i + 5] - d, vn, vt, H[8 * i + 4], c.wcn[p], kn, kt, mu, dt, wxi[p], rolling, mu_r,
+                                       H[8 * i + 5], wroll[p]);
     ax[i] += -f.fn * nx - f.ft * ny;
     ay[i] += -f.fn * ny + f.ft * nx;
-    at[i] += r[i] * f.ft + f.mr;
+    at[i] += H[8 * i + 5] * f.ft + f.mr;
   }
 }
 
@@ -484,9 +479,7 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
   double* __restrict tq = s.torque.data();
-  double* __restrict vpx = s.vpred.data();
-  double* __restrict vpy = vpx + n;
-  double* __restrict vpw = vpx + 2 * n;
+  double* __restrict H = s.vpred.data();
   const double* __restrict x0 = s.contacts.x0.data();
   const double* __restrict y0 = s.contacts.y0.data();
   const double* __restrict im = s.inv_mass.data();
@@ -526,10 +519,12 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
       vy[i] = uy;
       w[i] = uw;
       // the dashpots see the velocity predicted at the end of the step, v(t) + dt a(t)
-      vpx[i] = ux + h * ax;
-      vpy[i] = uy + h * ay;
-      vpw[i] = uw + h * aw;
       const double nx = x[i] + dt * ux, ny = y[i] + dt * uy;
+      H[8 * i] = nx;
+      H[8 * i + 1] = ny;
+      H[8 * i + 2] = ux + h * ax;
+      H[8 * i + 3] = uy + h * ay;
+      H[8 * i + 4] = uw + h * aw;
       x[i] = nx;
       y[i] = ny;
       th[i] += dt * uw;
@@ -574,7 +569,7 @@ void step_plain(const Model& model, State& s, long nsteps) {
   const int n = int(size(s));
   const int T = model.threads;
   if (s.scratch.size() != std::size_t(3) * n * T) s.scratch.assign(std::size_t(3) * n * T, 0.0);
-  if (s.vpred.size() != std::size_t(3) * n) s.vpred.assign(std::size_t(3) * n, 0.0);
+  if (s.vpred.size() != std::size_t(8) * n) s.vpred.assign(std::size_t(8) * n, 0.0);
   if (s.wall_active.size() != model.walls.size()) s.wall_active.assign(model.walls.size(), 1);
   if (nsteps <= 0) return;
   const double dt = model.dt_si;
@@ -583,9 +578,6 @@ void step_plain(const Model& model, State& s, long nsteps) {
   bool finite = true;
   long done = 0;
   int moved[2] = {0, 0};  // any grain beyond half the skin, by step parity (shared)
-  double* vpx = s.vpred.data();
-  double* vpy = vpx + n;
-  double* vpw = vpx + 2 * n;
 #pragma omp parallel num_threads(T)
   {
     const int nt = omp_get_num_threads();
@@ -595,9 +587,15 @@ void step_plain(const Model& model, State& s, long nsteps) {
 #pragma omp single
       {
         if (needs_rebuild(model, s)) rebuild(model, s);
-        std::copy(s.vx.begin(), s.vx.end(), vpx);
-        std::copy(s.vy.begin(), s.vy.end(), vpy);
-        std::copy(s.omega.begin(), s.omega.end(), vpw);
+        double* H = s.vpred.data();
+        for (int i = 0; i < n; ++i) {
+          H[8 * i] = s.x[i];
+          H[8 * i + 1] = s.y[i];
+          H[8 * i + 2] = s.vx[i];
+          H[8 * i + 3] = s.vy[i];
+          H[8 * i + 4] = s.omega[i];
+          H[8 * i + 5] = s.radius[i];
+        }
       }
       contact_phase(model, s);
 #pragma omp for schedule(static)

@@ -115,7 +115,8 @@ struct State {
   std::vector<char> wall_active;     // 1: the wall takes part in contacts
   ContactTable contacts;
   std::vector<double> scratch;       // per-thread force accumulators (3 n threads)
-  std::vector<double> vpred;         // velocities predicted at the step end for the dashpots (3 n)
+  std::vector<double> vpred;         // hot copy for the contact kernel, per grain x, y, the velocity
+                                     // predicted at the step end (vx, vy, omega), r, 2 pad  (8 n)
   double t_si = 0.0;                 // time, s
   long step = 0;                     // steps taken
   bool forces_current = false;       // fx/fy/torque belong to the current positions
