@@ -292,12 +292,13 @@ inline ContactForce contact_law(double delta, double vn, double vt, double w_rel
 }
 
 // forces of all contacts into the per-thread accumulators; called inside a parallel region
-void accumulate_contacts(const Model& model, State& s, double* acc, int n) {
+// dt: the time the springs advance by (0 re-evaluates the forces of the current state)
+void accumulate_contacts(const Model& model, State& s, double* acc, int n, double dt) {
   const ContactTable& c = s.contacts;
   const Material& mat = model.material;
-  const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, dt = model.dt_si, mu_r = mat.mu_roll;
+  const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, mu_r = mat.mu_roll;
   const bool rolling = mu_r > 0;
-  const double band = 0.5 * kBandSpeed * dt;  // gap within which a dashpot share may act
+  const double band = 0.5 * kBandSpeed * model.dt_si;  // gap within which a dashpot share may act
   double* __restrict ax = acc;
   double* __restrict ay = acc + n;
   double* __restrict at = acc + 2 * n;
@@ -438,11 +439,11 @@ Reducer make_reducer(const Model& model, const State& s, int nt) {
 }
 
 // contact forces of the current positions into this thread's accumulator; ends with a barrier
-void contact_phase(const Model& model, State& s) {
+void contact_phase(const Model& model, State& s, double dt) {
   const int n = int(size(s));
   double* acc = s.scratch.data() + std::size_t(3) * n * omp_get_thread_num();
   std::fill(acc, acc + 3 * n, 0.0);  // only this thread writes its accumulator
-  accumulate_contacts(model, s, acc, n);
+  accumulate_contacts(model, s, acc, n, dt);
 #pragma omp barrier
 }
 
@@ -597,7 +598,7 @@ void step_plain(const Model& model, State& s, long nsteps) {
           H[8 * i + 5] = s.radius[i];
         }
       }
-      contact_phase(model, s);
+      contact_phase(model, s, 0.0);  // forces of the present state: springs do not advance
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) reduce(s, i, s.fx[i], s.fy[i], s.torque[i]);
     }
@@ -630,7 +631,7 @@ void step_plain(const Model& model, State& s, long nsteps) {
       if (!finite) break;
       // every thread has read moved[par]; the other parity is reset for the next step
       if (omp_get_thread_num() == 0) moved[1 - par] = 0;
-      contact_phase(model, s);
+      contact_phase(model, s, dt);
 #pragma omp single nowait
       ++done;
     }
