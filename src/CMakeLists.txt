@@ -27,7 +27,7 @@ runout_module(coupling
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
-          scenario/submerged.cpp scenario/frames.cpp
+          scenario/submerged.cpp scenario/frames.cpp scenario/observe.cpp
   DEPS core lbm dem coupling setup analysis snapshot)
 runout_module(io
   SOURCES io/files.cpp

@@ -20,6 +20,7 @@ Coupled::Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, 
     throw std::invalid_argument("coupling: the DEM step " + fmt(model.dt_si) + " s must divide the LBM step " +
                                 fmt(p_.units.dt) + " s");
   discs_.resize(dem::size(state));
+  state_.external = true;  // the DEM adds fx_ext, fy_ext, torque_ext from now on
   place_discs();
   // the mass with the grains in place is the mass to keep
   if (p_.hold_mass_every > 0) fluid_.hold_mass(p_.hold_mass_every);

@@ -6,6 +6,7 @@
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
 #include "dem/dem.hpp"
+#include "scenario/observe.hpp"
 #include "scenario/submerged.hpp"
 #include "setup/column.hpp"
 
@@ -59,60 +60,26 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const F
                       ")" + (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
   if (progress) progress(res.notes.back());
 
-  double m_mean = 0, d_mean = 0;
-  for (std::size_t i = 0; i < dem::size(s); ++i) {
-    m_mean += s.mass[i] / double(res.grains);
-    d_mean += 2 * s.radius[i] / double(res.grains);
-  }
-  const double ke_rest = c.run.rest_ke * m_mean * setup::g_si * d_mean;
   const double t_end = c.run.t_end * res.tau_c;
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
-  res.series.file = "series.csv";
-  res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy"};
-  auto sample = [&]() {
-    const auto contacts = dem::contact_pairs(model, s);
-    const analysis::Front f = analysis::runout_front(s.x, s.radius, contacts, 3);
-    const double lf = f.grain >= 0 ? f.position : 0.0;
-    res.final_runout_si = lf;
-    res.final_runout_normalized = (lf - L) / L;
-    res.series.rows.push_back({s.t_si, s.t_si / res.tau_c, lf, (lf - L) / L, dem::kinetic_energy(s)});
-  };
-  sample();
-  // snapshots for the recorder: grains only, in a window of 3 L_i x 2 H_i
-  const auto layers = initial_layers(dep.y, dep.height_si);
-  double next_frame = 0;
-  auto frame = [&]() {
-    if (!frames || s.t_si < next_frame - 0.5 * model.dt_si) return;
-    auto snap = std::make_shared<snapshot::Snapshot>();
-    copy_grains(s, layers, snap->grains);
-    snap->domain = {0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
-    snap->t = s.t_si;
-    snap->t_tau = s.t_si / res.tau_c;
-    snap->tau_c = res.tau_c;
-    snap->runout = res.final_runout_si;
-    snap->length_initial = L;
-    snap->height_initial = dep.height_si;
-    snap->step = res.steps;
-    snap->slope_deg = c.bed.slope_deg;
-    snap->submerged = false;
-    snap->title = "dry collapse, L_i = " + fmt(L) + " m, " + std::to_string(res.grains) + " grains";
-    if (!frames(std::move(snap))) throw io_error("the frame recorder stopped");
-    next_frame += c.output.frame_every * res.tau_c;
-  };
-  frame();
+  // grains only, in a window of 3 L_i x 2 H_i
+  Observer obs(c, dep, model, res, frames, false);
+  const snapshot::Extent window{0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
+  obs.sample(s, s.t_si);
+  obs.frame(s, s.t_si, res.steps, window);
   double next_report = 0.5;
   while (s.t_si < t_end - 0.5 * model.dt_si) {
     const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
     dem::step(model, s, n);
     res.steps += n;
-    sample();
-    frame();
+    obs.sample(s, s.t_si);
+    obs.frame(s, s.t_si, res.steps, window);
     if (progress && s.t_si / res.tau_c >= next_report) {
       progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");
       next_report += 0.5;
     }
-    if (s.t_si > res.tau_c && c.run.rest_ke > 0 && res.series.rows.back()[4] / double(res.grains) < ke_rest) {
+    if (obs.at_rest(s.t_si)) {
       res.at_rest = true;
       break;
     }

@@ -1,5 +1,7 @@
 #include "scenario/submerged.hpp"
 
+#include "scenario/observe.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -140,7 +142,6 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
 
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const FrameSink& frames) {
-  const double L = dep.length_si;
   SubmergedSystem sys(c, dep);
   const FluidDomain& fd = sys.domain;
   const dem::Model& model = sys.model;
@@ -166,48 +167,13 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   dem::set_wall_active(model, s, "gate", false);
   const double t0 = s.t_si;
 
-  double m_mean = 0, d_mean = 0;
-  for (std::size_t i = 0; i < dem::size(s); ++i) {
-    m_mean += s.mass[i] / double(res.grains);
-    d_mean += 2 * s.radius[i] / double(res.grains);
-  }
-  const double ke_rest = c.run.rest_ke * m_mean * setup::g_si * d_mean;
-  res.series.file = "series.csv";
-  res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy", "mass_corrected"};
-  auto sample = [&]() {
-    const auto contacts = dem::contact_pairs(model, s);
-    const analysis::Front f = analysis::runout_front(s.x, s.radius, contacts, 3);
-    const double lf = f.grain >= 0 ? f.position : 0.0, t = s.t_si - t0;
-    res.final_runout_si = lf;
-    res.final_runout_normalized = (lf - L) / L;
-    res.series.rows.push_back({t, t / tau_c, lf, (lf - L) / L, dem::kinetic_energy(s), fluid->mass_corrected() / mass0});
-  };
-  sample();
-  // snapshots for the recorder: grains and the fluid fields (at most ~2000 nodes across)
-  const auto layers = initial_layers(dep.y, dep.height_si);
+  Observer obs(c, dep, model, res, frames, true, {"mass_corrected"});
+  const snapshot::Extent window{0.0, 0.0, fd.length_si, fd.height_si};
+  // the fluid fields of the snapshots: at most ~2000 nodes across
   const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
-  double next_frame = 0;
-  auto frame = [&](long lbm_step) {
-    const double t = s.t_si - t0;
-    if (!frames || t < next_frame - 0.5 * fd.units.dt) return;
-    auto snap = std::make_shared<snapshot::Snapshot>();
-    copy_grains(s, layers, snap->grains);
-    fill_fields(sys, c, dep.height_si, field_stride, snap->field);
-    snap->domain = {0.0, 0.0, fd.length_si, fd.height_si};
-    snap->t = t;
-    snap->t_tau = t / tau_c;
-    snap->tau_c = tau_c;
-    snap->runout = res.final_runout_si;
-    snap->length_initial = L;
-    snap->height_initial = dep.height_si;
-    snap->step = lbm_step;
-    snap->slope_deg = c.bed.slope_deg;
-    snap->submerged = true;
-    snap->title = "submerged collapse, L_i = " + fmt(L) + " m, " + std::to_string(res.grains) + " grains";
-    if (!frames(std::move(snap))) throw io_error("the frame recorder stopped");
-    next_frame += c.output.frame_every * tau_c;
-  };
-  frame(0);
+  const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
+  obs.sample(s, 0.0, {0.0});
+  obs.frame(s, 0.0, 0, window, fields);
   const auto wall0 = std::chrono::steady_clock::now();
   long done = 0;
   double next_report = 0.5;
@@ -216,22 +182,22 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
     coupled.step(n);
     done += n;
     res.steps += n * fd.substeps;
-    sample();
-    frame(done);
+    const double t = s.t_si - t0;
+    obs.sample(s, t, {fluid->mass_corrected() / mass0});
+    obs.frame(s, t, done, window, fields);
     if (!fluid->finite())
       throw unstable_error("submerged collapse: the fluid went non-finite at LBM step " + std::to_string(done) +
-                           " (t = " + fmt(res.series.rows.back()[1]) + " tau_c)");
-    const double t_tc = res.series.rows.back()[1];
-    if (progress && t_tc >= next_report) {
+                           " (t = " + fmt(t / tau_c) + " tau_c)");
+    if (progress && t / tau_c >= next_report) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double mlups = double(fd.nx) * fd.ny * done / wall / 1e6;
-      progress("submerged collapse: t = " + fmt(std::round(t_tc * 100) / 100) + " tau_c, runout " +
+      progress("submerged collapse: t = " + fmt(std::round(t / tau_c * 100) / 100) + " tau_c, runout " +
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
                fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
                fmt(std::round(wall / done * (total - done))) + " s");
       next_report += 0.5;
     }
-    if (t_tc > 1.0 && c.run.rest_ke > 0 && res.series.rows.back()[4] / double(res.grains) < ke_rest) {
+    if (obs.at_rest(t)) {
       res.at_rest = true;
       break;
     }

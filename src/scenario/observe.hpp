@@ -1,0 +1,44 @@
+// What a collapse run records as it goes, dry or submerged alike: series rows (runout,
+// kinetic energy), the rest check on the main mass, and snapshots for the frame recorder.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "dem/dem.hpp"
+#include "scenario/collapse.hpp"
+#include "scenario/frames.hpp"
+#include "setup/column.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace runout::scenario {
+
+class Observer {
+ public:
+  // extra_columns: series columns after t, t_over_tau_c, runout, runout_normalized,
+  // kinetic_energy (e.g. the fluid's)
+  Observer(const Config& c, const setup::Deposit& dep, const dem::Model& model, CollapseResult& res,
+           const FrameSink& frames, bool submerged, std::vector<std::string> extra_columns = {});
+
+  // a series row at time t (since the gate vanished); updates the runout of the result
+  void sample(dem::State& s, double t, const std::vector<double>& extra = {});
+  // after 1 tau_c: the main mass's mean kinetic energy per grain below run.rest_ke m g d
+  bool at_rest(double t) const;
+  // a snapshot when the next frame time is due; `fields` fills the fluid grid (or nothing)
+  void frame(const dem::State& s, double t, long step, const snapshot::Extent& domain,
+             const std::function<void(snapshot::FieldGrid&)>& fields = nullptr);
+
+ private:
+  const Config& c_;
+  const dem::Model& model_;
+  CollapseResult& res_;
+  FrameSink frames_;
+  bool submerged_;
+  double length_, height_, gap_, ke_rest_;
+  double ke_main_ = 0, next_frame_ = 0;
+  std::vector<std::uint16_t> layers_;
+  std::vector<int> sizes_;
+};
+
+}  // namespace runout::scenario
