@@ -7,7 +7,9 @@ add_executable(unit_tests
   unit/test_dem.cpp unit/test_analysis.cpp unit/test_setup.cpp)
 target_link_libraries(unit_tests PRIVATE runout_core runout_lbm runout_dem runout_setup runout_analysis GTest::gtest_main)
 runout_include_view(unit_tests test_unit core lbm dem setup analysis)
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# OMP_WAIT_POLICY=passive: threaded tests sleep at barriers instead of spinning, so a busy
+# machine (ctest -j, other jobs) does not starve them; results do not depend on it
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=passive" DISCOVERY_TIMEOUT 60)
 
 # validation cases through the command line, labelled `validation`
 function(runout_validation name)
