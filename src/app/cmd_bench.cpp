@@ -94,8 +94,7 @@ int bench_lbm(const BenchArgs& a) {
 int bench_dem(const BenchArgs& a) {
   Config c = default_config({"fluid.enabled=false"});
   c.run.threads = a.threads;
-  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
-  const double mean_area = std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0));
+  const double mean_area = setup::mean_grain_area(c);
   c.column.area = double(a.grains > 0 ? a.grains : 10000) * mean_area / 0.84;
   c.column.aspect_ratio = 0.2;
   const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
@@ -142,8 +141,7 @@ int bench_coupled(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2000x1000" : a.size);
   Config c = default_config({"fluid.enabled=true"});
   c.run.threads = a.threads;
-  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
-  const double mean_area = std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0));
+  const double mean_area = setup::mean_grain_area(c);
   // a column of aspect ratio 0.5 fits the lattice with room to collapse
   c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
   c.column.aspect_ratio = 0.5;

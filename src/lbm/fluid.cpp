@@ -102,6 +102,19 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vecto
   }
 }
 
+// density and momentum of the nine (shifted) populations get(0..8)
+template <class Get>
+inline void sum_moments(Get&& get, double& rho, double& jx, double& jy) {
+  rho = 1;
+  jx = jy = 0;
+  for (int k = 0; k < Q; ++k) {
+    const double g = get(k);
+    rho += g;
+    jx += g * cx[k];
+    jy += g * cy[k];
+  }
+}
+
 template <class T>
 class FluidT final : public Fluid {
  public:
@@ -168,13 +181,8 @@ class FluidT final : public Fluid {
       for (int x = 0; x < nx; ++x) {
         const auto i = geo_.index(x, y);
         if (!geo_.is_fluid(i)) continue;
-        double rho = 1, jx = 0, jy = 0;
-        for (int k = 0; k < Q; ++k) {
-          const double g = in_slot(k, i);
-          rho += g;
-          jx += g * cx[k];
-          jy += g * cy[k];
-        }
+        double rho, jx, jy;
+        sum_moments([&](int k) { return double(in_slot(k, i)); }, rho, jx, jy);
         const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
         m.rho[o] = rho;
         m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
@@ -396,14 +404,9 @@ class FluidT final : public Fluid {
       const double rho = count ? rho_sum / count : 1.0;
       double neq[Q] = {0};
       if (nb >= 0) {
-        double f[Q], r = 1, jx = 0, jy = 0;
-        for (int m = 0; m < Q; ++m) {
-          f[m] = in_slot(m, nb);
-          r += f[m];
-          jx += f[m] * cx[m];
-          jy += f[m] * cy[m];
-        }
-        for (int m = 0; m < Q; ++m) neq[m] = f[m] + w[m] - equilibrium(m, r, jx / r, jy / r);
+        double r, jx, jy;
+        sum_moments([&](int m) { return double(in_slot(m, nb)); }, r, jx, jy);
+        for (int m = 0; m < Q; ++m) neq[m] = in_slot(m, nb) + w[m] - equilibrium(m, r, jx / r, jy / r);
       }
       for (int m = 0; m < Q; ++m) in_slot(m, p) = T(equilibrium(m, rho, ux, uy) - w[m] + neq[m]);
     }
@@ -469,13 +472,8 @@ class FluidT final : public Fluid {
         case Node::pressure: {
           // anti-bounce-back (Ginzburg, Verhaeghe & d'Humieres 2008):
           // f_j = -f*_i + 2 w_i rho_w [1 + (c_i.u)^2 / (2 c_s^4) - u^2 / (2 c_s^2)]
-          double rho = 1, jx = 0, jy = 0;
-          for (int k = 0; k < Q; ++k) {
-            const double g = post(k, x);
-            rho += g;
-            jx += g * cx[k];
-            jy += g * cy[k];
-          }
+          double rho, jx, jy;
+          sum_moments([&](int k) { return double(post(k, x)); }, rho, jx, jy);
           const double ux = jx / rho, uy = jy / rho, cu = cx[i] * ux + cy[i] * uy;
           const double feq2 = 2.0 * w[i] * L.rho * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
           value = T(-(double(post(i, x)) + w[i]) + feq2 - w[i]);

@@ -78,9 +78,7 @@ std::string collapse_plan(const Config& c) {
   check_collapse_config(c);
   const setup::ColumnSize cs = setup::column_size(c);
   const double L = cs.length_si, H = cs.height_si, tau_c = std::sqrt(H / setup::g_si);
-  const double r0 = c.grains.r_min, r1 = c.grains.r_max;
-  const double mean_area = r1 > r0 ? M_PI * (r1 * r1 * r1 - r0 * r0 * r0) / (3.0 * (r1 - r0)) : M_PI * r0 * r0;
-  const double grains = 0.84 * L * H / mean_area;
+  const double grains = 0.84 * L * H / setup::mean_grain_area(c);
   std::string out = "column L_i = " + fmt(L) + " m, H_i = " + fmt(H) + " m, about " + fmt(std::round(grains)) +
                     " grains, tau_c = " + fmt(tau_c) + " s, t_end = " + fmt(c.run.t_end) + " tau_c";
   const double dem_steps = c.run.t_end * tau_c / setup::dem_time_step(c);

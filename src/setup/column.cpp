@@ -105,6 +105,8 @@ dem::Material material(const Config& c) {
 double dem_time_step(const Config& c) { return dem::time_step(material(c), c.grains.r_min, c.grains.steps_per_contact); }
 double dem_skin(const Config& c) { return c.grains.skin * c.grains.r_max; }
 
+double mean_grain_area(const Config& c) { return mean_disc_area(c.grains.r_min, c.grains.r_max); }
+
 std::vector<dem::Wall> column_walls(double length_si, double wall_height_si, double floor_length_si) {
   return {{0.0, 0.0, floor_length_si, 0.0, "floor"},
           {0.0, 0.0, 0.0, wall_height_si, "left"},

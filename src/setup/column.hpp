@@ -20,6 +20,9 @@ struct ColumnSize {
 };
 ColumnSize column_size(const Config& c);
 
+// Mean disc area pi <r^2> of radii uniform in [grains.r_min, grains.r_max], m^2.
+double mean_grain_area(const Config& c);
+
 // DEM material of the [grains] section.
 dem::Material material(const Config& c);
 // DEM time step of the [grains] section (t_c / grains.steps_per_contact), s.
