@@ -315,21 +315,22 @@ class FluidT final : public Fluid {
   }
 
   // links from fluid nodes into the discs, with the wall distance q along the link; each
-  // thread builds the links of a contiguous range of discs, joined in disc order
+  // thread builds (and the pass later walks) the links of a contiguous range of discs
   void build_disc_links() {
     const std::int64_t nd = static_cast<std::int64_t>(discs_.size());
     const int nt = std::max(1, std::min<int>(p_.threads, int(nd / 64) + 1));
-    std::vector<std::vector<DiscLink>> part(nt);
-    std::vector<std::vector<std::int64_t>> count(nt);
+    parts_.resize(std::size_t(nt));
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
-      const std::int64_t n0 = nd * t / nt, n1 = nd * (t + 1) / nt;
-      auto& out = part[t];
-      auto& cnt = count[t];
+      LinkPart& part = parts_[std::size_t(t)];
+      part.disc0 = nd * t / nt;
+      const std::int64_t n1 = nd * (t + 1) / nt;
+      part.links.clear();  // keeps its capacity: no allocation once the run has settled
+      part.begin.clear();
       const std::int64_t stride = geo_.stride();
-      for (std::int64_t n = n0; n < n1; ++n) {
-        const std::size_t before = out.size();
+      for (std::int64_t n = part.disc0; n < n1; ++n) {
+        part.begin.push_back(std::int64_t(part.links.size()));
         const Disc& d = discs_[n];
         const std::int32_t id = std::int32_t(n);
         const double hi = d.r + 1.5;
@@ -353,21 +354,11 @@ class FluidT final : public Fluid {
             l.uwy = float(d.uy + d.omega * bx);
             l.bx = float(bx);
             l.by = float(by);
-            out.push_back(l);
+            part.links.push_back(l);
           }
         });
-        cnt.push_back(std::int64_t(out.size() - before));
       }
-    }
-    olinks_.clear();
-    olink_begin_.assign(discs_.size() + 1, 0);
-    std::int64_t n = 0;
-    for (int t = 0; t < nt; ++t) {
-      for (auto c : count[t]) {
-        olink_begin_[n + 1] = olink_begin_[n] + c;
-        ++n;
-      }
-      olinks_.insert(olinks_.end(), part[t].begin(), part[t].end());
+      part.begin.push_back(std::int64_t(part.links.size()));
     }
     disc_forces_.assign(discs_.size(), DiscForce{});
   }
@@ -489,14 +480,17 @@ class FluidT final : public Fluid {
       else f_[i][x + off_[i]] = value;
     }
     if (discs_.empty()) return;
-    // disc by disc: its links in order, its force summed as it goes (deterministic whatever
-    // the thread count)
-    const std::int64_t nd = static_cast<std::int64_t>(discs_.size());
-#pragma omp parallel for schedule(static) num_threads(p_.threads) if (olinks_.size() > 4096)
-    for (std::int64_t n = 0; n < nd; ++n) {
+    // disc by disc: its links in order, its force summed as it goes (the same whatever the
+    // thread count, since a disc's links do not depend on how the discs are shared out)
+    const int np = int(parts_.size());
+#pragma omp parallel for schedule(static) num_threads(np)
+    for (int t = 0; t < np; ++t) {
+    const LinkPart& part = parts_[std::size_t(t)];
+    const std::int64_t nd = static_cast<std::int64_t>(part.begin.size()) - 1;
+    for (std::int64_t k = 0; k < nd; ++k) {
       double fx_sum = 0, fy_sum = 0, t_sum = 0;
-      for (std::int64_t l = olink_begin_[n]; l < olink_begin_[n + 1]; ++l) {
-        const DiscLink& L = olinks_[l];
+      for (std::int64_t l = part.begin[k]; l < part.begin[k + 1]; ++l) {
+        const DiscLink& L = part.links[l];
         const int i = L.dir, j = opp[i];
         const std::int64_t x = L.node;
         const double fi = post(i, x), q = L.q;
@@ -521,7 +515,8 @@ class FluidT final : public Fluid {
         fy_sum += fy;
         t_sum += L.bx * fy - L.by * fx;
       }
-      disc_forces_[n] = {fx_sum, fy_sum, t_sum};
+      disc_forces_[part.disc0 + k] = {fx_sum, fy_sum, t_sum};
+    }
     }
   }
 
@@ -534,8 +529,13 @@ class FluidT final : public Fluid {
     float bx, by;         // crossing point relative to the disc centre
   };
   std::vector<Disc> discs_;
-  std::vector<DiscLink> olinks_;            // grouped by disc
-  std::vector<std::int64_t> olink_begin_;   // first link of each disc (n_discs + 1)
+  // the links of a contiguous range of discs, from disc0 on
+  struct LinkPart {
+    std::int64_t disc0 = 0;
+    std::vector<DiscLink> links;      // grouped by disc
+    std::vector<std::int64_t> begin;  // first link of each disc, and the end
+  };
+  std::vector<LinkPart> parts_;
   std::vector<DiscForce> disc_forces_;
   std::vector<std::int32_t> owner_;   // padded: index of the disc covering the node, or -1
 
