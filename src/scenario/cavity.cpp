@@ -142,20 +142,24 @@ CaseResult run_cavity(const Config& c, const ProgressFn& progress) {
     }
   }
   const double cxv = (vx + 0.5) / n, cyv = (vy + 0.5) / n;
-  if (reference) {
-    // Ghia et al.: (0.6172, 0.7344); the node grid resolves 1/n
-    const double tol = std::max(0.01, 1.0 / n);
-    r.metrics.push_back(compare("vortex_x", cxv, 0.6172, tol));
-    r.metrics.push_back(compare("vortex_y", cyv, 0.7344, tol));
-  }
+  // primary vortex centre, Ghia et al. 1982 Table V: Re 100 (0.6172, 0.7344), Re 400
+  // (0.5547, 0.6055), Re 1000 (0.5313, 0.5625); the node grid resolves 1/n
+  struct Vortex {
+    double re, x, y;
+  };
+  for (const Vortex& v : {Vortex{100, 0.6172, 0.7344}, Vortex{400, 0.5547, 0.6055}, Vortex{1000, 0.5313, 0.5625}})
+    if (std::abs(c.cavity.re - v.re) < 1e-9) {
+      const double tol = std::max(0.01, 1.0 / n);
+      r.metrics.push_back(compare("vortex_x", cxv, v.x, tol));
+      r.metrics.push_back(compare("vortex_y", cyv, v.y, tol));
+    }
   const double drift = (fluid->total_mass() - mass0) / mass0;
   r.metrics.push_back(bound("mass_drift", drift, mass_tolerance(c)));
   r.notes.push_back("lattice " + std::to_string(n) + "x" + std::to_string(n) + ", Re " + fmt(c.cavity.re) +
                     ", tau " + fmt(tau) + ", " + c.fluid.collision + ", " + c.fluid.precision + ", " +
                     std::to_string(fluid->steps()) + " steps, residual " + fmt(residual));
-  r.notes.push_back("max |u - Ghia| " + fmt(err_u) + ", max |v - Ghia| " + fmt(err_v) +
-                    (reference ? "" : " (Ghia's Re = 100 table; no reference at this Re)") +
-                    ", vortex centre (" + fmt(cxv) + ", " + fmt(cyv) + "), relative mass drift " + fmt(drift));
+  r.notes.push_back((reference ? "max |u - Ghia| " + fmt(err_u) + ", max |v - Ghia| " + fmt(err_v) + ", " : "") +
+                    "vortex centre (" + fmt(cxv) + ", " + fmt(cyv) + "), relative mass drift " + fmt(drift));
   return r;
 }
 
