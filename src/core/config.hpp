@@ -54,6 +54,7 @@ struct FluidConfig {
   double dx = 1.0e-4;                 // lattice spacing, m
   double tau = 0.504;                 // relaxation time (lattice units); sets dt
   double hydro_radius = 0.8;          // fraction of the grain radius seen by the fluid
+  std::string coupling = "ibb";       // grains in the fluid: "ibb" (interpolated bounce-back) or "psm"
   std::string collision = "trt";      // "trt", "mrt" or "bgk"
   double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
   double smagorinsky = 0.0;           // Smagorinsky constant C_s (0 = no LES)
@@ -230,6 +231,8 @@ void describe(Config& c, V& v) {
   v("fluid.tau", c.fluid.tau, range("", "relaxation time in lattice units (sets dt)", 0.5, 10.0, true, false));
   v("fluid.hydro_radius", c.fluid.hydro_radius,
     range("", "fraction of the grain radius seen by the fluid", 0.0, 1.0, true, false));
+  v("fluid.coupling", c.fluid.coupling,
+    choice("grains in the fluid: interpolated bounce-back links or partially saturated cells", {"ibb", "psm"}));
   v("fluid.collision", c.fluid.collision, choice("collision operator", {"trt", "mrt", "bgk"}));
   v("fluid.magic", c.fluid.magic, pos("", "TRT magic parameter Lambda (3/16: exact walls for Poiseuille)"));
   v("fluid.smagorinsky", c.fluid.smagorinsky,

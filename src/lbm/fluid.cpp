@@ -139,6 +139,7 @@ class FluidT final : public Fluid {
     for (long s = 0; s < n; ++s) {
       const bool odd = (steps_ & 1) != 0;
       dispatch(odd);
+      if (!psm_.empty()) psm_sweep(odd);
       boundary_pass(odd);
       ++steps_;
       if (hold_every_ > 0 && steps_ % hold_every_ == 0) correct_mass();
@@ -180,7 +181,7 @@ class FluidT final : public Fluid {
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
         const auto i = geo_.index(x, y);
-        if (!geo_.is_fluid(i)) continue;
+        if (!geo_.is_fluid(i) && geo_.type_at(i) != Node::partial) continue;
         double rho, jx, jy;
         sum_moments([&](int k) { return double(in_slot(k, i)); }, rho, jx, jy);
         const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
@@ -206,6 +207,11 @@ class FluidT final : public Fluid {
         for (int k = 0; k < Q; ++k) rho += in_slot(k, i);
         mass += rho;
       }
+    for (const auto& n : psm_) {
+      double rho = 1;
+      for (int k = 0; k < Q; ++k) rho += in_slot(k, n.node);
+      mass += rho;
+    }
     return mass;
   }
 
@@ -249,6 +255,10 @@ class FluidT final : public Fluid {
   }
 
   void set_discs(const std::vector<Disc>& discs) override {
+    if (p_.psm) {
+      set_discs_psm(discs);
+      return;
+    }
     if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
     std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
     // incremental when every disc is still there and moved less than a cell: only the nodes
@@ -291,6 +301,84 @@ class FluidT final : public Fluid {
   }
 
   const std::vector<DiscForce>& disc_forces() const override { return disc_forces_; }
+
+  // PSM: the nodes each disc overlaps, with their weight B and the solid's velocity there
+  void set_discs_psm(const std::vector<Disc>& discs) {
+    for (const auto& n : psm_) geo_.set_partial(n.node, false);
+    psm_.clear();
+    if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
+    const double tau = p_.tau;
+    const std::int64_t stride = geo_.stride();
+    for (std::size_t n = 0; n < discs.size(); ++n) {
+      const Disc& d = discs[n];
+      for_box(d, 1, [&](std::int64_t p, double dist2) {
+        // solid fraction of the cell: linear in the distance across the edge
+        const double eps = std::clamp(d.r + 0.5 - std::sqrt(dist2), 0.0, 1.0);
+        if (eps <= 0 || geo_.type_at(p) != Node::fluid) return;  // walls, or another disc's node
+        geo_.set_partial(p, true);
+        const double rx = double(p % stride - 1) - d.x, ry = double(p / stride - 1) - d.y;
+        PsmNode m;
+        m.node = p;
+        m.disc = std::int32_t(n);
+        m.b = eps * (tau - 0.5) / ((1 - eps) + (tau - 0.5));  // Noble & Torczynski's weight
+        m.usx = d.ux - d.omega * ry;
+        m.usy = d.uy + d.omega * rx;
+        m.rx = rx;
+        m.ry = ry;
+        psm_.push_back(m);
+      });
+    }
+    geo_.refresh();
+    discs_ = discs;
+    psm_force_.resize(psm_.size());
+    disc_forces_.assign(discs_.size(), DiscForce{});
+  }
+
+  // collide and stream the PSM nodes (the sweep skipped them): f* = f + (1 - B) O_fluid + B O_s,
+  // O_s,i = [f_opp(i) - f_eq,opp(i)(rho, u)] - [f_i - f_eq,i(rho, u_s)]; the disc receives
+  // -sum B O_s,i c_i (TRT for O_fluid whatever fluid.collision)
+  void psm_sweep(bool odd) {
+    const double wp = 1.0 / p_.tau, wm = 1.0 / (0.5 + p_.magic / (p_.tau - 0.5));
+    const std::int64_t nn = static_cast<std::int64_t>(psm_.size());
+#pragma omp parallel for schedule(static) num_threads(p_.threads) if (nn > 4096)
+    for (std::int64_t m = 0; m < nn; ++m) {
+      const PsmNode& N = psm_[m];
+      const std::int64_t i = N.node;
+      double g[Q], out[Q];
+      for (int k = 0; k < Q; ++k) g[k] = odd ? f_[opp[k]][i - off_[k]] : f_[k][i];
+      double rho, jx, jy;
+      sum_moments([&](int k) { return g[k]; }, rho, jx, jy);
+      const double ux = jx / rho, uy = jy / rho;
+      double eq[Q], eqs[Q];
+      for (int k = 0; k < Q; ++k) {
+        eq[k] = equilibrium(k, rho, ux, uy) - w[k];
+        eqs[k] = equilibrium(k, rho, N.usx, N.usy) - w[k];
+      }
+      double fx = 0, fy = 0;
+      for (int k = 0; k < Q; ++k) {
+        const int o = opp[k];
+        const double fluid = -wp * (0.5 * (g[k] + g[o]) - 0.5 * (eq[k] + eq[o])) - wm * (0.5 * (g[k] - g[o]) - 0.5 * (eq[k] - eq[o]));
+        const double solid = (g[o] - eq[o]) - (g[k] - eqs[k]);
+        out[k] = g[k] + (1 - N.b) * fluid + N.b * solid;
+        fx -= N.b * solid * cx[k];
+        fy -= N.b * solid * cy[k];
+      }
+      for (int k = 0; k < Q; ++k) {
+        const T v = T(out[k]);
+        if (odd) f_[k][i + off_[k]] = v;
+        else f_[opp[k]][i] = v;
+      }
+      psm_force_[m] = {fx, fy, N.rx * fy - N.ry * fx};
+    }
+    // per disc, in node order (deterministic whatever the thread count)
+    for (auto& f : disc_forces_) f = DiscForce{};
+    for (std::size_t m = 0; m < psm_.size(); ++m) {
+      auto& f = disc_forces_[std::size_t(psm_[m].disc)];
+      f.fx += psm_force_[m][0];
+      f.fy += psm_force_[m][1];
+      f.torque += psm_force_[m][2];
+    }
+  }
 
  private:
   // where the next sweep reads population k of node i
@@ -444,13 +532,14 @@ class FluidT final : public Fluid {
 #pragma omp parallel for schedule(static) num_threads(p_.threads) if (nl > 4096)
     for (std::int64_t l = 0; l < nl; ++l) {
       const Link& L = links[l];
-      if (geo_.type_at(L.node) != Node::fluid) continue;  // covered by a disc for now
+      if (geo_.type_at(L.node) == Node::object) continue;  // covered by a disc for now
       const int i = L.dir, j = opp[i];
       const std::int64_t x = L.node;
       T value = T(0);
       switch (L.kind) {
         case Node::wall:
         case Node::object:  // not made by finalize (disc links are separate): bounce back
+        case Node::partial:
           value = post(i, x);
           break;
         case Node::velocity: {
@@ -536,6 +625,15 @@ class FluidT final : public Fluid {
     std::vector<std::int64_t> begin;  // first link of each disc, and the end
   };
   std::vector<LinkPart> parts_;
+  struct PsmNode {
+    std::int64_t node;
+    std::int32_t disc;
+    double b;           // weight of the solid collision
+    double usx, usy;    // solid velocity at the node
+    double rx, ry;      // node relative to the disc centre
+  };
+  std::vector<PsmNode> psm_;                       // grouped by disc
+  std::vector<std::array<double, 3>> psm_force_;   // force and torque from each node
   std::vector<DiscForce> disc_forces_;
   std::vector<std::int32_t> owner_;   // padded: index of the disc covering the node, or -1
 

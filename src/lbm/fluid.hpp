@@ -33,6 +33,9 @@ struct FluidParams {
   double force_y = 0.0;
   bool single_precision = false;  // store distributions as float
   int threads = 1;              // OpenMP threads
+  // discs as partially saturated cells (Noble & Torczynski, Int. J. Mod. Phys. C 9 (1998)
+  // 1189) instead of interpolated bounce-back links
+  bool psm = false;
 };
 
 Collision parse_collision(const std::string& name);  // "bgk", "trt", "mrt"
@@ -78,7 +81,10 @@ class Fluid {
   virtual double total_mass() const = 0;
   // false when any stored value is NaN or infinite
   virtual bool finite() const = 0;
-  // Replace the discs. Nodes whose centre lies inside a disc become solid; the links from
+  // Replace the discs. With FluidParams::psm, every node a disc overlaps collides with the
+  // Noble-Torczynski partially saturated operator, weighted by its solid fraction
+  // (clamp(r + 1/2 - distance, 0, 1)), and the disc's force is the momentum that operator
+  // takes out of the fluid. Otherwise: nodes whose centre lies inside a disc become solid; the links from
   // fluid nodes into them use interpolated bounce-back (Bouzidi, Firdaouss & Lallemand,
   // Phys. Fluids 13 (2001) 3452) with the moving-wall term, and nodes a disc uncovers are
   // refilled (equilibrium at the wall velocity plus the non-equilibrium part of a fluid

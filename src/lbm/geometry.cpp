@@ -87,6 +87,15 @@ void Geometry::set_covered(std::int64_t p, bool covered) {
   }
 }
 
+void Geometry::set_partial(std::int64_t p, bool partial) {
+  types_[p] = partial ? Node::partial : Node::fluid;
+  const auto y = p / stride() - 1;
+  if (!dirty_rows_[y]) {
+    dirty_rows_[y] = 1;
+    dirty_ = true;
+  }
+}
+
 void Geometry::refresh() {
   if (!dirty_) return;
   for (int y = 0; y < ny_; ++y)

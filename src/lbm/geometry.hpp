@@ -18,6 +18,7 @@ enum class Node : std::uint8_t {
   pressure = 3,   // anti-bounce-back at a given density (open outlet)
   free_slip = 4,  // specular reflection at a flat wall
   object = 5,     // covered by a disc (Fluid::set_discs); its links come with the discs
+  partial = 6,    // fluid partly covered by a disc (PSM): collided apart, streams like fluid
 };
 
 // What a link needs to know about the node it points into.
@@ -67,6 +68,8 @@ class Geometry {
   // cover (object) or uncover (fluid) a node inside the domain without rebuilding: the row
   // is re-segmented by the next refresh(); links of covered nodes are skipped while covered
   void set_covered(std::int64_t padded, bool covered);
+  // the same for a partially covered node (Node::partial) and back to fluid
+  void set_partial(std::int64_t padded, bool partial);
   // re-segment the rows touched by set_covered
   void refresh();
   Node type_at(std::int64_t padded) const { return types_[padded]; }

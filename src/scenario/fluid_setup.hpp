@@ -13,6 +13,7 @@ inline lbm::FluidParams fluid_params(const Config& c, double tau) {
   p.smagorinsky = c.fluid.smagorinsky;
   p.single_precision = c.fluid.precision == "float";
   p.threads = c.run.threads;
+  p.psm = c.fluid.coupling == "psm";
   return p;
 }
 

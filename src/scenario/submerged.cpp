@@ -67,6 +67,7 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   fp.smagorinsky = c.fluid.smagorinsky;
   fp.single_precision = c.fluid.precision == "float";
   fp.threads = c.run.threads;
+  fp.psm = c.fluid.coupling == "psm";
   fluid = lbm::make_fluid(std::move(geo), fp);
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   coupling::Params cp{fd.units, c.fluid.hydro_radius, 0.0, 0.0, c.fluid.hold_mass_every};

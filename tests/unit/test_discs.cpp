@@ -106,3 +106,27 @@ TEST(Discs, MovingDiscKeepsMassWithinABound) {
   std::printf("moving disc: relative mass drift %.3g\n", (fl->total_mass() - m0) / m0);
   EXPECT_LT(std::abs(fl->total_mass() - m0) / m0, 1e-3);
 }
+
+// a fixed disc in a periodic box of fluid driven by a body force: at steady state the disc
+// holds the whole force on the fluid, F = g * (fluid mass), whatever the coupling scheme
+class SteadyMomentumBalance : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SteadyMomentumBalance, DiscCarriesTheBodyForce) {
+  const bool psm = GetParam();
+  FluidParams p;
+  p.tau = 1.0;
+  p.force_x = 2e-6;
+  p.psm = psm;
+  auto fl = make_fluid(Geometry(40, 40, true, true), p);
+  fl->init_equilibrium([](int, int, double&, double&, double&) {});
+  fl->set_discs({Disc{19.6, 20.3, 6.2}});
+  fl->step(12000);
+  // PSM nodes collide without the body force: only the plain fluid nodes receive it
+  const double mass = psm ? double(fl->geometry().fluid_count()) : fl->total_mass();
+  const double fx = fl->disc_forces()[0].fx, expected = p.force_x * mass;
+  std::printf("%s: disc force %.6g, body force on the fluid %.6g, ratio %.5f\n", psm ? "psm" : "ibb", fx, expected,
+              fx / expected);
+  EXPECT_NEAR(fx / expected, 1.0, 0.01);
+  EXPECT_NEAR(fl->disc_forces()[0].fy, 0.0, 0.01 * expected);
+}
+INSTANTIATE_TEST_SUITE_P(Coupling, SteadyMomentumBalance, ::testing::Values(false, true));
