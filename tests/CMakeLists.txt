@@ -35,7 +35,9 @@ target_link_libraries(render_window_tests PRIVATE runout_render_glfw GTest::gtes
 runout_include_view(render_window_tests test_render_window render)
 target_compile_definitions(render_window_tests PRIVATE RUNOUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 add_test(NAME render_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:render_window_tests>)
-set_tests_properties(render_window PROPERTIES LABELS render TIMEOUT 120)
+# under ASan: the GLX driver Mesa loads for the window is gone at exit, so its leaks have no
+# module a suppression could name; leak checking is off for this one test
+set_tests_properties(render_window PROPERTIES LABELS render TIMEOUT 120 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
 # the headless binaries must not link libGL (it would shadow OSMesa's GL symbols)
 foreach(t runout render_tests)
