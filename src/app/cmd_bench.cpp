@@ -105,6 +105,7 @@ int bench_dem(const BenchArgs& a) {
   std::vector<double> rates;
   long rebuilds = 0;
   double pairs_per_grain = 0;
+  std::uint64_t hash = 0;  // state after the last repetition (the same for every repetition)
   for (int k = 0; k < a.repeat; ++k) {
     dem::State s = dem::make_state(model, d.x, d.y, d.r);
     dem::set_wall_active(model, s, "gate", false);
@@ -116,20 +117,21 @@ int bench_dem(const BenchArgs& a) {
     rates.push_back(n * double(a.steps) / sec);
     rebuilds = s.contacts.rebuilds - before;
     pairs_per_grain = double(s.contacts.pi.size()) / n;
+    hash = dem::state_hash(s);
   }
   const double m = median(rates);
   if (a.json) {
     nlohmann::json j = {{"bench", "dem"}, {"grains", long(n)}, {"steps", a.steps}, {"repeat", a.repeat},
                         {"threads", a.threads}, {"dt", model.dt_si}, {"particle_steps_per_s", m},
                         {"particle_steps_per_s_runs", rates}, {"rebuilds_per_run", rebuilds}, {"candidate_pairs_per_grain", pairs_per_grain},
-                        {"deposit_cache", d.cache_file}};
+                        {"state_hash", dem::hash_hex(hash)}, {"deposit_cache", d.cache_file}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("dem %ld grains, %d threads, %ld steps x %d (dt %.3g s, %ld list rebuilds per run, %.2f candidate pairs per grain): "
                 "median %.3g particle-steps/s (runs:",
                 long(n), a.threads, a.steps, a.repeat, model.dt_si, rebuilds, pairs_per_grain, m);
     for (double v : rates) std::printf(" %.3g", v);
-    std::printf(")\n");
+    std::printf("); state %s\n", dem::hash_hex(hash).c_str());
   }
   return 0;
 }

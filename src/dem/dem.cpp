@@ -291,18 +291,91 @@ inline ContactForce contact_law(double delta, double vn, double vt, double w_rel
   return f;
 }
 
+// Pair forces of pairs [b0, b0 + m) into fx/fy (force on i) and ti/tj (torques on i and j),
+// branch-free so that the loop vectorizes (gathers of the packed grain data, masks for
+// touching / within the dashpot band / far). The arithmetic is that of contact_law and
+// gap_dashpot operation for operation (no contraction: -ffp-contract=off), so the result is
+// the scalar kernel's bit for bit; far pairs give exact zeros. Also resets / advances the
+// tangential and rolling springs of the pairs.
+template <bool ROLL>
+inline void pair_block(const double* __restrict H, const int* __restrict pi, const int* __restrict pj,
+                       const double* __restrict cn, double* __restrict xi, double* __restrict roll, long b0, int m,
+                       double kn, double kt, double mu, double mu_r, double dt, double band, double* __restrict bfx,
+                       double* __restrict bfy, double* __restrict bti, double* __restrict btj) {
+  const double kr0 = 2.25 * kn * mu_r * mu_r;
+#pragma omp simd
+  for (int q = 0; q < m; ++q) {
+    const long p = b0 + q;
+    const int i = pi[p], j = pj[p];
+    const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
+                 ri = H[8 * i + 5];
+    const double xj = H[8 * j + 0], yj = H[8 * j + 1], vxj = H[8 * j + 2], vyj = H[8 * j + 3], wj = H[8 * j + 4],
+                 rj = H[8 * j + 5];
+    const double dx = xj - xi_, dy = yj - yi;
+    const double d2 = dx * dx + dy * dy;
+    const double rs = ri + rj;
+    const bool touch = d2 < rs * rs;
+    const double rb = rs + band;
+    const bool near = d2 < rb * rb;
+    // touching: inv = 1/sqrt(d2), d = d2 inv, n = dx inv; in the band: d = sqrt(d2), n = dx / d
+    const double sq = std::sqrt(d2);
+    const double inv = 1.0 / sq;
+    const double d = touch ? d2 * inv : sq;
+    const double nx = touch ? dx * inv : dx / sq, ny = touch ? dy * inv : dy / sq;
+    const double rvx = vxi - vxj, rvy = vyi - vyj;
+    const double vn = rvx * nx + rvy * ny;
+    const double delta = rs - d;
+    // onset_share(delta, vn, dt)
+    const double avn = std::abs(vn) * dt;
+    const double sh0 = 0.5 + delta / avn;
+    const double shc = sh0 < 0.0 ? 0.0 : (sh0 > 1.0 ? 1.0 : sh0);
+    const double share = delta >= 0.5 * avn ? 1.0 : (avn <= 0.0 ? 0.0 : shc);
+    const double dash = cn[p] * vn * share;
+    const double fn_t = kn * delta + dash;
+    const double fn = touch ? fn_t : (near ? dash : 0.0);
+    // tangential history spring, capped (touching only)
+    const double fn_pos = fn_t > 0 ? fn_t : 0.0;
+    const double vt = -rvx * ny + rvy * nx + (wi * ri + wj * rj);
+    const double x = xi[p] + vt * dt;
+    const double ft0 = -kt * x;
+    const double fmax = mu * fn_pos;
+    const double ftc = std::min(std::max(ft0, -fmax), fmax);
+    const double xn = ftc == ft0 ? x : -ftc / kt;
+    xi[p] = touch ? xn : 0.0;
+    const double ft = touch ? ftc : 0.0;
+    double mr = 0.0;
+    if constexpr (ROLL) {
+      const double r_eff = ri * rj / rs;
+      const double kr = kr0 * r_eff * r_eff;
+      const double a = roll[p] + (wi - wj) * dt;
+      const double mm = -kr * a;
+      const double mmax = mu_r * r_eff * fn_pos;
+      const bool cap = std::abs(mm) > mmax;
+      const double mc = cap ? std::copysign(mmax, mm) : mm;
+      const double ac = cap ? (kr > 0 ? -mc / kr : 0.0) : a;
+      roll[p] = touch ? ac : 0.0;
+      mr = touch ? mc : 0.0;
+    } else {
+      roll[p] = touch ? roll[p] : 0.0;  // as the scalar kernel: reset when apart, untouched else
+    }
+    bfx[q] = -fn * nx - ft * ny;
+    bfy[q] = -fn * ny + ft * nx;
+    bti[q] = ri * ft + mr;
+    btj[q] = rj * ft - mr;
+  }
+}
+
 // forces of all contacts into the per-thread accumulators; called inside a parallel region
 // dt: the time the springs advance by (0 re-evaluates the forces of the current state)
-void accumulate_contacts(const Model& model, State& s, double* acc, int n, double dt) {
+template <bool ROLL>
+void pair_forces(const Model& model, State& s, double* acc, int n, double dt) {
   const ContactTable& c = s.contacts;
   const Material& mat = model.material;
   const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, mu_r = mat.mu_roll;
-  const bool rolling = mu_r > 0;
   const double band = 0.5 * kBandSpeed * model.dt_si;  // gap within which a dashpot share may act
   double* __restrict ax = acc;
   double* __restrict ay = acc + n;
   double* __restrict at = acc + 2 * n;
-  // packed per grain (one cache line): x, y, predicted vx, vy, omega (see step), r
   const double* __restrict H = s.vpred.data();
   const int* pi = c.pi.data();
   const int* pj = c.pj.data();
@@ -314,63 +387,51 @@ void accumulate_contacts(const Model& model, State& s, double* acc, int n, doubl
   // i are summed in registers and stored once per grain
   const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
   const long lo = np * tid / nth, hi = np * (tid + 1) / nth;
+  constexpr int B = 256;
+  alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
   int cur = -1;
-  double sx = 0, sy = 0, st = 0;                    // running sums of the forces on cur
-  double xc = 0, yc = 0, vxc = 0, vyc = 0, wrc = 0, rc = 0;  // cur's state
-  for (long p = lo; p < hi; ++p) {
-    const int i = pi[p], j = pj[p];
-    if (i != cur) {
-      if (cur >= 0) {
-        ax[cur] += sx;
-        ay[cur] += sy;
-        at[cur] += st;
+  double sx = 0, sy = 0, st = 0;  // running sums of the forces on cur
+  for (long b0 = lo; b0 < hi; b0 += B) {
+    const int m = int(std::min<long>(B, hi - b0));
+    pair_block<ROLL>(H, pi, pj, cn, xi, roll, b0, m, kn, kt, mu, mu_r, dt, band, bfx, bfy, bti, btj);
+    for (int q = 0; q < m; ++q) {
+      const int i = pi[b0 + q], j = pj[b0 + q];
+      if (i != cur) {
+        if (cur >= 0) {
+          ax[cur] += sx;
+          ay[cur] += sy;
+          at[cur] += st;
+        }
+        cur = i;
+        sx = sy = st = 0;
       }
-      cur = i;
-      sx = sy = st = 0;
-      xc = H[8 * i + 0], yc = H[8 * i + 1], vxc = H[8 * i + 2], vyc = H[8 * i + 3], rc = H[8 * i + 5], wrc = H[8 * i + 4] * H[8 * i + 5];
+      sx += bfx[q];
+      sy += bfy[q];
+      st += bti[q];
+      ax[j] -= bfx[q];
+      ay[j] -= bfy[q];
+      at[j] += btj[q];
     }
-    const double dx = H[8 * j + 0] - xc, dy = H[8 * j + 1] - yc;
-    const double d2 = dx * dx + dy * dy;
-    const double rs = rc + H[8 * j + 5];
-    if (d2 >= rs * rs) {
-      xi[p] = 0.0;
-      roll[p] = 0.0;
-      const double rb = rs + band;
-      if (d2 >= rb * rb) continue;
-      // within half a step of touching: the dashpot's share only
-      const double d = std::sqrt(d2);
-      const double nx = dx / d, ny = dy / d;
-      const double vn = (vxc - H[8 * j + 2]) * nx + (vyc - H[8 * j + 3]) * ny;
-      const double fn = gap_dashpot(rs - d, vn, cn[p], dt);
-      sx -= fn * nx;
-      sy -= fn * ny;
-      ax[j] += fn * nx;
-      ay[j] += fn * ny;
-      continue;
-    }
-    const double inv = 1.0 / std::sqrt(d2);
-    const double d = d2 * inv;
-    const double nx = dx * inv, ny = dy * inv;
-    const double rvx = vxc - H[8 * j + 2], rvy = vyc - H[8 * j + 3];
-    const double vn = rvx * nx + rvy * ny;
-    const double vt = -rvx * ny + rvy * nx + (wrc + H[8 * j + 4] * H[8 * j + 5]);
-    const double r_eff = rolling ? rc * H[8 * j + 5] / rs : 0.0;
-    const ContactForce f = contact_law(rs - d, vn, vt, rolling ? H[8 * i + 4] - H[8 * j + 4] : 0.0, cn[p], kn, kt, mu, dt, xi[p],
-                                       rolling, mu_r, r_eff, roll[p]);
-    const double fx = -f.fn * nx - f.ft * ny;
-    const double fy = -f.fn * ny + f.ft * nx;
-    sx += fx;
-    sy += fy;
-    st += rc * f.ft + f.mr;
-    ax[j] -= fx;
-    ay[j] -= fy;
-    at[j] += H[8 * j + 5] * f.ft - f.mr;
   }
   if (cur >= 0) {
     ax[cur] += sx;
     ay[cur] += sy;
     at[cur] += st;
   }
+}
+
+void accumulate_contacts(const Model& model, State& s, double* acc, int n, double dt) {
+  const ContactTable& c = s.contacts;
+  const Material& mat = model.material;
+  const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, mu_r = mat.mu_roll;
+  const bool rolling = mu_r > 0;
+  const double band = 0.5 * kBandSpeed * model.dt_si;  // gap within which a dashpot share may act
+  double* __restrict ax = acc;
+  double* __restrict ay = acc + n;
+  double* __restrict at = acc + 2 * n;
+  const double* __restrict H = s.vpred.data();
+  if (rolling) pair_forces<true>(model, s, acc, n, dt);
+  else pair_forces<false>(model, s, acc, n, dt);
   const long nw = long(c.wi.size());
   const int* wi = c.wi.data();
   const int* ww = c.ww.data();
