@@ -499,11 +499,12 @@ Reducer make_reducer(const Model& model, const State& s, int nt) {
   return Reducer{s.scratch.data(), int(size(s)), nt, model.gx_si * buoy, model.gy_si * buoy};
 }
 
-// contact forces of the current positions into this thread's accumulator; ends with a barrier
+// contact forces of the current positions into this thread's accumulator; ends with a barrier.
+// The accumulators are zero outside the contact phase: whoever reduces them (the Verlet pass,
+// the first force evaluation) zeroes them (s.scratch is allocated zeroed).
 void contact_phase(const Model& model, State& s, double dt) {
   const int n = int(size(s));
   double* acc = s.scratch.data() + std::size_t(3) * n * omp_get_thread_num();
-  std::fill(acc, acc + 3 * n, 0.0);  // only this thread writes its accumulator
   accumulate_contacts(model, s, acc, n, dt);
 #pragma omp barrier
 }
@@ -550,7 +551,7 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   const double* __restrict ex = s.fx_ext.data();
   const double* __restrict ey = s.fy_ext.data();
   const double* __restrict et = s.torque_ext.data();
-  const double* __restrict a0 = reduce.base;
+  double* __restrict a0 = s.scratch.data();
   int moved = 0;
   for (int i = lo; i < hi; ++i) {
     if constexpr (KICK2) {
@@ -562,10 +563,11 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
         gt += et[i];
       }
       for (int k = 0; k < reduce.nt; ++k) {
-        const double* a = a0 + std::size_t(3) * n * k;
+        double* a = a0 + std::size_t(3) * n * k;
         gx += a[i];
         gy += a[n + i];
         gt += a[2 * n + i];
+        a[i] = a[n + i] = a[2 * n + i] = 0.0;  // ready for the next force evaluation
       }
       fx[i] = gx;
       fy[i] = gy;
@@ -661,7 +663,13 @@ void step_plain(const Model& model, State& s, long nsteps) {
       }
       contact_phase(model, s, 0.0);  // forces of the present state: springs do not advance
 #pragma omp for schedule(static)
-      for (int i = 0; i < n; ++i) reduce(s, i, s.fx[i], s.fy[i], s.torque[i]);
+      for (int i = 0; i < n; ++i) {
+        reduce(s, i, s.fx[i], s.fy[i], s.torque[i]);
+        for (int k = 0; k < nt; ++k) {
+          double* a = s.scratch.data() + std::size_t(3) * n * k;
+          a[i] = a[n + i] = a[2 * n + i] = 0.0;
+        }
+      }
     }
     // velocity Verlet; the second half kick of step k-1 and the first half kick and drift of
     // step k share one pass over the grains
