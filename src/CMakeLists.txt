@@ -10,6 +10,11 @@ runout_module(dem
   SOURCES dem/dem.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
+# the pair kernel gathers 8 pairs per AVX-512 vector (GCC prefers 256-bit vectors otherwise);
+# a preference only, harmless without AVX-512
+if(RUNOUT_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(dem/dem.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+endif()
 runout_module(setup
   SOURCES setup/column.cpp
   DEPS core dem)
