@@ -553,6 +553,7 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   const double* __restrict et = s.torque_ext.data();
   double* __restrict a0 = s.scratch.data();
   int moved = 0;
+#pragma omp simd reduction(| : moved)
   for (int i = lo; i < hi; ++i) {
     if constexpr (KICK2) {
       // thread order: deterministic for a given thread count
