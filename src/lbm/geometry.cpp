@@ -78,8 +78,8 @@ void Geometry::flatten() {
     }
 }
 
-void Geometry::set_covered(std::int64_t p, bool covered) {
-  types_[p] = covered ? Node::object : Node::fluid;
+void Geometry::retype(std::int64_t p, Node kind) {
+  types_[p] = kind;
   const auto y = p / stride() - 1;
   if (!dirty_rows_[y]) {
     dirty_rows_[y] = 1;
@@ -87,14 +87,8 @@ void Geometry::set_covered(std::int64_t p, bool covered) {
   }
 }
 
-void Geometry::set_partial(std::int64_t p, bool partial) {
-  types_[p] = partial ? Node::partial : Node::fluid;
-  const auto y = p / stride() - 1;
-  if (!dirty_rows_[y]) {
-    dirty_rows_[y] = 1;
-    dirty_ = true;
-  }
-}
+void Geometry::set_covered(std::int64_t p, bool covered) { retype(p, covered ? Node::object : Node::fluid); }
+void Geometry::set_partial(std::int64_t p, bool partial) { retype(p, partial ? Node::partial : Node::fluid); }
 
 void Geometry::refresh() {
   if (!dirty_) return;

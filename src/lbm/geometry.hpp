@@ -95,6 +95,7 @@ class Geometry {
   bool dirty_ = false;
   std::int64_t fluid_count_ = 0;
   void segment_row(int y);
+  void retype(std::int64_t padded, Node kind);  // and mark its row for refresh()
   void flatten();
 };
 

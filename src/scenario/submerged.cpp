@@ -1,5 +1,6 @@
 #include "scenario/submerged.hpp"
 
+#include "scenario/fluid_setup.hpp"
 #include "scenario/observe.hpp"
 
 #include <algorithm>
@@ -60,15 +61,7 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   lbm::BoundaryValue lid;
   lid.normal_axis = 1;
   geo.set_side('N', lbm::Node::free_slip, lid);
-  lbm::FluidParams fp;
-  fp.tau = c.fluid.tau;
-  fp.collision = lbm::parse_collision(c.fluid.collision);
-  fp.magic = c.fluid.magic;
-  fp.smagorinsky = c.fluid.smagorinsky;
-  fp.single_precision = c.fluid.precision == "float";
-  fp.threads = c.run.threads;
-  fp.psm = c.fluid.coupling == "psm";
-  fluid = lbm::make_fluid(std::move(geo), fp);
+  fluid = lbm::make_fluid(std::move(geo), fluid_params(c, c.fluid.tau));
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   coupling::Params cp{fd.units, c.fluid.hydro_radius, 0.0, 0.0, c.fluid.hold_mass_every};
   coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, cp);
