@@ -108,3 +108,9 @@ add_test(NAME shipped_configs_check
          COMMAND sh -c "for f in \"$@\"; do \"$0\" run \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# configs ok\""
                  $<TARGET_FILE:runout> ${RUNOUT_SHIPPED_CONFIGS})
 set_tests_properties(shipped_configs_check PROPERTIES LABELS unit)
+
+# --video without ffmpeg on PATH: exit 4 at start, nothing written
+add_test(NAME video_needs_ffmpeg
+         COMMAND sh -c "rm -rf \"$2\"; PATH=/nonexistent \"$0\" run \"$1\" --video --out \"$2\"; rc=$?; [ $rc -eq 4 ] && [ ! -e \"$2\" ] || { echo \"exit $rc, out exists: $(ls -d \"$2\" 2>/dev/null)\"; exit 1; }"
+                 $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/no_ffmpeg)
+set_tests_properties(video_needs_ffmpeg PROPERTIES LABELS unit)

@@ -9,6 +9,7 @@
 #include "core/log.hpp"
 #include "io/files.hpp"
 #include "dem/dem.hpp"
+#include "render/frames.hpp"
 #include "render/recorder.hpp"
 #include "render/style.hpp"
 #include "scenario/collapse.hpp"
@@ -99,6 +100,8 @@ int cmd_run(const RunArgs& a) {
   }
   if ((a.frames || a.video) && c.run.scenario != "collapse")
     throw config_error("--frames and --video need run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
+  if (a.video) render::require_ffmpeg();  // a missing ffmpeg is an error now, not at the end
+  for (const auto& f : c.output.fields) render::parse_field(f);
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;
   if (fs::exists(out) && !fs::is_empty(out) && !a.force)
     throw io_error("run directory '" + out + "' already exists and is not empty; use --force to overwrite or --out for another");
