@@ -160,47 +160,35 @@ CaseResult run_dem_incline(const Config& c, const ProgressFn&) {
   const double m = dem::disc_mass(mat.density_si, r);
   const double expected = g * std::sin(b);
   const double t1 = 0.02, t2 = 0.1;
-  // (a) a tilted wall under vertical gravity; (b) a level floor under gravity rotated by the slope
-  for (int variant = 0; variant < 2; ++variant) {
-    double ux, uy, nx, ny, gx, gy;
-    if (variant == 0) {
-      ux = std::cos(b), uy = -std::sin(b), nx = std::sin(b), ny = std::cos(b), gx = 0, gy = -g;
-    } else {
-      ux = 1, uy = 0, nx = 0, ny = 1;
-      std::tie(gx, gy) = dem::gravity(g, b_deg);
-    }
+  // a disc resting on a plane along (ux, uy) with normal (nx, ny) under gravity (gx, gy):
+  // its acceleration along the plane between t1 and t2, and its final speed and spin
+  struct Slide {
+    double a, v, omega;
+  };
+  const auto slide = [&](const dem::Material& mt, const Config& cfg, double ux, double uy, double nx, double ny,
+                         double gx, double gy) {
     const std::vector<dem::Wall> walls = {{-0.1 * ux, -0.1 * uy, 1.0 * ux, 1.0 * uy, "incline"}};
-    const dem::Model model =
-        dem::make_model(mat, walls, gx, gy, setup::dem_time_step(cc), setup::dem_skin(cc), 1);
-    const double delta_eq = m * g * std::cos(b) / mat.kn_si;
+    const dem::Model model = dem::make_model(mt, walls, gx, gy, setup::dem_time_step(cfg), setup::dem_skin(cfg), 1);
+    const double delta_eq = m * g * std::cos(b) / mt.kn_si;
     dem::State s = dem::make_state(model, {(r - delta_eq) * nx}, {(r - delta_eq) * ny}, {r});
     auto along = [&]() { return s.vx[0] * ux + s.vy[0] * uy; };
     dem::step(model, s, long(std::llround(t1 / model.dt_si)));
     const double v1 = along(), ta = s.t_si;
     dem::step(model, s, long(std::llround((t2 - t1) / model.dt_si)));
-    const double a = (along() - v1) / (s.t_si - ta);
-    const Metric mm = relative(variant == 0 ? "acceleration_tilted_wall" : "acceleration_rotated_gravity", a,
-                               expected, 0.005);
-    res.metrics.push_back(mm);
-  }
+    return Slide{(along() - v1) / (s.t_si - ta), along(), s.omega[0]};
+  };
+  // (a) a tilted wall under vertical gravity; (b) a level floor under gravity rotated by the slope
+  const double ux = std::cos(b), uy = -std::sin(b), nx = std::sin(b), ny = std::cos(b);
+  const auto [gxr, gyr] = dem::gravity(g, b_deg);
+  res.metrics.push_back(relative("acceleration_tilted_wall", slide(mat, cc, ux, uy, nx, ny, 0, -g).a, expected, 0.005));
+  res.metrics.push_back(
+      relative("acceleration_rotated_gravity", slide(mat, cc, 1, 0, 0, 1, gxr, gyr).a, expected, 0.005));
   // (c) with friction (tan 28 deg > tan(20 deg) / 3) the disc rolls without slipping:
   // a = g sin b / (1 + I / (m r^2)) = 2/3 g sin b; checks the tangential spring and torques
-  {
-    const dem::Material fmat = setup::material(c);
-    const double ux = std::cos(b), uy = -std::sin(b), nx = std::sin(b), ny = std::cos(b);
-    const std::vector<dem::Wall> walls = {{-0.1 * ux, -0.1 * uy, 1.0 * ux, 1.0 * uy, "incline"}};
-    const dem::Model model = dem::make_model(fmat, walls, 0, -g, setup::dem_time_step(c), setup::dem_skin(c), 1);
-    const double delta_eq = m * g * std::cos(b) / fmat.kn_si;
-    dem::State s = dem::make_state(model, {(r - delta_eq) * nx}, {(r - delta_eq) * ny}, {r});
-    auto along = [&]() { return s.vx[0] * ux + s.vy[0] * uy; };
-    dem::step(model, s, long(std::llround(t1 / model.dt_si)));
-    const double v1 = along(), ta = s.t_si;
-    dem::step(model, s, long(std::llround((t2 - t1) / model.dt_si)));
-    const double a = (along() - v1) / (s.t_si - ta);
-    res.metrics.push_back(relative("acceleration_rolling", a, expected * 2.0 / 3.0, 0.005));
-    // rolling without slip: v = -omega r
-    res.metrics.push_back(relative("rolling_no_slip", -s.omega[0] * r, along(), 0.005));
-  }
+  const Slide roll = slide(setup::material(c), c, ux, uy, nx, ny, 0, -g);
+  res.metrics.push_back(relative("acceleration_rolling", roll.a, expected * 2.0 / 3.0, 0.005));
+  // rolling without slip: v = -omega r
+  res.metrics.push_back(relative("rolling_no_slip", -roll.omega * r, roll.v, 0.005));
   res.notes.push_back("disc r = " + fmt(r) + " m on an incline of " + fmt(b_deg) +
                       " deg: frictionless slides at g sin b, with friction rolls at 2/3 g sin b; acceleration from "
                       "the velocity change between t = 0.02 s and 0.1 s; tolerance 0.5 %");
