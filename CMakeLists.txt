@@ -29,6 +29,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# HDF5 C library, serial (libhdf5-dev); FindHDF5 would need the C language enabled
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
 if(RUNOUT_WERROR)

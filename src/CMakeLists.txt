@@ -1,13 +1,23 @@
+# the version and git commit, refreshed on every build (cmake/version.cmake)
+set(RUNOUT_VERSION_CPP "${CMAKE_BINARY_DIR}/generated/version.cpp")
+add_custom_target(runout_version
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${RUNOUT_VERSION_CPP} -DVERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS "${RUNOUT_VERSION_CPP}"
+  COMMENT "Version and git commit"
+  VERBATIM)
+
 # modules and their allowed edges (DESIGN.md section 2); lbm and dem never see each other
 runout_module(core
-  SOURCES core/config.cpp core/units.cpp core/log.cpp core/error.cpp
+  SOURCES core/config.cpp core/units.cpp core/log.cpp core/error.cpp "${RUNOUT_VERSION_CPP}"
   LIBS tomlplusplus::tomlplusplus Eigen3::Eigen)
+add_dependencies(runout_core runout_version)
 runout_module(lbm
   SOURCES lbm/fluid.cpp lbm/geometry.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
 runout_module(dem
-  SOURCES dem/dem.cpp
+  SOURCES dem/dem.cpp dem/state_io.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
 # the pair kernel gathers 8 pairs per AVX-512 vector (GCC prefers 256-bit vectors otherwise);
@@ -34,10 +44,11 @@ runout_module(scenario
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
           scenario/submerged.cpp scenario/frames.cpp scenario/observe.cpp
   DEPS core lbm dem coupling setup analysis snapshot)
+# the only module that sees HDF5
 runout_module(io
-  SOURCES io/files.cpp
-  DEPS core
-  LIBS nlohmann_json::nlohmann_json)
+  SOURCES io/files.cpp io/h5.cpp io/run_file.cpp
+  DEPS core snapshot
+  LIBS nlohmann_json::nlohmann_json PkgConfig::HDF5)
 
 # shaders/ and assets/ are embedded into the render library at build time (render/assets.hpp)
 set(RUNOUT_EMBEDDED

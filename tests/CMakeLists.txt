@@ -13,6 +13,13 @@ runout_include_view(unit_tests test_unit core lbm dem coupling setup analysis)
 set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
+# HDF5 files, checkpoints and resume (src/io with the scenarios)
+add_executable(io_tests io/test_h5.cpp io/test_resume.cpp)
+target_link_libraries(io_tests PRIVATE runout_io runout_scenario GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+runout_include_view(io_tests test_io core io snapshot scenario)
+gtest_discover_tests(io_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
 # snapshot and exchange channels (threaded; also the target the tsan preset checks)
 add_executable(snapshot_tests unit/test_channels.cpp)
 target_link_libraries(snapshot_tests PRIVATE runout_snapshot GTest::gtest_main)
@@ -93,6 +100,18 @@ add_test(NAME collapse_config_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_
          -DCONFIG=${CMAKE_SOURCE_DIR}/configs/validation/collapse_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/collapse_errors -P ${CMAKE_CURRENT_SOURCE_DIR}/check_collapse_errors.cmake)
 set_tests_properties(collapse_config_errors PROPERTIES LABELS unit)
+
+# python with the Debian packages (h5py, matplotlib): /usr/bin first, whatever PATH says
+find_program(RUNOUT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RUNOUT_PYTHON)
+  find_program(RUNOUT_PYTHON python3 REQUIRED)
+endif()
+
+# checkpoints, kill -9, SIGTERM and --resume on a shortened configs/tiny.toml (label `smoke`)
+add_test(NAME smoke_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/resume.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_resume ${RUNOUT_PYTHON})
+set_tests_properties(smoke_resume PROPERTIES LABELS smoke TIMEOUT 900)
 
 # configs/tiny.toml end to end with frames and video (label `smoke`)
 add_test(NAME smoke_tiny_frames

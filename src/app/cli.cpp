@@ -23,6 +23,7 @@ int main_cli(int argc, char** argv) {
   r->add_option("--set", run.sets, "override a config key: --set fluid.tau=0.51 (repeatable)");
   r->add_option("--threads", run.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
   r->add_flag("--force", run.force, "overwrite an existing run directory");
+  r->add_flag("--resume", run.resume, "continue the run in --out from its checkpoint.h5 (a finished run: nothing to do)");
   r->add_flag("--frames", run.frames, "write frames/<field>_NNNNNN.png every output.frame_every tau_c");
   r->add_flag("--video", run.video, "write <field>.mp4 (needs the ffmpeg program)");
   r->add_flag("--check", run.check, "check the config, print what the run would do and its expected time, run nothing");

@@ -1,13 +1,23 @@
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "core/config.hpp"
+#include "core/archive.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "core/log.hpp"
 #include "io/files.hpp"
+#include "io/h5.hpp"
+#include "io/run_file.hpp"
 #include "dem/dem.hpp"
 #include "render/frames.hpp"
 #include "render/recorder.hpp"
@@ -24,13 +34,80 @@ void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
 
 namespace {
 
-// the collapse, dry or submerged: series.csv and summary.json, and frames or video rendered
-// on the recorder's thread from the snapshots the solver hands over (a bounded queue: the
-// solver waits rather than drop a frame)
-int run_collapse(const Config& c, const std::string& out, const RunArgs& a) {
+// SIGINT/SIGTERM: the run saves a checkpoint at its next series row and stops; a second
+// signal ends the process at once
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+  std::signal(sig, SIG_DFL);
+}
+
+// run.h5 frames are written on their own thread from the snapshots the solver hands over
+// (a bounded queue: the solver waits rather than drop a frame); at a checkpoint the solver
+// waits until every frame handed over is in the file
+class H5Writer {
+ public:
+  explicit H5Writer(io::RunFile& file) : file_(file), thread_([this] { run(); }) {}
+  ~H5Writer() { finish(); }
+  bool push(snapshot::SnapshotPtr s) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      if (error_) return false;
+      ++pushed_;
+    }
+    return queue_.push(std::move(s));
+  }
+  // every pushed snapshot written; rethrows the writer's error
+  void drain() {
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait(l, [this] { return written_ == pushed_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+  void finish() {
+    queue_.close();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void run() {
+    while (auto s = queue_.pop()) {
+      try {
+        file_.write_frame(**s);
+      } catch (...) {
+        std::lock_guard<std::mutex> l(m_);
+        error_ = std::current_exception();
+        cv_.notify_all();
+        queue_.close();
+        return;
+      }
+      std::lock_guard<std::mutex> l(m_);
+      ++written_;
+      cv_.notify_all();
+    }
+  }
+  io::RunFile& file_;
+  snapshot::BoundedQueue<snapshot::SnapshotPtr> queue_{4};
+  std::mutex m_;
+  std::condition_variable cv_;
+  long pushed_ = 0, written_ = 0;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+// the collapse, dry or submerged: series.csv, summary.json, run.h5 + run.xdmf and
+// checkpoint.h5, and frames or video rendered on the recorder's thread
+int run_collapse(const Config& c, const std::string& out, const RunArgs& a, const Archive* resume) {
+  const std::string config_text = to_toml(c);
+  // where the previous part of a resumed run stopped
+  std::uint64_t rows0 = 0;
+  long frames0 = 0;
+  if (resume) {
+    rows0 = std::uint64_t(resume->get<double>("observer/series").size() / std::size_t(resume->get_int("observer/columns")));
+    frames0 = long(resume->get_int("observer/frames"));
+  }
+
   snapshot::BoundedQueue<snapshot::SnapshotPtr> queue(4);
   std::unique_ptr<render::FrameRecorder> recorder;
-  scenario::FrameSink sink;
   if (a.frames || a.video) {
     render::RecorderOptions ro;
     ro.out_dir = out;
@@ -40,18 +117,95 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a) {
     ro.height = c.output.height;
     ro.png = a.frames;
     ro.video = a.video;
+    ro.first_index = frames0;
     recorder = std::make_unique<render::FrameRecorder>(ro, queue);  // checks ffmpeg now
-    sink = [&queue](snapshot::SnapshotPtr s) { return queue.push(std::move(s)); };
+    if (resume && a.video)
+      log::info("note: the videos of a resumed run hold the frames from the resume on; `runout render " + out +
+                " --video` remakes them from run.h5");
   }
+
+  // run.h5: the series columns are known once the run has begun (the first checkpoint or the end)
+  std::unique_ptr<io::RunFile> h5;
+  std::unique_ptr<H5Writer> h5_writer;
+  std::vector<std::string> h5_notes;
+  const auto open_h5 = [&](const std::vector<std::string>& columns) {
+    if (h5 || !c.output.h5) return;
+    const std::string path = out + "/run.h5";
+    h5 = std::make_unique<io::RunFile>(
+        resume && std::filesystem::exists(path)
+            ? io::RunFile::resume(path, config_text, version(), git_hash(), columns, rows0, int(frames0), h5_notes)
+            : io::RunFile::create(path, config_text, version(), git_hash(), columns));
+    for (const auto& n : h5_notes) log::info(n);
+    if (resume && h5->rows() < rows0) rows0 = h5->rows();  // a new file takes the series from the checkpoint
+  };
+  // frames go to the file from the first snapshot on, so the file is opened before the run
+  // with the columns every collapse writes (the fluid's extra column only when submerged)
+  std::vector<std::string> columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy"};
+  if (c.fluid.enabled) columns.push_back("mass_corrected");
+  open_h5(columns);
+  if (h5) h5_writer = std::make_unique<H5Writer>(*h5);
+  std::uint64_t rows_in_h5 = h5 ? h5->rows() : 0;
+  const auto sync_h5 = [&](const scenario::Table& series) {
+    if (!h5) return;
+    h5_writer->drain();
+    h5->append_rows(series.rows, std::size_t(rows_in_h5));
+    rows_in_h5 = series.rows.size();
+    h5->flush();
+  };
+
+  scenario::RunHooks hooks;
+  if (recorder || h5)
+    hooks.frames = [&](snapshot::SnapshotPtr s) {
+      if (recorder && !queue.push(s)) return false;
+      return !h5_writer || h5_writer->push(std::move(s));
+    };
+  auto last = std::chrono::steady_clock::now();
+  double last_tau = resume ? 0.0 : 0.0;
+  bool first_due = true;
+  hooks.checkpoint_due = [&](double t_tau) {
+    if (first_due) {  // measure from the first row of this process
+      first_due = false;
+      last_tau = t_tau;
+    }
+    if (c.run.checkpoint_every <= 0) return false;
+    if (c.run.checkpoint_clock == "sim") return t_tau - last_tau >= c.run.checkpoint_every - 1e-9;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >= c.run.checkpoint_every;
+  };
+  hooks.checkpoint = [&](const Archive& ar, const scenario::Table& series) {
+    // run.h5 first, so it always holds at least what the checkpoint holds
+    sync_h5(series);
+    io::write_archive(out + "/checkpoint.h5", ar,
+                      {{"config", config_text}, {"version", version()}, {"git_hash", git_hash()}});
+    last = std::chrono::steady_clock::now();
+    if (!series.rows.empty()) last_tau = series.rows.back()[1];
+  };
+  hooks.stop_requested = [] { return g_signal.load() != 0; };
+  hooks.resume = resume;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, sink);
+  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, hooks);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (recorder) {
     queue.close();
     recorder->join();
     log::info("recorder: " + std::to_string(recorder->frames()) + " snapshots rendered");
   }
+  if (h5) {
+    sync_h5(r.series);
+    h5_writer->finish();
+    h5->close();
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::write_csv(out + "/" + r.series.file, r.series.columns, r.series.rows);
+  if (r.interrupted) {
+    const int sig = g_signal.load();
+    std::printf("collapse: interrupted (%s) at t = %.2f tau_c; checkpoint.h5 saved; continue with: runout run %s --out %s --resume\n",
+                sig == SIGINT ? "SIGINT" : "SIGTERM", r.t_end_tau_c, a.config.c_str(), out.c_str());
+    return 128 + sig;
+  }
   nlohmann::json j = {{"scenario", "collapse"},
                       {"fluid", c.fluid.enabled},
                       {"final_runout_normalized", r.final_runout_normalized},
@@ -75,15 +229,30 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a) {
                       {"fluid_steps", r.fluid_steps},
                       {"fluid_mass_corrected", r.mass_corrected},
                       {"wall_seconds", wall},
+                      {"resumed", r.resumed},
+                      {"series_rows", r.series.rows.size()},
+                      {"version", version()},
+                      {"git_hash", git_hash()},
                       {"state_hash", dem::hash_hex(r.state_hash)},
                       {"notes", r.notes}};
   io::write_text(out + "/summary.json", j.dump(2) + "\n");
   std::printf("collapse: %ld grains, (L_f - L_i)/L_i = %.4f (a = %.3f: %.2f a) at t = %.2f tau_c%s in %.1f s; run directory %s "
-              "(config.toml, series.csv, summary.json)\n",
+              "(config.toml, series.csv, summary.json%s)\n",
               r.grains, r.final_runout_normalized, r.height_si / r.length_si,
               r.final_runout_normalized / (r.height_si / r.length_si), r.t_end_tau_c, r.at_rest ? " (at rest)" : "",
-              wall, out.c_str());
+              wall, out.c_str(), h5 ? ", run.h5, run.xdmf" : "");
   return 0;
+}
+
+// the first line where two texts differ, for messages
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  while (true) {
+    const bool ga = bool(std::getline(sa, la)), gb = bool(std::getline(sb, lb));
+    if (!ga && !gb) return "";
+    if (!ga || !gb || la != lb) return "'" + (ga ? la : std::string("(end)")) + "' vs '" + (gb ? lb : std::string("(end)")) + "'";
+  }
 }
 
 }  // namespace
@@ -103,11 +272,36 @@ int cmd_run(const RunArgs& a) {
   if (a.video) render::require_ffmpeg();  // a missing ffmpeg is an error now, not at the end
   for (const auto& f : c.output.fields) render::parse_field(f);
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;
-  if (fs::exists(out) && !fs::is_empty(out) && !a.force)
-    throw io_error("run directory '" + out + "' already exists and is not empty; use --force to overwrite or --out for another");
+  if (a.resume) {
+    if (c.run.scenario != "collapse")
+      throw config_error("--resume needs run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
+    if (a.force) throw config_error("--resume and --force contradict each other: --force starts the run anew");
+    if (fs::exists(out + "/summary.json")) {
+      std::printf("%s: the run is finished (summary.json is there); nothing to resume\n", out.c_str());
+      return 0;
+    }
+    const std::string ck = out + "/checkpoint.h5";
+    if (fs::exists(ck)) {
+      // the same config, or the continuation would not be the same run
+      const std::string saved = io::read_text(out + "/config.toml");
+      const std::string now = to_toml(c);
+      if (saved != now)
+        throw config_error("--resume: the config differs from the one the run in '" + out + "' started with (" +
+                           first_difference(now, saved) + "); resume with the same config and --set values, or "
+                           "start anew with --force");
+      const Archive ar = io::read_archive(ck);
+      log::info("resuming from " + ck);
+      return run_collapse(c, out, a, &ar);
+    }
+    log::info("--resume: '" + out + "' has no checkpoint.h5 yet; starting from the beginning");
+  } else if (fs::exists(out) && !fs::is_empty(out) && !a.force) {
+    throw io_error("run directory '" + out + "' already exists and is not empty; use --force to overwrite, --resume to continue it, or --out for another");
+  }
   io::make_dir(out);
+  if (a.force || a.resume)
+    for (const char* f : {"checkpoint.h5", "summary.json", "run.h5", "run.xdmf"}) fs::remove(out + "/" + f);
   io::write_text(out + "/config.toml", to_toml(c));
-  if (c.run.scenario == "collapse") return run_collapse(c, out, a);
+  if (c.run.scenario == "collapse") return run_collapse(c, out, a, nullptr);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = scenario::run_validation(c.run.scenario, c, false, [](const std::string& s) { log::info(s); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -11,6 +11,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   int threads = 0;  // 0: from the config
   bool force = false;
+  bool resume = false;  // continue from <out>/checkpoint.h5
   bool frames = false;  // frames/<field>_NNNNNN.png
   bool video = false;   // <field>.mp4
   bool check = false;   // check the config and print the plan, run nothing

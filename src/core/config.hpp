@@ -76,6 +76,8 @@ struct RunConfig {
                                     // count as in contact
   int threads = 2;                  // OpenMP threads
   long max_steps = 0;               // hard cap on LBM steps (0 = none)
+  double checkpoint_every = 600.0;  // interval of checkpoint.h5 (0 = only when interrupted)
+  std::string checkpoint_clock = "wall";  // checkpoint_every counts "wall" seconds or "sim" tau_c
 };
 
 struct OutputConfig {
@@ -83,6 +85,7 @@ struct OutputConfig {
   std::vector<std::string> fields = {"vorticity", "pressure"};  // rendered fields
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
+  bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
 };
 
 // Lid-driven cavity (validation case `cavity`), lattice units.
@@ -259,12 +262,18 @@ void describe(Config& c, V& v) {
     range("", "runout: surfaces closer than this fraction of r_min count as a contact", 0.0, 0.2, false, false));
   v("run.threads", c.run.threads, range("", "OpenMP threads", 1.0, 1024.0, false, false));
   v("run.max_steps", c.run.max_steps, nonneg("", "hard cap on LBM steps (0: none)"));
+  v("run.checkpoint_every", c.run.checkpoint_every,
+    nonneg("s or tau_c", "interval of checkpoint.h5, in run.checkpoint_clock units (0: only on SIGINT/SIGTERM)"));
+  v("run.checkpoint_clock", c.run.checkpoint_clock,
+    choice("what run.checkpoint_every counts: wall-clock seconds or simulated tau_c", {"wall", "sim"}));
 
   v("output.frame_every", c.output.frame_every, pos("tau_c", "frame interval"));
   v("output.fields", c.output.fields,
     choice("rendered fields", {"vorticity", "pressure", "speed", "solid"}));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
+  v("output.h5", c.output.h5,
+    KeySpec{"", "write run.h5 (series, and snapshots every output.frame_every) and run.xdmf", std::nullopt, std::nullopt, false, false, {}});
 
   v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
   v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));

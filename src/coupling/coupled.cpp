@@ -66,6 +66,25 @@ void Coupled::place_discs() {
   fluid_.set_discs(discs_);
 }
 
+void Coupled::save(Archive& a, const std::string& pre) const {
+  a.put_int(pre + "steps", steps_);
+  a.put(pre + "max_move", max_move_);
+  std::vector<double> prev;
+  prev.reserve(3 * prev_.size());
+  for (const auto& f : prev_) prev.insert(prev.end(), {f.fx, f.fy, f.torque});
+  a.put(pre + "previous_forces", prev);
+}
+
+void Coupled::load(const Archive& a, const std::string& pre) {
+  steps_ = long(a.get_int(pre + "steps"));
+  max_move_ = a.get_double(pre + "max_move");
+  const auto prev = a.get<double>(pre + "previous_forces");
+  if (prev.size() % 3 || (!prev.empty() && prev.size() != 3 * discs_.size()))
+    throw io_error("checkpoint: entry '" + pre + "previous_forces' does not fit the grains");
+  prev_.resize(prev.size() / 3);
+  for (std::size_t i = 0; i < prev_.size(); ++i) prev_[i] = {prev[3 * i], prev[3 * i + 1], prev[3 * i + 2]};
+}
+
 void Coupled::take_forces() {
   const auto& f = fluid_.disc_forces();
   const double fs = p_.units.force_scale(), ts = fs * p_.units.dx;

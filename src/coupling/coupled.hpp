@@ -17,7 +17,10 @@
 // Kumar, Soga, Delenne & Radjai, Phys. Rev. Fluids (2017) (the study's coupling, hydrodynamic
 // radius 0.8 R in 2D so that pores stay open).
 #pragma once
+#include <string>
 #include <vector>
+
+#include "core/archive.hpp"
 
 #include "core/units.hpp"
 #include "dem/dem.hpp"
@@ -48,6 +51,10 @@ class Coupled {
   long steps() const { return steps_; }
   // largest grain displacement during the last LBM step, in lattice cells
   double max_displacement_cells() const { return max_move_; }
+  // the coupling's own state (step count, forces of the previous step) into `a` under
+  // `prefix`; the fluid and the grains save themselves
+  void save(Archive& a, const std::string& prefix) const;
+  void load(const Archive& a, const std::string& prefix);
   // SI <-> lattice positions
   double x_to_lattice(double x_si) const { return (x_si - p_.origin_x_si) / p_.units.dx - 0.5; }
   double y_to_lattice(double y_si) const { return (y_si - p_.origin_y_si) / p_.units.dx - 0.5; }

@@ -33,6 +33,10 @@
 #include <utility>
 #include <vector>
 
+namespace runout {
+class Archive;
+}
+
 namespace runout::dem {
 
 // Contact and grain material, SI, per unit depth.
@@ -149,5 +153,12 @@ std::vector<int> wall_contact_counts(const Model& model, State& s);
 std::uint64_t state_hash(const State& s);
 // Hash as 16 hex digits.
 std::string hash_hex(std::uint64_t h);
+
+// Every array of the state that changes while stepping (contact history included) into `a`
+// under `prefix` (checkpoints, src/dem/state_io.cpp).
+void save(const State& s, Archive& a, const std::string& prefix);
+// Restore what `save` wrote into a state made by make_state from the same grains; it then
+// steps on bit for bit. Error(Exit::io) naming the entry when the archive does not fit.
+void load(State& s, const Archive& a, const std::string& prefix);
 
 }  // namespace runout::dem

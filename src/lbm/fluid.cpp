@@ -241,6 +241,65 @@ class FluidT final : public Fluid {
     return h;
   }
 
+  void save(Archive& a, const std::string& pre) const override {
+    a.put_view(pre + "f", static_cast<const T*>(mem_.get()), std::size_t(Q * stride_));
+    std::vector<std::uint8_t> types(geo_.types().size());
+    for (std::size_t p = 0; p < types.size(); ++p) types[p] = std::uint8_t(geo_.types()[p]);
+    a.put(pre + "types", types);
+    a.put(pre + "owner", owner_);
+    std::vector<double> discs;
+    discs.reserve(6 * discs_.size());
+    for (const Disc& d : discs_) discs.insert(discs.end(), {d.x, d.y, d.r, d.ux, d.uy, d.omega});
+    a.put(pre + "discs", discs);
+    std::vector<double> forces;
+    for (const DiscForce& f : disc_forces_) forces.insert(forces.end(), {f.fx, f.fy, f.torque});
+    a.put(pre + "disc_forces", forces);
+    a.put_int(pre + "steps", steps_);
+    a.put_int(pre + "hold_every", hold_every_);
+    a.put(pre + "mass_target", mass_target_);
+    a.put(pre + "mass_corrected", mass_corrected_);
+    a.put(pre + "force", std::vector<double>{p_.force_x, p_.force_y});
+    a.put_int(pre + "precision_bytes", std::int64_t(sizeof(T)));
+  }
+
+  void load(const Archive& a, const std::string& pre) override {
+    if (a.get_int(pre + "precision_bytes") != std::int64_t(sizeof(T)))
+      throw io_error("checkpoint: the fluid was saved with another fluid.precision");
+    const auto types8 = a.get<std::uint8_t>(pre + "types", geo_.types().size());
+    std::vector<Node> types(types8.size());
+    for (std::size_t p = 0; p < types.size(); ++p) {
+      types[p] = Node(types8[p]);
+      // PSM marks its nodes again from the discs below
+      if (p_.psm && types[p] == Node::partial) types[p] = Node::fluid;
+    }
+    if (!geo_.restore_covered(types)) throw io_error("checkpoint: the saved fluid has another geometry");
+    const auto dv = a.get<double>(pre + "discs");
+    if (dv.size() % 6) throw io_error("checkpoint: entry '" + pre + "discs' is malformed");
+    std::vector<Disc> discs(dv.size() / 6);
+    for (std::size_t n = 0; n < discs.size(); ++n)
+      discs[n] = {dv[6 * n], dv[6 * n + 1], dv[6 * n + 2], dv[6 * n + 3], dv[6 * n + 4], dv[6 * n + 5]};
+    a.get_into(pre + "f", static_cast<T*>(mem_.get()), std::size_t(Q * stride_));
+    steps_ = long(a.get_int(pre + "steps"));
+    hold_every_ = int(a.get_int(pre + "hold_every"));
+    mass_target_ = a.get_double(pre + "mass_target");
+    mass_corrected_ = a.get_double(pre + "mass_corrected");
+    const auto force = a.get<double>(pre + "force", 2);
+    set_force(force[0], force[1]);
+    if (p_.psm) {
+      psm_.clear();
+      set_discs_psm(discs);
+    } else {
+      owner_ = a.get<std::int32_t>(pre + "owner");
+      if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
+        throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
+      discs_ = std::move(discs);
+      build_disc_links();
+    }
+    const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
+    disc_forces_.resize(discs_.size());
+    for (std::size_t n = 0; n < discs_.size(); ++n) disc_forces_[n] = {fv[3 * n], fv[3 * n + 1], fv[3 * n + 2]};
+  }
+
   // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum
   void correct_mass() {
     const double deficit = mass_target_ - total_mass();

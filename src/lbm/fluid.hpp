@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/archive.hpp"
 #include "lbm/geometry.hpp"
 
 namespace runout::lbm {
@@ -105,6 +106,14 @@ class Fluid {
   virtual std::uint64_t hash() const = 0;
   // bytes of distribution storage
   virtual std::size_t storage_bytes() const = 0;
+  // The complete mutable state (distributions, covered nodes, discs, counters) into `a`
+  // under `prefix`. The distributions are a view of the solver's memory: write the archive
+  // before the next step.
+  virtual void save(Archive& a, const std::string& prefix) const = 0;
+  // Restore a state saved by `save` into a fluid built the same way (same geometry, same
+  // parameters); afterwards it steps exactly as the saved one would have.
+  // Error(Exit::io) naming the entry when the archive does not fit this fluid.
+  virtual void load(const Archive& a, const std::string& prefix) = 0;
 };
 
 std::unique_ptr<Fluid> make_fluid(Geometry geometry, const FluidParams& params);

@@ -90,6 +90,17 @@ void Geometry::retype(std::int64_t p, Node kind) {
 void Geometry::set_covered(std::int64_t p, bool covered) { retype(p, covered ? Node::object : Node::fluid); }
 void Geometry::set_partial(std::int64_t p, bool partial) { retype(p, partial ? Node::partial : Node::fluid); }
 
+bool Geometry::restore_covered(const std::vector<Node>& types) {
+  if (types.size() != types_.size()) return false;
+  const auto movable = [](Node n) { return n == Node::fluid || n == Node::object || n == Node::partial; };
+  for (std::size_t p = 0; p < types.size(); ++p)
+    if (types[p] != types_[p] && !(movable(types[p]) && movable(types_[p]) && !ghost(std::int64_t(p)))) return false;
+  for (std::size_t p = 0; p < types.size(); ++p)
+    if (types[p] != types_[p]) retype(std::int64_t(p), types[p]);
+  refresh();
+  return true;
+}
+
 void Geometry::refresh() {
   if (!dirty_) return;
   for (int y = 0; y < ny_; ++y)

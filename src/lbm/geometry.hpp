@@ -72,6 +72,11 @@ class Geometry {
   void set_partial(std::int64_t padded, bool partial);
   // re-segment the rows touched by set_covered
   void refresh();
+  // every node type, padded (a checkpoint saves it)
+  const std::vector<Node>& types() const { return types_; }
+  // put back node types saved from a geometry built the same way; only what set_covered and
+  // set_partial change (fluid, object, partial) may differ; false (nothing changed) otherwise
+  bool restore_covered(const std::vector<Node>& types);
   Node type_at(std::int64_t padded) const { return types_[padded]; }
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Segment>& segments() const { return segments_; }

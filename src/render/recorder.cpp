@@ -40,7 +40,7 @@ void FrameRecorder::run() {
     std::unique_ptr<PngPool> pngs;
     if (opts_.png) pngs = std::make_unique<PngPool>(opts_.encoder_threads, 2 * std::size_t(opts_.encoder_threads) + 2);
     std::map<Field, std::unique_ptr<VideoWriter>> videos;
-    long index = 0;
+    long index = opts_.first_index;
     while (auto snap = queue_.pop()) {
       for (Field f : opts_.fields) {
         RenderOptions ro = opts_.style;

@@ -34,6 +34,7 @@ struct RecorderOptions {
   bool video = false;                 // <field>.mp4 (needs the ffmpeg program)
   double fps = 30.0;                  // video frame rate
   int encoder_threads = 2;            // PNG encoder threads
+  long first_index = 0;               // NNNNNN of the first snapshot (a resumed run goes on)
   RenderOptions style;                // everything but the field, which `fields` sets
   // makes the GL context on the recorder thread (default: OSMesa offscreen)
   std::function<std::unique_ptr<GlContext>()> make_context = make_offscreen_context;

@@ -22,6 +22,12 @@ void check_collapse_config(const Config& c) {
 }
 
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames) {
+  RunHooks hooks;
+  hooks.frames = frames;
+  return run_collapse(c, progress, hooks);
+}
+
+CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const RunHooks& hooks) {
   check_collapse_config(c);
   if (progress) progress("plan: " + collapse_plan(c));
   CollapseResult res;
@@ -42,7 +48,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const F
                         " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) + " s" +
                         (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
     if (progress) progress(res.notes.back());
-    run_submerged(c, dep, res, progress, frames);
+    run_submerged(c, dep, res, progress, hooks);
     return res;
   }
 
@@ -63,11 +69,23 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const F
   const double t_end = c.run.t_end * res.tau_c;
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
   // grains only, in a window of 3 L_i x 2 H_i
-  Observer obs(c, dep, model, res, frames, false);
+  Observer obs(c, dep, model, res, hooks.frames, false);
   const snapshot::Extent window{0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
-  obs.sample(s, s.t_si);
-  obs.frame(s, s.t_si, res.steps, window);
-  double next_report = 0.5;
+  if (hooks.resume) {
+    // continue where the checkpoint left off
+    const Archive& a = *hooks.resume;
+    if (a.get_int("run/grains") != res.grains || a.has("fluid/f"))
+      throw io_error("checkpoint: it holds another run (a submerged one, or other grains)");
+    dem::load(s, a, "grains/");
+    obs.load(a);
+    res.steps = long(a.get_int("run/steps"));
+    res.resumed = true;
+    if (progress) progress("resumed at t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c");
+  } else {
+    obs.sample(s, s.t_si);
+    obs.frame(s, s.t_si, res.steps, window);
+  }
+  double next_report = std::floor(s.t_si / res.tau_c * 2 + 1) / 2;
   while (s.t_si < t_end - 0.5 * model.dt_si) {
     const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
     dem::step(model, s, n);
@@ -83,6 +101,11 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const F
       res.at_rest = true;
       break;
     }
+    if (checkpoint_point(hooks, res, [&](Archive& a) {
+          dem::save(s, a, "grains/");
+          obs.save(a);
+        }))
+      break;
   }
   res.t_end_tau_c = s.t_si / res.tau_c;
   res.final_height_si = analysis::top(s.y, s.radius);

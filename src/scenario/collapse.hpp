@@ -2,9 +2,11 @@
 // follow the runout front until run.t_end or rest.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "core/archive.hpp"
 #include "core/config.hpp"
 #include "scenario/frames.hpp"
 #include "scenario/validation.hpp"
@@ -31,7 +33,24 @@ struct CollapseResult {
   bool deposit_from_cache = false;
   std::string cache_file;
   std::uint64_t state_hash = 0;      // of the final grain state
+  bool interrupted = false;          // stopped on request (a checkpoint holds the state)
+  bool resumed = false;              // continued from a checkpoint
   std::vector<std::string> notes;
+};
+
+// What the caller (src/app) plugs into a collapse run: where snapshots go, when and how the
+// state is saved, and a saved state to continue from. The solver side knows nothing of
+// files: a checkpoint is an Archive handed to `checkpoint`, which writes it.
+struct RunHooks {
+  FrameSink frames;                                  // snapshots at output times (or none)
+  // asked after every series row (its time in tau_c): true when a checkpoint is due now
+  std::function<bool(double t_tau)> checkpoint_due;
+  // save it (on the solver thread; the archive points into solver memory until it returns);
+  // the series so far comes along for the run file
+  std::function<void(const Archive&, const Table& series)> checkpoint;
+  // asked after every series row: true when the run should save a checkpoint and stop
+  std::function<bool()> stop_requested;
+  const Archive* resume = nullptr;                   // continue from this saved state
 };
 
 // Checks of a collapse config that need no simulation: throws Error(Exit::usage) naming the
@@ -41,6 +60,10 @@ void check_collapse_config(const Config& c);
 // Deposit (or load) the column, remove the gate, run to run.t_end or rest; every
 // output.frame_every tau_c a snapshot goes to `frames` (when given).
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames = nullptr);
+// The same with checkpoints (after a series row, when hooks.checkpoint_due() or
+// hooks.stop_requested() says so) and resume from hooks.resume: a resumed run ends in
+// exactly the state the uninterrupted run reaches (same thread count).
+CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const RunHooks& hooks);
 
 // DEM validation cases (see validation_cases()).
 CaseResult run_dem_collision(const Config& c, const ProgressFn& progress);

@@ -68,6 +68,49 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
                 std::to_string(res_.grains) + " grains";
   if (!frames_(std::move(snap))) throw io_error("the frame recorder stopped");
   next_frame_ += c_.output.frame_every * res_.tau_c;
+  ++frames_done_;
+}
+
+bool checkpoint_point(const RunHooks& hooks, CollapseResult& res, const std::function<void(Archive&)>& fill) {
+  const bool stop = hooks.stop_requested && hooks.stop_requested();
+  if (hooks.checkpoint && (stop || (hooks.checkpoint_due && !res.series.rows.empty() && hooks.checkpoint_due(res.series.rows.back()[1])))) {
+    Archive a;
+    a.put_int("run/steps", res.steps);
+    a.put_int("run/fluid_steps", res.fluid_steps);
+    a.put_int("run/grains", res.grains);
+    fill(a);
+    hooks.checkpoint(a, res.series);
+  }
+  if (stop) res.interrupted = true;
+  return stop;
+}
+
+void Observer::save(Archive& a) const {
+  a.put("observer/next_frame", next_frame_);
+  a.put("observer/ke_main", ke_main_);
+  a.put_int("observer/frames", frames_done_);
+  a.put_int("observer/columns", std::int64_t(res_.series.columns.size()));
+  std::vector<double> rows;
+  for (const auto& r : res_.series.rows) rows.insert(rows.end(), r.begin(), r.end());
+  a.put("observer/series", rows);
+  a.put("observer/final_runout", res_.final_runout_si);
+}
+
+void Observer::load(const Archive& a) {
+  next_frame_ = a.get_double("observer/next_frame");
+  ke_main_ = a.get_double("observer/ke_main");
+  frames_done_ = long(a.get_int("observer/frames"));
+  const std::size_t cols = std::size_t(a.get_int("observer/columns"));
+  if (cols != res_.series.columns.size())
+    throw io_error("checkpoint: its series has " + std::to_string(cols) + " columns; this run writes " +
+                   std::to_string(res_.series.columns.size()));
+  const auto rows = a.get<double>("observer/series");
+  if (rows.size() % cols) throw io_error("checkpoint: entry 'observer/series' is malformed");
+  res_.series.rows.clear();
+  for (std::size_t k = 0; k < rows.size(); k += cols)
+    res_.series.rows.emplace_back(rows.begin() + std::ptrdiff_t(k), rows.begin() + std::ptrdiff_t(k + cols));
+  res_.final_runout_si = a.get_double("observer/final_runout");
+  res_.final_runout_normalized = (res_.final_runout_si - length_) / length_;
 }
 
 }  // namespace runout::scenario

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/archive.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"
@@ -25,6 +26,11 @@ class Observer {
   void sample(dem::State& s, double t, const std::vector<double>& extra = {});
   // after 1 tau_c: the main mass's mean kinetic energy per grain below run.rest_ke m g d
   bool at_rest(double t) const;
+  // what it carries from row to row (next frame time, the series so far) into a checkpoint
+  void save(Archive& a) const;
+  void load(const Archive& a);
+  // snapshots handed out so far
+  long frames() const { return frames_done_; }
   // a snapshot when the next frame time is due; `fields` fills the fluid grid (or nothing)
   void frame(const dem::State& s, double t, long step, const snapshot::Extent& domain,
              const std::function<void(snapshot::FieldGrid&)>& fields = nullptr);
@@ -37,8 +43,13 @@ class Observer {
   bool submerged_;
   double length_, height_, gap_, ke_rest_;
   double ke_main_ = 0, next_frame_ = 0;
+  long frames_done_ = 0;
   std::vector<std::uint16_t> layers_;
   std::vector<int> sizes_;
 };
+
+// After a series row: a checkpoint (filled by `fill`) when the hooks say one is due or the
+// run is asked to stop. Returns true when the run should stop now (res.interrupted is set).
+bool checkpoint_point(const RunHooks& hooks, CollapseResult& res, const std::function<void(Archive&)>& fill);
 
 }  // namespace runout::scenario

@@ -133,14 +133,14 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
 }
 
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
-                   const FrameSink& frames) {
+                   const RunHooks& hooks) {
   SubmergedSystem sys(c, dep);
   const FluidDomain& fd = sys.domain;
   const dem::Model& model = sys.model;
   dem::State& s = sys.grains;
   lbm::Fluid* fluid = sys.fluid.get();
   coupling::Coupled& coupled = *sys.coupled;
-  const double mass0 = sys.mass0;
+  double mass0 = sys.mass0;
   res.dt_si = model.dt_si;
 
   const double tau_c = res.tau_c;
@@ -153,22 +153,43 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
                       " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(total) + " LBM steps to t_end");
   if (progress) progress(res.notes.back());
 
-  // settle with the gate in place (the grains now carry their submerged weight)
-  const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
-  coupled.step(settle);
-  dem::set_wall_active(model, s, "gate", false);
-  const double t0 = s.t_si;
+  Observer obs(c, dep, model, res, hooks.frames, true, {"mass_corrected"});
+  double t0 = 0;
+  long done = 0;
+  if (hooks.resume) {
+    // continue where the checkpoint left off (settled, gate gone)
+    const Archive& a = *hooks.resume;
+    if (a.get_int("run/grains") != res.grains || !a.has("fluid/f"))
+      throw io_error("checkpoint: it holds another run (a dry one, or other grains)");
+    fluid->load(a, "fluid/");
+    dem::load(s, a, "grains/");
+    coupled.load(a, "coupling/");
+    obs.load(a);
+    t0 = a.get_double("run/t0");
+    mass0 = a.get_double("run/mass0");
+    done = long(a.get_int("run/fluid_steps"));
+    res.steps = long(a.get_int("run/steps"));
+    res.resumed = true;
+    if (progress) progress("resumed at t = " + fmt(std::round((s.t_si - t0) / tau_c * 100) / 100) + " tau_c");
+  } else {
+    // settle with the gate in place (the grains now carry their submerged weight)
+    const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
+    coupled.step(settle);
+    dem::set_wall_active(model, s, "gate", false);
+    t0 = s.t_si;
+  }
 
-  Observer obs(c, dep, model, res, frames, true, {"mass_corrected"});
   const snapshot::Extent window{0.0, 0.0, fd.length_si, fd.height_si};
   // the fluid fields of the snapshots: at most ~2000 nodes across
   const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
   const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
-  obs.sample(s, 0.0, {0.0});
-  obs.frame(s, 0.0, 0, window, fields);
+  if (!hooks.resume) {
+    obs.sample(s, 0.0, {0.0});
+    obs.frame(s, 0.0, 0, window, fields);
+  }
   const auto wall0 = std::chrono::steady_clock::now();
-  long done = 0;
-  double next_report = 0.5;
+  const long done0 = done;
+  double next_report = std::floor((s.t_si - t0) / tau_c * 2 + 1) / 2;
   while (done < total && (c.run.max_steps == 0 || done < c.run.max_steps)) {
     const long n = std::min(per_row, total - done);
     coupled.step(n);
@@ -182,17 +203,27 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
                            " (t = " + fmt(t / tau_c) + " tau_c)");
     if (progress && t / tau_c >= next_report) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      const double mlups = double(fd.nx) * fd.ny * done / wall / 1e6;
+      const double mlups = double(fd.nx) * fd.ny * (done - done0) / wall / 1e6;
       progress("submerged collapse: t = " + fmt(std::round(t / tau_c * 100) / 100) + " tau_c, runout " +
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
                fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
-               fmt(std::round(wall / done * (total - done))) + " s");
+               fmt(std::round(wall / double(done - done0) * (total - done))) + " s");
       next_report += 0.5;
     }
     if (obs.at_rest(t)) {
       res.at_rest = true;
       break;
     }
+    res.fluid_steps = done;
+    if (checkpoint_point(hooks, res, [&](Archive& a) {
+          fluid->save(a, "fluid/");
+          dem::save(s, a, "grains/");
+          coupled.save(a, "coupling/");
+          obs.save(a);
+          a.put("run/t0", t0);
+          a.put("run/mass0", mass0);
+        }))
+      break;
   }
   res.fluid_steps = done;
   res.t_end_tau_c = (s.t_si - t0) / tau_c;

@@ -42,7 +42,7 @@ struct SubmergedSystem {
 
 // Run the submerged collapse of a deposit, filling the result like the dry run does.
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
-                   const FrameSink& frames = nullptr);
+                   const RunHooks& hooks);
 
 // Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
 inline constexpr double kExpectedCoupledMlups = 40.0;     // coupled LBM-DEM lattice updates

@@ -1,0 +1,278 @@
+#include "io/run_file.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "core/error.hpp"
+#include "io/files.hpp"
+
+namespace runout::io {
+
+namespace fs = std::filesystem;
+
+std::string series_units(const std::string& c) {
+  static const std::map<std::string, std::string> known = {
+      {"t", "s"}, {"t_over_tau_c", "1"}, {"runout", "m"}, {"runout_normalized", "1"},
+      {"kinetic_energy", "J/m"}, {"mass_corrected", "1"}};
+  const auto it = known.find(c);
+  if (it != known.end()) return it->second;
+  if (c.find("froude") != std::string::npos || c.find("normalized") != std::string::npos) return "1";
+  return "";
+}
+
+namespace {
+
+std::string frame_name(int k) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%06d", k);
+  return b;
+}
+
+void write_header(H5File& f, const std::string& config, const std::string& version, const std::string& git,
+                  const std::vector<std::string>& columns) {
+  f.write_text("/config", config);
+  f.set_attr("/config", "version", version);
+  f.set_attr("/config", "git_hash", git);
+  f.set_attr("/", "schema", "runout run file 1 (docs/run-h5.md)");
+  f.make_groups("/series");
+  f.make_groups("/frames");
+  for (const auto& c : columns) f.create_series("/series/" + c, series_units(c));
+}
+
+// (the fields a frame stores, their units; the speed is |u|, made again when read)
+const std::vector<std::pair<const char*, const char*>> kFields = {
+    {"ux", "m/s"}, {"uy", "m/s"}, {"pressure", "1 (excess pore pressure / (gamma_w H_i))"},
+    {"vorticity", "1/s"}, {"solid", "1"}};
+
+const std::vector<float>& field_of(const snapshot::FieldGrid& g, const std::string& n) {
+  if (n == "ux") return g.ux;
+  if (n == "uy") return g.uy;
+  if (n == "pressure") return g.pressure;
+  if (n == "vorticity") return g.vorticity;
+  if (n == "speed") return g.speed;
+  return g.solid;
+}
+std::vector<float>& field_of(snapshot::FieldGrid& g, const std::string& n) {
+  return const_cast<std::vector<float>&>(field_of(static_cast<const snapshot::FieldGrid&>(g), n));
+}
+
+}  // namespace
+
+RunFile RunFile::create(const std::string& path, const std::string& config, const std::string& version,
+                        const std::string& git, const std::vector<std::string>& columns) {
+  RunFile r;
+  r.f_ = H5File::create(path);
+  r.columns_ = columns;
+  write_header(r.f_, config, version, git, columns);
+  r.flush();
+  return r;
+}
+
+RunFile RunFile::resume(const std::string& path, const std::string& config, const std::string& version,
+                        const std::string& git, const std::vector<std::string>& columns, std::uint64_t rows,
+                        int frames, std::vector<std::string>& notes) {
+  RunFile r;
+  r.columns_ = columns;
+  bool usable = false;
+  try {
+    r.f_ = H5File::open(path, true);
+    usable = true;
+    for (const auto& c : columns) usable = usable && r.f_.exists("/series/" + c) && r.f_.length("/series/" + c) >= rows;
+    usable = usable && int(frame_names(r.f_).size()) >= frames;
+  } catch (const Error&) {
+    usable = false;
+  }
+  if (!usable) {
+    // the kill hit the file mid-write, or it lags the checkpoint: keep it aside, start anew
+    r.f_.close();
+    std::error_code ec;
+    if (fs::exists(path)) fs::rename(path, path + ".damaged", ec);
+    notes.push_back("run.h5 could not be continued (damaged by the interruption?); it was moved to run.h5.damaged "
+                    "and a new run.h5 holds the series from the checkpoint on, frames from the resume on");
+    r.f_ = H5File::create(path);
+    write_header(r.f_, config, version, git, columns);
+    r.rows_ = 0;
+    r.frames_ = 0;
+    return r;
+  }
+  // drop what was written after the checkpoint
+  for (const auto& c : columns) r.f_.resize("/series/" + c, rows);
+  const auto names = frame_names(r.f_);
+  for (std::size_t k = std::size_t(frames); k < names.size(); ++k) r.f_.remove("/frames/" + names[k]);
+  r.rows_ = rows;
+  r.frames_ = frames;
+  r.f_.set_attr("/config", "resumed", "yes");
+  r.flush();
+  return r;
+}
+
+void RunFile::append_rows(const std::vector<std::vector<double>>& rows, std::size_t from) {
+  if (from >= rows.size()) return;
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    std::vector<double> col;
+    col.reserve(rows.size() - from);
+    for (std::size_t k = from; k < rows.size(); ++k) col.push_back(c < rows[k].size() ? rows[k][c] : 0.0);
+    f_.append("/series/" + columns_[c], col);
+  }
+  rows_ += rows.size() - from;
+}
+
+void RunFile::write_frame(const snapshot::Snapshot& s) {
+  const std::string g = "/frames/" + frame_name(frames_);
+  f_.make_groups(g + "/particles");
+  f_.set_attr(g, "t", s.t);
+  f_.set_attr(g, "t_over_tau_c", s.t_tau);
+  f_.set_attr(g, "tau_c", s.tau_c);
+  f_.set_attr(g, "step", double(s.step));
+  f_.set_attr(g, "runout", s.runout);
+  f_.set_attr(g, "initial_length", s.length_initial);
+  f_.set_attr(g, "initial_height", s.height_initial);
+  f_.set_attr(g, "slope_deg", s.slope_deg);
+  f_.set_attr(g, "submerged", s.submerged ? 1.0 : 0.0);
+  f_.set_attr(g, "title", s.title);
+  f_.set_attr(g, "domain_x0", s.domain.x0);
+  f_.set_attr(g, "domain_y0", s.domain.y0);
+  f_.set_attr(g, "domain_x1", s.domain.x1);
+  f_.set_attr(g, "domain_y1", s.domain.y1);
+  // grains
+  const auto& p = s.grains;
+  const std::string pg = g + "/particles/";
+  for (auto [name, v, units] : {std::tuple{"x", &p.x, "m"}, {"y", &p.y, "m"}, {"r", &p.r, "m"}, {"vx", &p.vx, "m/s"},
+                                {"vy", &p.vy, "m/s"}, {"angle", &p.angle, "rad"}, {"omega", &p.omega, "rad/s"}}) {
+    f_.write(pg + name, *v, {}, 4);
+    f_.set_attr(pg + name, "units", units);
+  }
+  std::vector<std::int32_t> layer(p.layer.begin(), p.layer.end());
+  f_.write(pg + "layer", layer, {}, 4);
+  f_.set_attr(pg + "layer", "units", "1 (initial layer, 0 = bottom)");
+  // fields
+  const auto& fg = s.field;
+  if (fg.nodes() > 0) {
+    const std::string fgp = g + "/fields";
+    f_.make_groups(fgp);
+    for (auto [k, v] : {std::pair{"nx", double(fg.nx)}, {"ny", double(fg.ny)}, {"x0", fg.x0}, {"y0", fg.y0},
+                        {"dx", fg.dx}, {"dy", fg.dy}})
+      f_.set_attr(fgp, k, v);
+    for (const auto& [name, units] : kFields) {
+      const auto& v = field_of(fg, name);
+      if (v.size() != fg.nodes()) continue;
+      f_.write(fgp + "/" + name, v, {std::uint64_t(fg.ny), std::uint64_t(fg.nx)}, 4);
+      f_.set_attr(fgp + "/" + name, "units", units);
+    }
+  }
+  ++frames_;
+}
+
+void RunFile::flush() {
+  f_.flush();
+  write_xdmf();
+}
+
+void RunFile::close() {
+  if (f_.id() < 0) return;
+  flush();
+  f_.close();
+}
+
+void RunFile::write_xdmf() {
+  const std::string h5 = fs::path(f_.path()).filename().string();
+  std::string x = "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
+  const auto names = frame_names(f_);
+  for (const char* part : {"fields", "grains"}) {
+    x += std::string("<Grid Name=\"") + part + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& n : names) {
+      const std::string g = "/frames/" + n;
+      const double t = f_.attr_double(g, "t");
+      if (std::string(part) == "fields") {
+        if (!f_.exists(g + "/fields")) continue;
+        const std::string fg = g + "/fields";
+        const int nx = int(f_.attr_double(fg, "nx")), ny = int(f_.attr_double(fg, "ny"));
+        const std::string dims = std::to_string(ny) + " " + std::to_string(nx);
+        x += "<Grid Name=\"fields_" + n + "\" GridType=\"Uniform\">\n<Time Value=\"" + fmt(t) + "\"/>\n";
+        x += "<Topology TopologyType=\"2DCoRectMesh\" Dimensions=\"" + dims + "\"/>\n";
+        x += "<Geometry GeometryType=\"ORIGIN_DXDY\">\n<DataItem Dimensions=\"2\" Format=\"XML\">" +
+             fmt(f_.attr_double(fg, "y0")) + " " + fmt(f_.attr_double(fg, "x0")) + "</DataItem>\n" +
+             "<DataItem Dimensions=\"2\" Format=\"XML\">" + fmt(f_.attr_double(fg, "dy")) + " " +
+             fmt(f_.attr_double(fg, "dx")) + "</DataItem>\n</Geometry>\n";
+        for (const auto& [name, units] : kFields) {
+          if (!f_.exists(fg + "/" + name)) continue;
+          x += std::string("<Attribute Name=\"") + name + "\" AttributeType=\"Scalar\" Center=\"Node\">\n" +
+               "<DataItem Dimensions=\"" + dims + "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" + h5 + ":" +
+               fg + "/" + name + "</DataItem>\n</Attribute>\n";
+        }
+        x += "</Grid>\n";
+      } else {
+        const std::string pg = g + "/particles";
+        const std::string n_grains = std::to_string(f_.length(pg + "/x"));
+        x += "<Grid Name=\"grains_" + n + "\" GridType=\"Uniform\">\n<Time Value=\"" + fmt(t) + "\"/>\n";
+        x += "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n_grains + "\"/>\n";
+        x += "<Geometry GeometryType=\"X_Y\">\n";
+        for (const char* c : {"x", "y"})
+          x += "<DataItem Dimensions=\"" + n_grains + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
+               ":" + pg + "/" + c + "</DataItem>\n";
+        x += "</Geometry>\n";
+        for (const char* a : {"r", "vx", "vy", "angle", "omega", "layer"})
+          x += std::string("<Attribute Name=\"") + a + "\" AttributeType=\"Scalar\" Center=\"Node\">\n<DataItem Dimensions=\"" +
+               n_grains + "\" NumberType=\"" + (std::string(a) == "layer" ? "Int\" Precision=\"4" : "Float\" Precision=\"8") +
+               "\" Format=\"HDF\">" + h5 + ":" + pg + "/" + a + "</DataItem>\n</Attribute>\n";
+        x += "</Grid>\n";
+      }
+    }
+    x += "</Grid>\n";
+  }
+  x += "</Domain>\n</Xdmf>\n";
+  write_text((fs::path(f_.path()).parent_path() / "run.xdmf").string(), x);
+}
+
+std::vector<std::string> frame_names(const H5File& f) { return f.children("/frames"); }
+
+snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
+  const std::string g = "/frames/" + name;
+  if (!f.exists(g)) throw io_error("HDF5 file '" + f.path() + "': no frame '" + name + "'");
+  snapshot::Snapshot s;
+  s.t = f.attr_double(g, "t");
+  s.t_tau = f.attr_double(g, "t_over_tau_c");
+  s.tau_c = f.attr_double(g, "tau_c");
+  s.step = long(f.attr_double(g, "step"));
+  s.runout = f.attr_double(g, "runout");
+  s.length_initial = f.attr_double(g, "initial_length");
+  s.height_initial = f.attr_double(g, "initial_height");
+  s.slope_deg = f.attr_double(g, "slope_deg");
+  s.submerged = f.attr_double(g, "submerged") != 0.0;
+  s.title = f.attr_text(g, "title");
+  s.domain = {f.attr_double(g, "domain_x0"), f.attr_double(g, "domain_y0"), f.attr_double(g, "domain_x1"),
+              f.attr_double(g, "domain_y1")};
+  auto& p = s.grains;
+  const std::string pg = g + "/particles/";
+  for (auto [n, v] : {std::pair{"x", &p.x}, {"y", &p.y}, {"r", &p.r}, {"vx", &p.vx}, {"vy", &p.vy},
+                      {"angle", &p.angle}, {"omega", &p.omega}})
+    *v = f.read_doubles(pg + n);
+  const auto layer = f.read_doubles(pg + "layer");
+  p.layer.assign(layer.begin(), layer.end());
+  const std::string fg = g + "/fields";
+  if (f.exists(fg)) {
+    auto& grid = s.field;
+    grid.nx = int(f.attr_double(fg, "nx"));
+    grid.ny = int(f.attr_double(fg, "ny"));
+    grid.x0 = f.attr_double(fg, "x0");
+    grid.y0 = f.attr_double(fg, "y0");
+    grid.dx = f.attr_double(fg, "dx");
+    grid.dy = f.attr_double(fg, "dy");
+    for (const auto& [field, units] : kFields)
+      if (f.exists(fg + "/" + field)) field_of(grid, field) = f.read_floats(fg + "/" + field);
+    if (grid.ux.size() == grid.nodes() && grid.uy.size() == grid.nodes()) {
+      grid.speed.resize(grid.nodes());
+      for (std::size_t k = 0; k < grid.nodes(); ++k) grid.speed[k] = std::hypot(grid.ux[k], grid.uy[k]);
+    }
+  }
+  try {
+    snapshot::check(s);
+  } catch (const Error& e) {
+    throw io_error("HDF5 file '" + f.path() + "', frame '" + name + "': " + e.what());
+  }
+  return s;
+}
+
+}  // namespace runout::io

@@ -1,0 +1,73 @@
+// Checkpoint and resume in process: a collapse stopped after a series row and continued from
+// its checkpoint (through an HDF5 file) ends in exactly the state of the uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/config.hpp"
+#include "io/h5.hpp"
+#include "scenario/collapse.hpp"
+
+using namespace runout;
+namespace fs = std::filesystem;
+
+namespace {
+
+Config tiny(bool fluid) {
+  const std::string cache = (fs::temp_directory_path() / "runout_resume_cache").string();
+  return load_config(RUNOUT_SOURCE_DIR "/configs/tiny.toml",
+                     {"fluid.enabled=" + std::string(fluid ? "true" : "false"), "run.t_end=" + std::string(fluid ? "0.3" : "1.0"),
+                      "run.threads=1", "setup.cache_dir=" + cache});
+}
+
+// the uninterrupted run, then the run stopped at series row `stop_row` and resumed
+void check_resume(const Config& c, std::size_t stop_row) {
+  const scenario::CollapseResult ref = scenario::run_collapse(c, nullptr, scenario::RunHooks{});
+  ASSERT_GT(ref.series.rows.size(), stop_row + 2);
+
+  const std::string file = (fs::temp_directory_path() / ("runout_resume_" + std::to_string(::getpid()) + ".h5")).string();
+  scenario::RunHooks first;
+  std::size_t rows = 0;
+  first.stop_requested = [&] { return ++rows == stop_row; };
+  first.checkpoint = [&](const Archive& a, const scenario::Table&) { io::write_archive(file, a); };
+  const scenario::CollapseResult part = scenario::run_collapse(c, nullptr, first);
+  EXPECT_TRUE(part.interrupted);
+  EXPECT_EQ(part.series.rows.size(), stop_row + 1);  // the row at t = 0, then stop_row rows
+
+  const Archive saved = io::read_archive(file);
+  scenario::RunHooks second;
+  second.resume = &saved;
+  const scenario::CollapseResult rest = scenario::run_collapse(c, nullptr, second);
+  EXPECT_TRUE(rest.resumed);
+  EXPECT_FALSE(rest.interrupted);
+  EXPECT_EQ(rest.state_hash, ref.state_hash);
+  EXPECT_EQ(rest.series.rows, ref.series.rows);
+  EXPECT_EQ(rest.steps, ref.steps);
+  EXPECT_EQ(rest.fluid_steps, ref.fluid_steps);
+  fs::remove(file);
+}
+
+}  // namespace
+
+TEST(Resume, DryCollapseContinuesBitForBit) { check_resume(tiny(false), 7); }
+
+TEST(Resume, SubmergedCollapseContinuesBitForBit) { check_resume(tiny(true), 4); }
+
+TEST(Resume, ACheckpointOfTheOtherKindIsRefused) {
+  const std::string file = (fs::temp_directory_path() / ("runout_resume_kind_" + std::to_string(::getpid()) + ".h5")).string();
+  scenario::RunHooks first;
+  first.stop_requested = [] { return true; };
+  first.checkpoint = [&](const Archive& a, const scenario::Table&) { io::write_archive(file, a); };
+  scenario::run_collapse(tiny(false), nullptr, first);
+  const Archive saved = io::read_archive(file);
+  scenario::RunHooks second;
+  second.resume = &saved;
+  try {
+    scenario::run_collapse(tiny(true), nullptr, second);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::io);
+    EXPECT_NE(std::string(e.what()).find("checkpoint"), std::string::npos);
+  }
+  fs::remove(file);
+}
