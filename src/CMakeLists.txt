@@ -18,14 +18,14 @@ endif()
 runout_module(setup
   SOURCES setup/column.cpp
   DEPS core dem)
-# pure functions of grain arrays: sees only core
-runout_module(analysis
-  SOURCES analysis/runout.cpp
-  DEPS core)
 runout_module(snapshot
   SOURCES snapshot/snapshot.cpp
   DEPS core
   LIBS Threads::Threads)
+# pure functions of grain arrays and snapshots: sees core and snapshot, never solver internals
+runout_module(analysis
+  SOURCES analysis/runout.cpp analysis/metrics.cpp
+  DEPS core snapshot)
 runout_module(coupling
   SOURCES coupling/coupled.cpp
   DEPS core lbm dem)
@@ -67,7 +67,7 @@ runout_include_view(runout_render_glfw render_glfw render)
 
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-          app/bench_render.cpp
+          app/bench_render.cpp app/cmd_analyze.cpp
   DEPS core lbm dem setup analysis scenario io snapshot render
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX)
 

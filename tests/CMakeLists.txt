@@ -4,10 +4,10 @@ include(GoogleTest)
 # unit tests: one executable, labelled `unit`
 add_executable(unit_tests
   unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp
-  unit/test_coupling.cpp unit/test_dem.cpp unit/test_analysis.cpp unit/test_setup.cpp)
+  unit/test_coupling.cpp unit/test_dem.cpp unit/test_analysis.cpp unit/test_setup.cpp unit/test_metrics.cpp)
 target_link_libraries(unit_tests PRIVATE runout_core runout_lbm runout_dem runout_coupling runout_setup runout_analysis
-                      GTest::gtest_main)
-runout_include_view(unit_tests test_unit core lbm dem coupling setup analysis)
+                      runout_snapshot GTest::gtest_main)
+runout_include_view(unit_tests test_unit core lbm dem coupling setup analysis snapshot)
 # ctest runs tests side by side (-j2 on 2 cores): OpenMP threads must not spin on a
 # barrier while another test holds the core
 set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
@@ -93,6 +93,13 @@ add_test(NAME collapse_config_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_
          -DCONFIG=${CMAKE_SOURCE_DIR}/configs/validation/collapse_small.toml
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/collapse_errors -P ${CMAKE_CURRENT_SOURCE_DIR}/check_collapse_errors.cmake)
 set_tests_properties(collapse_config_errors PROPERTIES LABELS unit)
+
+# configs/tiny.toml end to end, then `runout analyze` on it (text and JSON) and on broken
+# run directories (exit 4)
+add_test(NAME analyze_tiny COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
+         -DCONFIG=${PROJECT_SOURCE_DIR}/configs/tiny.toml
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/analyze_tiny -P ${CMAKE_CURRENT_SOURCE_DIR}/check_analyze.cmake)
+set_tests_properties(analyze_tiny PROPERTIES LABELS validation TIMEOUT 600 ENVIRONMENT "${RUNOUT_TEST_ENV}")
 
 # configs/tiny.toml end to end with frames and video (label `smoke`)
 add_test(NAME smoke_tiny_frames

@@ -36,6 +36,11 @@ int main_cli(int argc, char** argv) {
   v->add_flag("--full", val.full, "double the CI-sized resolution of the case");
   v->add_option("--threads", val.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
 
+  AnalyzeArgs an;
+  auto* an_cmd = app.add_subcommand("analyze", "print the study's measurements of a finished run (docs/metrics.md)");
+  an_cmd->add_option("run_dir", an.run_dir, "run directory (holds summary.json and series.csv)")->required();
+  an_cmd->add_flag("--json", an.json, "print one JSON object (with runout_series and froude_series)");
+
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
   b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled", "render"}))->required();
@@ -67,6 +72,7 @@ int main_cli(int argc, char** argv) {
   try {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
+    if (*an_cmd) return cmd_analyze(an);
     if (*b) {
       if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
       return cmd_bench(bench);

@@ -21,6 +21,8 @@ namespace runout::app {
 
 nlohmann::json case_json(const scenario::CaseResult& r);
 void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
+// the study's metrics of a collapse, under their summary.json keys (cmd_analyze.cpp)
+nlohmann::json metrics_json(const scenario::CollapseResult& r);
 
 namespace {
 
@@ -77,6 +79,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a) {
                       {"wall_seconds", wall},
                       {"state_hash", dem::hash_hex(r.state_hash)},
                       {"notes", r.notes}};
+  j.update(metrics_json(r));
   io::write_text(out + "/summary.json", j.dump(2) + "\n");
   std::printf("collapse: %ld grains, (L_f - L_i)/L_i = %.4f (a = %.3f: %.2f a) at t = %.2f tau_c%s in %.1f s; run directory %s "
               "(config.toml, series.csv, summary.json)\n",

@@ -41,7 +41,13 @@ struct BenchArgs {
   std::string field = "vorticity";  // field drawn under the grains
 };
 
+struct AnalyzeArgs {
+  std::string run_dir;
+  bool json = false;  // one JSON object instead of text
+};
+
 int cmd_run(const RunArgs& a);
+int cmd_analyze(const AnalyzeArgs& a);
 int cmd_validate(const ValidateArgs& a);
 int cmd_bench(const BenchArgs& a);
 int bench_render(const BenchArgs& a);

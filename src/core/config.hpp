@@ -85,6 +85,14 @@ struct OutputConfig {
   int height = 1080;                                        // frame height, px
 };
 
+// The study's measurements (src/analysis/metrics.hpp, docs/metrics.md).
+struct AnalysisConfig {
+  double failure_angle_deg = 47.5;  // failure plane angle when the velocities do not give one, deg
+  double mobilized_speed = 0.05;    // mobilized grain: speed above this fraction of sqrt(g H_i)
+  double front_diameters = 15.0;    // front region: this many mean grain diameters behind L_f
+  double bin_diameters = 2.0;       // surface profile bins, mean grain diameters
+};
+
 // Lid-driven cavity (validation case `cavity`), lattice units.
 struct CavityConfig {
   double re = 100.0;            // Reynolds number U N / nu
@@ -131,6 +139,7 @@ struct Config {
   FluidConfig fluid;
   RunConfig run;
   OutputConfig output;
+  AnalysisConfig analysis;
   CavityConfig cavity;
   PoiseuilleConfig poiseuille;
   TaylorGreenConfig taylor_green;
@@ -265,6 +274,17 @@ void describe(Config& c, V& v) {
     choice("rendered fields", {"vorticity", "pressure", "speed", "solid"}));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
+
+  v("analysis.failure_angle_deg", c.analysis.failure_angle_deg,
+    range("deg", "failure plane angle to the bed when the grain velocities do not give one (paper: 45-50)", 10.0, 89.0,
+          false, false));
+  v("analysis.mobilized_speed", c.analysis.mobilized_speed,
+    pos("sqrt(g H_i)", "failure plane: a grain faster than this is mobilized"));
+  v("analysis.front_diameters", c.analysis.front_diameters,
+    range("d", "front region length behind L_f, mean grain diameters (paper: ~15)", 1.0, 1000.0, false, false));
+  v("analysis.bin_diameters", c.analysis.bin_diameters,
+    range("d", "bin width of the surface profile (front thickness, free surface), mean grain diameters", 0.5, 100.0,
+          false, false));
 
   v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
   v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));

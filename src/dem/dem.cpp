@@ -810,4 +810,27 @@ std::string hash_hex(std::uint64_t h) {
   return buf;
 }
 
+
+std::vector<double> wall_normal_forces(const Model& model, const State& s, const std::string& wall) {
+  std::vector<double> out(size(s), 0.0);
+  const double kn = model.material.kn_si;
+  for (std::size_t w = 0; w < model.walls.size(); ++w) {
+    if (model.walls[w].name != wall) continue;
+    if (w < s.wall_active.size() && !s.wall_active[w]) continue;
+    // every grain against the segment: spring and dashpot of the contact law (the dashpot on
+    // the current velocity, without the onset share)
+    for (std::size_t i = 0; i < size(s); ++i) {
+      double cx, cy;
+      closest_on_wall(model.walls[w], s.x[i], s.y[i], cx, cy);
+      const double dx = cx - s.x[i], dy = cy - s.y[i];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d >= s.radius[i] || d == 0.0) continue;
+      const double vn = (s.vx[i] * dx + s.vy[i] * dy) / d;
+      const double cn = 2.0 * model.zeta * std::sqrt(s.mass[i] * kn);
+      out[i] += kn * (s.radius[i] - d) + cn * vn;
+    }
+  }
+  return out;
+}
+
 }  // namespace runout::dem

@@ -150,4 +150,9 @@ std::uint64_t state_hash(const State& s);
 // Hash as 16 hex digits.
 std::string hash_hex(std::uint64_t h);
 
+// Normal contact force of the walls named `wall` on each grain now, N/m (positive: the wall
+// pushes the grain away; 0 for grains not touching it or an inactive wall): the spring
+// k_n delta plus the dashpot c_n v_n on the current velocity (v_n > 0 approaching).
+std::vector<double> wall_normal_forces(const Model& model, const State& s, const std::string& wall);
+
 }  // namespace runout::dem

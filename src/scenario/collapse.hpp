@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.hpp"
 #include "core/config.hpp"
 #include "scenario/frames.hpp"
 #include "scenario/validation.hpp"
@@ -31,6 +32,7 @@ struct CollapseResult {
   bool deposit_from_cache = false;
   std::string cache_file;
   std::uint64_t state_hash = 0;      // of the final grain state
+  analysis::Metrics metrics;         // the study's measurements (null: not measured, or dry)
   std::vector<std::string> notes;
 };
 

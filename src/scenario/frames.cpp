@@ -12,7 +12,8 @@ std::vector<std::uint16_t> initial_layers(const std::vector<double>& y, double h
   return out;
 }
 
-void copy_grains(const dem::State& s, const std::vector<std::uint16_t>& layer, snapshot::Grains& g) {
+void copy_grains(const dem::Model& model, const dem::State& s, const std::vector<std::uint16_t>& layer,
+                 snapshot::Grains& g) {
   g.x = s.x;
   g.y = s.y;
   g.r = s.radius;
@@ -21,6 +22,15 @@ void copy_grains(const dem::State& s, const std::vector<std::uint16_t>& layer, s
   g.angle = s.angle;
   g.omega = s.omega;
   g.layer = layer;
+  // the fluid's force (held by the coupling in the external force), none when dry
+  if (s.external) {
+    g.fx_hydro = s.fx_ext;
+    g.fy_hydro = s.fy_ext;
+  } else {
+    g.fx_hydro.clear();
+    g.fy_hydro.clear();
+  }
+  g.fy_bed = dem::wall_normal_forces(model, s, "floor");
 }
 
 }  // namespace runout::scenario

@@ -16,7 +16,9 @@ using FrameSink = std::function<bool(snapshot::SnapshotPtr)>;
 // Initial horizontal layer of each grain: `layers` bands of equal height over [0, height).
 std::vector<std::uint16_t> initial_layers(const std::vector<double>& y, double height_si, int layers = 8);
 
-// The grains of a DEM state as snapshot arrays.
-void copy_grains(const dem::State& s, const std::vector<std::uint16_t>& layer, snapshot::Grains& out);
+// The grains of a DEM state as snapshot arrays, with the hydrodynamic force (when the state
+// carries one) and the floor's normal contact force on each grain.
+void copy_grains(const dem::Model& model, const dem::State& s, const std::vector<std::uint16_t>& layer,
+                 snapshot::Grains& out);
 
 }  // namespace runout::scenario

@@ -1,10 +1,14 @@
 // What a collapse run records as it goes, dry or submerged alike: series rows (runout,
-// kinetic energy), the rest check on the main mass, and snapshots for the frame recorder.
+// kinetic energy, the study's front measurements), the rest check on the main mass, the
+// study's metrics (analysis::Tracker, into CollapseResult::metrics) and snapshots for the
+// frame recorder.
 #pragma once
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"
@@ -17,12 +21,17 @@ namespace runout::scenario {
 class Observer {
  public:
   // extra_columns: series columns after t, t_over_tau_c, runout, runout_normalized,
-  // kinetic_energy (e.g. the fluid's)
+  // kinetic_energy (e.g. the fluid's); the tracker's columns follow them
   Observer(const Config& c, const setup::Deposit& dep, const dem::Model& model, CollapseResult& res,
            const FrameSink& frames, bool submerged, std::vector<std::string> extra_columns = {});
 
-  // a series row at time t (since the gate vanished); updates the runout of the result
+  // a series row at time t (since the gate vanished); updates the runout and the metrics of
+  // the result
   void sample(dem::State& s, double t, const std::vector<double>& extra = {});
+  // how to fill the fluid fields of the samples the tracker wants them for (submerged)
+  void set_fields(std::function<void(snapshot::FieldGrid&)> fields) { fields_ = std::move(fields); }
+  // the measurements so far (its state is plain data, for checkpoints)
+  analysis::Tracker& tracker() { return tracker_; }
   // after 1 tau_c: the main mass's mean kinetic energy per grain below run.rest_ke m g d
   bool at_rest(double t) const;
   // a snapshot when the next frame time is due; `fields` fills the fluid grid (or nothing)
@@ -39,6 +48,11 @@ class Observer {
   double ke_main_ = 0, next_frame_ = 0;
   std::vector<std::uint16_t> layers_;
   std::vector<int> sizes_;
+  analysis::Tracker tracker_;
+  std::function<void(snapshot::FieldGrid&)> fields_;
+
+  // a snapshot of the grains and the run's numbers at time t (no fields, no domain)
+  std::shared_ptr<snapshot::Snapshot> snapshot_at(const dem::State& s, double t, long step) const;
 };
 
 }  // namespace runout::scenario

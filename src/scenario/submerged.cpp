@@ -164,6 +164,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   // the fluid fields of the snapshots: at most ~2000 nodes across
   const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
   const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
+  obs.set_fields(fields);
   obs.sample(s, 0.0, {0.0});
   obs.frame(s, 0.0, 0, window, fields);
   const auto wall0 = std::chrono::steady_clock::now();

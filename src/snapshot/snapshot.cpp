@@ -9,7 +9,7 @@
 namespace runout::snapshot {
 
 void Grains::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &r, &vx, &vy, &angle, &omega}) v->resize(n);
+  for (auto* v : {&x, &y, &r, &vx, &vy, &angle, &omega, &fx_hydro, &fy_hydro, &fy_bed}) v->resize(n);
   layer.resize(n);
 }
 
@@ -23,6 +23,8 @@ void check(const Snapshot& s) {
   for (const auto* v : {&g.y, &g.r, &g.vx, &g.vy, &g.angle, &g.omega})
     if (v->size() != n) throw Error(Exit::check_failed, "snapshot: grain arrays of different sizes");
   if (g.layer.size() != n) throw Error(Exit::check_failed, "snapshot: grain layer array size differs");
+  for (const auto* v : {&g.fx_hydro, &g.fy_hydro, &g.fy_bed})
+    if (!v->empty() && v->size() != n) throw Error(Exit::check_failed, "snapshot: a grain force array is neither empty nor of size n");
   const auto& f = s.field;
   if (f.nx < 0 || f.ny < 0) throw Error(Exit::check_failed, "snapshot: negative field grid size");
   if (f.nodes() > 0 && !(f.dx > 0.0 && f.dy > 0.0))

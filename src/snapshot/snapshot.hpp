@@ -23,9 +23,13 @@ struct Grains {
   std::vector<double> angle;  // orientation, rad, counter-clockwise from +x (n)
   std::vector<double> omega;  // angular velocity, rad/s, counter-clockwise   (n)
   std::vector<std::uint16_t> layer;  // initial horizontal layer index (0 = bottom) (n)
+  std::vector<double> fx_hydro;  // hydrodynamic force x on the grain, N/m; empty or 0 when dry (n or 0)
+  std::vector<double> fy_hydro;  // hydrodynamic force y on the grain, N/m; empty or 0 when dry (n or 0)
+  std::vector<double> fy_bed;    // normal contact force of the bed (floor wall) on the grain, N/m,
+                                 // positive up; 0 off the bed; empty when not provided     (n or 0)
 
   std::size_t size() const { return x.size(); }
-  // resize every array to n
+  // resize every array to n (the optional force arrays too, new entries 0)
   void resize(std::size_t n);
 };
 

@@ -1,0 +1,335 @@
+#include "analysis/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace runout::analysis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::optional<double> finite_or_null(double v) {
+  if (std::isfinite(v)) return v;
+  return std::nullopt;
+}
+
+// L_f of the snapshot, or the furthest x + r when the producer did not set it
+double front_position(const snapshot::Snapshot& s) {
+  if (s.runout > 0.0) return s.runout;
+  double f = 0.0;
+  for (std::size_t i = 0; i < s.grains.size(); ++i) f = std::max(f, s.grains.x[i] + s.grains.r[i]);
+  return f;
+}
+
+// largest finite entry, NaN when none
+double finite_max(const std::vector<double>& v) {
+  double m = kNaN;
+  for (double x : v)
+    if (std::isfinite(x) && !(x <= m)) m = x;
+  return m;
+}
+
+}  // namespace
+
+double mean_diameter(const snapshot::Grains& g) {
+  if (g.size() == 0) return 0.0;
+  double sum = 0.0;
+  for (double r : g.r) sum += r;
+  return 2.0 * sum / double(g.size());
+}
+
+FrontRegion front_region(const snapshot::Snapshot& s, const MetricsParams& p) {
+  FrontRegion f;
+  const auto& g = s.grains;
+  const double d = mean_diameter(g);
+  f.x1 = front_position(s);
+  f.x0 = std::max(0.0, f.x1 - p.front_diameters * d);
+  // centre in the window, nothing past L_f (the front grain itself has x + r = L_f)
+  const double tol = 1e-9 * d;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g.x[i] >= f.x0 && g.x[i] + g.r[i] <= f.x1 + tol) f.grains.push_back(int(i));
+  return f;
+}
+
+Profile surface_profile(const snapshot::Grains& g, double x_end, double bin_width) {
+  Profile pr;
+  pr.width = bin_width;
+  pr.x_end = x_end;
+  if (!(bin_width > 0.0) || !(x_end > 0.0)) return pr;
+  const std::size_t nb = std::size_t(std::ceil(x_end / bin_width - 1e-12));
+  pr.height.assign(std::max<std::size_t>(nb, 1), 0.0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.x[i] >= x_end) continue;
+    const std::size_t k = std::min(pr.height.size() - 1, std::size_t(std::max(0.0, std::floor(g.x[i] / bin_width))));
+    pr.height[k] = std::max(pr.height[k], g.y[i] + g.r[i]);
+  }
+  return pr;
+}
+
+double front_thickness(const snapshot::Snapshot& s, const FrontRegion& f, const MetricsParams& p) {
+  if (f.grains.empty()) return 0.0;
+  const auto& g = s.grains;
+  const double w = p.bin_diameters * mean_diameter(g);
+  const std::size_t nb = std::max<std::size_t>(1, std::size_t(std::ceil(f.length() / w - 1e-12)));
+  // bins from the window's start; an empty bin does not count
+  std::vector<double> top(nb, -1.0);
+  for (int i : f.grains) {
+    const std::size_t k = std::min(nb - 1, std::size_t(std::max(0.0, std::floor((g.x[i] - f.x0) / w))));
+    top[k] = std::max(top[k], g.y[i] + g.r[i]);
+  }
+  double sum = 0.0;
+  int used = 0;
+  for (double h : top)
+    if (h >= 0.0) {
+      sum += h;
+      ++used;
+    }
+  return used > 0 ? sum / used : 0.0;
+}
+
+double front_velocity(const snapshot::Snapshot& s, const FrontRegion& f) {
+  if (f.grains.empty()) return 0.0;
+  double sum = 0.0;
+  for (int i : f.grains) sum += s.grains.vx[i];
+  return sum / double(f.grains.size());
+}
+
+std::optional<Froude> froude(const snapshot::Snapshot& s, const MetricsParams& p) {
+  if (!s.submerged || !(p.fluid_density > 0.0)) return std::nullopt;
+  const FrontRegion f = front_region(s, p);
+  if (f.grains.empty()) return std::nullopt;
+  Froude fr;
+  fr.velocity = front_velocity(s, f);
+  fr.thickness = front_thickness(s, f, p);
+  if (!(fr.thickness > 0.0)) return std::nullopt;
+  // Harbitz et al. (2003): U / sqrt((rho_d / rho_w - 1) g H cos theta); the paper prints
+  // U / sqrt(rho_d / rho_w g H)
+  const double ratio = p.grain_density / p.fluid_density;
+  const double cos_t = std::cos(s.slope_deg * std::numbers::pi / 180.0);
+  fr.densimetric = fr.velocity / std::sqrt((ratio - 1.0) * p.g * fr.thickness * cos_t);
+  fr.printed = fr.velocity / std::sqrt(ratio * p.g * fr.thickness);
+  return fr;
+}
+
+std::optional<double> front_effective_stress(const snapshot::Snapshot& s, const MetricsParams& p) {
+  if (s.grains.fy_bed.size() != s.grains.size() || s.grains.size() == 0) return std::nullopt;
+  const FrontRegion f = front_region(s, p);
+  if (f.grains.empty() || !(f.length() > 0.0)) return std::nullopt;
+  // the bed's normal force on the front's grains over the window (unit depth): Pa
+  double force = 0.0;
+  for (int i : f.grains) force += s.grains.fy_bed[i];
+  return force / f.length();
+}
+
+std::optional<double> hydro_force_ratio(const snapshot::Snapshot& s, const MetricsParams& p) {
+  const auto& g = s.grains;
+  if (!s.submerged || g.fx_hydro.size() != g.size() || g.fy_hydro.size() != g.size() || g.size() == 0)
+    return std::nullopt;
+  const FrontRegion f = front_region(s, p);
+  if (f.grains.empty()) return std::nullopt;
+  // net hydrodynamic force on the front over its weight rho_d pi r^2 g (per unit depth)
+  double fx = 0.0, fy = 0.0, weight = 0.0;
+  for (int i : f.grains) {
+    fx += g.fx_hydro[i];
+    fy += g.fy_hydro[i];
+    weight += p.grain_density * std::numbers::pi * g.r[i] * g.r[i] * p.g;
+  }
+  return std::hypot(fx, fy) / weight;
+}
+
+FreeSurface free_surface(const snapshot::Snapshot& s, const MetricsParams& p) {
+  FreeSurface fs;
+  const double lf = front_position(s);
+  const Profile pr = surface_profile(s.grains, lf, p.bin_diameters * mean_diameter(s.grains));
+  if (pr.height.empty()) return fs;
+  // polyline from the back wall through the bin centres to L_f, then the front face
+  const std::size_t nb = pr.height.size();
+  double px = 0.0, py = pr.height[0], len = 0.0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double cx = 0.5 * (double(k) * pr.width + std::min(double(k + 1) * pr.width, lf));
+    len += std::hypot(cx - px, pr.height[k] - py);
+    px = cx;
+    py = pr.height[k];
+  }
+  len += std::hypot(lf - px, 0.0) + py;
+  fs.length = len;
+  const double area = s.length_initial * s.height_initial;
+  fs.normalized = area > 0.0 ? len / area : 0.0;
+  return fs;
+}
+
+FailurePlane failure_plane(const snapshot::Snapshot& s, const MetricsParams& p) {
+  FailurePlane fp;
+  fp.angle_deg = p.failure_angle_deg;
+  const auto& g = s.grains;
+  const double li = s.length_initial, hi = s.height_initial;
+  if (!(li > 0.0 && hi > 0.0)) return fp;
+  const double vthr = p.mobilized_speed * std::sqrt(p.g * hi);
+  // the grains still inside the initial column, mobilized or resting
+  std::vector<double> gx, gy;
+  std::vector<char> mob;
+  int n_mob = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (!(g.x[i] < li && g.y[i] < hi)) continue;
+    gx.push_back(g.x[i]);
+    gy.push_back(g.y[i]);
+    const bool m = std::hypot(g.vx[i], g.vy[i]) > vthr;
+    mob.push_back(m);
+    n_mob += m;
+  }
+  const int n = int(gx.size());
+  if (n_mob < 10 || n - n_mob < 10) return fp;
+  // scan beta: grains above y = (L_i - x) tan beta should be the mobilized ones
+  constexpr double lo = 20.0, hi_deg = 80.0, step = 0.25;
+  const int na = int(std::lround((hi_deg - lo) / step)) + 1;
+  std::vector<int> wrong(na, 0);
+  for (int a = 0; a < na; ++a) {
+    const double t = std::tan((lo + a * step) * std::numbers::pi / 180.0);
+    int w = 0;
+    for (int k = 0; k < n; ++k) w += (gy[k] > (li - gx[k]) * t) != bool(mob[k]);
+    wrong[a] = w;
+  }
+  // the middle of the first run of angles with the fewest misclassified grains
+  const int first = int(std::min_element(wrong.begin(), wrong.end()) - wrong.begin());
+  int last = first;
+  while (last + 1 < na && wrong[last + 1] == wrong[first]) ++last;
+  fp.misclassified = double(wrong[first]) / n;
+  if (first == 0 || last == na - 1 || fp.misclassified > 0.25) return fp;
+  fp.angle_deg = lo + 0.5 * (first + last) * step;
+  fp.from_velocity = true;
+  return fp;
+}
+
+std::optional<double> plane_pore_pressure(const snapshot::Snapshot& s, double angle_deg, const MetricsParams& p) {
+  const auto& f = s.field;
+  if (!s.submerged || f.pressure.size() != f.nodes() || f.nodes() == 0) return std::nullopt;
+  const double li = s.length_initial, hi = s.height_initial;
+  if (!(li > 0.0 && hi > 0.0)) return std::nullopt;
+  const double beta = angle_deg * std::numbers::pi / 180.0;
+  const double ds = 0.5 * std::min(f.dx, f.dy);
+  const Profile pr = surface_profile(s.grains, li, p.bin_diameters * mean_diameter(s.grains));
+  // bilinear from the finite nodes of the four around (x, y)
+  const auto sample = [&](double x, double y) {
+    const double fi = std::clamp((x - f.x0) / f.dx, 0.0, double(f.nx - 1));
+    const double fj = std::clamp((y - f.y0) / f.dy, 0.0, double(f.ny - 1));
+    const int i0 = std::min(int(fi), std::max(f.nx - 2, 0)), j0 = std::min(int(fj), std::max(f.ny - 2, 0));
+    const double ax = fi - i0, ay = fj - j0;
+    double sum = 0.0, wsum = 0.0;
+    for (int dj = 0; dj < 2; ++dj)
+      for (int di = 0; di < 2; ++di) {
+        const int i = std::min(i0 + di, f.nx - 1), j = std::min(j0 + dj, f.ny - 1);
+        const double w = (di ? ax : 1.0 - ax) * (dj ? ay : 1.0 - ay);
+        const double v = f.pressure[std::size_t(i) + std::size_t(f.nx) * std::size_t(j)];
+        if (w > 0.0 && std::isfinite(v)) {
+          sum += w * v;
+          wsum += w;
+        }
+      }
+    return wsum > 0.0 ? sum / wsum : kNaN;
+  };
+  // from the toe up the plane while inside the initial column and under the surface
+  double sum = 0.0;
+  long used = 0;
+  for (long k = 0;; ++k) {
+    const double t = double(k) * ds;
+    const double x = li - t * std::cos(beta), y = t * std::sin(beta);
+    if (x < 0.0 || y > hi) break;
+    if (pr.height.empty() || pr.width <= 0.0) break;
+    const std::size_t b = std::min(pr.height.size() - 1, std::size_t(std::max(0.0, std::floor(x / pr.width))));
+    if (y > pr.height[b]) continue;
+    const double v = sample(x, y);
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++used;
+  }
+  if (used == 0) return std::nullopt;
+  return sum / double(used);
+}
+
+double time_above(const std::vector<double>& t, const std::vector<double>& v, double threshold) {
+  double total = 0.0;
+  const std::size_t n = std::min(t.size(), v.size());
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double a = v[k] - threshold, b = v[k + 1] - threshold, dt = t[k + 1] - t[k];
+    if (!std::isfinite(a) || !std::isfinite(b) || !(dt > 0.0)) continue;
+    // linear between the samples: the share of the interval above the threshold
+    if (a > 0.0 && b > 0.0) total += dt;
+    else if (a > 0.0) total += dt * a / (a - b);
+    else if (b > 0.0) total += dt * b / (b - a);
+  }
+  return total;
+}
+
+Tracker::Tracker(const MetricsParams& p, bool submerged) : p_(p), submerged_(submerged) {}
+
+std::vector<std::string> Tracker::columns() const {
+  std::vector<std::string> c = {"front_velocity", "front_thickness"};
+  if (submerged_) c.insert(c.end(), {"froude", "froude_printed", "hydro_force_ratio"});
+  return c;
+}
+
+bool Tracker::wants_fields(double t_tc) const {
+  return submerged_ && std::isnan(state.pore_t_tc) && t_tc >= p_.pore_time_tc - 1e-9;
+}
+
+std::vector<double> Tracker::sample(const snapshot::Snapshot& s) {
+  TrackerState& st = state;
+  const double t = s.t_tau;
+  // the front: velocity and thickness, Froude number, hydrodynamic force
+  const FrontRegion f = front_region(s, p_);
+  const double u = front_velocity(s, f), h = front_thickness(s, f, p_);
+  st.t_tc.push_back(t);
+  st.front_velocity.push_back(u);
+  st.front_thickness.push_back(h);
+  std::vector<double> row = {u, h};
+  if (submerged_) {
+    const auto fr = froude(s, p_);
+    st.froude.push_back(fr ? fr->densimetric : kNaN);
+    st.froude_printed.push_back(fr ? fr->printed : kNaN);
+    const double ratio = hydro_force_ratio(s, p_).value_or(kNaN);
+    st.hydro_ratio.push_back(ratio);
+    row.insert(row.end(), {st.froude.back(), st.froude_printed.back(), ratio});
+    if (std::isfinite(ratio) && !(ratio <= st.hydro_peak)) {
+      st.hydro_peak = ratio;
+      st.hydro_peak_t_tc = t;
+      const FreeSurface fs = free_surface(s, p_);
+      st.surface_at_peak = fs.length;
+      st.surface_at_peak_norm = fs.normalized;
+    }
+    // the pore pressure on the failure plane, once, at the first sample with fields after 1 tau_c
+    if (std::isnan(st.pore_t_tc) && t >= p_.pore_time_tc - 1e-9 && !s.field.pressure.empty()) {
+      const FailurePlane fp = failure_plane(s, p_);
+      st.pore_t_tc = t;
+      st.plane_angle_deg = fp.angle_deg;
+      st.plane_from_velocity = fp.from_velocity ? 1.0 : 0.0;
+      st.pore_pressure = plane_pore_pressure(s, fp.angle_deg, p_).value_or(kNaN);
+    }
+  }
+  // the front stress: the latest, and frozen at the first sample at or after 4 tau_c
+  st.stress = front_effective_stress(s, p_).value_or(kNaN);
+  if (std::isnan(st.stress_4tc) && t >= p_.stress_time_tc - 1e-9) st.stress_4tc = st.stress;
+  return row;
+}
+
+Metrics Tracker::metrics(bool at_rest) const {
+  const TrackerState& st = state;
+  Metrics m;
+  const bool reached = !st.t_tc.empty() && st.t_tc.back() >= p_.stress_time_tc - 1e-9;
+  m.front_effective_stress_4tc = finite_or_null(reached ? st.stress_4tc : at_rest ? st.stress : kNaN);
+  if (!submerged_) return m;
+  m.excess_pore_pressure_shear_plane_1tc = finite_or_null(st.pore_pressure);
+  m.failure_plane_angle_deg = finite_or_null(st.plane_angle_deg);
+  if (std::isfinite(st.plane_from_velocity)) m.failure_plane_from_velocity = st.plane_from_velocity > 0.5;
+  m.froude_peak = finite_or_null(finite_max(st.froude));
+  m.froude_printed_peak = finite_or_null(finite_max(st.froude_printed));
+  if (!st.froude.empty()) m.hydroplaning_duration_tc = time_above(st.t_tc, st.froude, p_.froude_threshold);
+  m.hydro_force_peak_normalized = finite_or_null(st.hydro_peak);
+  m.hydro_force_peak_t_tc = finite_or_null(st.hydro_peak_t_tc);
+  m.free_surface_normalized = finite_or_null(st.surface_at_peak_norm);
+  m.free_surface_length = finite_or_null(st.surface_at_peak);
+  return m;
+}
+
+}  // namespace runout::analysis

@@ -1,0 +1,175 @@
+// `runout analyze RUN_DIR [--json]`: the study's measurements of a finished run, from its
+// summary.json and series.csv (docs/metrics.md); and the summary.json keys `runout run`
+// writes them under.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "io/files.hpp"
+#include "scenario/collapse.hpp"
+
+namespace runout::app {
+
+namespace {
+
+// a value or JSON null
+template <class T>
+nlohmann::json or_null(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// a finite number or JSON null
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// a column of a table by name (empty when it has none)
+std::vector<double> column(const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows,
+                           const std::string& name) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) {
+      for (const auto& r : rows) out.push_back(k < r.size() ? r[k] : NAN);
+      break;
+    }
+  return out;
+}
+
+nlohmann::json array(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(num(x));
+  return a;
+}
+
+// the Froude series of a table (null when it has no froude column: dry)
+nlohmann::json froude_series(const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows) {
+  if (std::find(names.begin(), names.end(), "froude") == names.end()) return nullptr;
+  return {{"t_over_tau_c", array(column(names, rows, "t_over_tau_c"))},
+          {"froude", array(column(names, rows, "froude"))},
+          {"froude_printed", array(column(names, rows, "froude_printed"))}};
+}
+
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+};
+
+// series.csv: a header line, then rows of numbers with as many fields
+Csv read_series(const std::string& path) {
+  Csv csv;
+  std::istringstream in(io::read_text(path));
+  std::string line;
+  if (!std::getline(in, line) || line.empty()) throw io_error("'" + path + "' is empty: not a finished run's series");
+  {
+    std::istringstream h(line);
+    std::string name;
+    while (std::getline(h, name, ',')) csv.names.push_back(name);
+  }
+  long lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::istringstream l(line);
+    std::string field;
+    while (std::getline(l, field, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(field.c_str(), &end);
+      if (field.empty() || end != field.c_str() + field.size())
+        throw io_error("'" + path + "' line " + std::to_string(lineno) + ": '" + field + "' is not a number");
+      row.push_back(v);
+    }
+    if (row.size() != csv.names.size())
+      throw io_error("'" + path + "' line " + std::to_string(lineno) + " has " + std::to_string(row.size()) +
+                     " fields, the header " + std::to_string(csv.names.size()));
+    csv.rows.push_back(std::move(row));
+  }
+  return csv;
+}
+
+// the metric keys, in the order they are printed, with their units
+struct Key {
+  const char* name;
+  const char* unit;
+};
+constexpr Key kKeys[] = {
+    {"final_runout_normalized", "L_i"},
+    {"excess_pore_pressure_shear_plane_1tc", "gamma_w H_i"},
+    {"failure_plane_angle_deg", "deg"},
+    {"failure_plane_from_velocity", ""},
+    {"front_effective_stress_4tc", "Pa"},
+    {"froude_peak", ""},
+    {"froude_printed_peak", ""},
+    {"hydroplaning_duration_tc", "tau_c"},
+    {"hydro_force_peak_normalized", "F_G"},
+    {"hydro_force_peak_t_tc", "tau_c"},
+    {"free_surface_normalized", "1/m"},
+    {"free_surface_length", "m"},
+};
+
+}  // namespace
+
+nlohmann::json metrics_json(const scenario::CollapseResult& r) {
+  const analysis::Metrics& m = r.metrics;
+  return {{"excess_pore_pressure_shear_plane_1tc", or_null(m.excess_pore_pressure_shear_plane_1tc)},
+          {"failure_plane_angle_deg", or_null(m.failure_plane_angle_deg)},
+          {"failure_plane_from_velocity", or_null(m.failure_plane_from_velocity)},
+          {"front_effective_stress_4tc", or_null(m.front_effective_stress_4tc)},
+          {"froude_series", froude_series(r.series.columns, r.series.rows)},
+          {"froude_peak", or_null(m.froude_peak)},
+          {"froude_printed_peak", or_null(m.froude_printed_peak)},
+          {"hydroplaning_duration_tc", or_null(m.hydroplaning_duration_tc)},
+          {"hydro_force_peak_normalized", or_null(m.hydro_force_peak_normalized)},
+          {"hydro_force_peak_t_tc", or_null(m.hydro_force_peak_t_tc)},
+          {"free_surface_normalized", or_null(m.free_surface_normalized)},
+          {"free_surface_length", or_null(m.free_surface_length)}};
+}
+
+int cmd_analyze(const AnalyzeArgs& a) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(a.run_dir)) throw io_error("'" + a.run_dir + "' is not a run directory (no such folder)");
+  const std::string summary_path = a.run_dir + "/summary.json";
+  if (!fs::exists(summary_path))
+    throw io_error("'" + a.run_dir + "' has no summary.json: not a finished run (runout run writes it at the end)");
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(io::read_text(summary_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw io_error("'" + summary_path + "' is not valid JSON: " + e.what());
+  }
+  if (!summary.is_object() || !summary.contains("final_runout_normalized") ||
+      summary.value("scenario", "") != "collapse")
+    throw io_error("'" + summary_path + "' is not the summary of a collapse run (no final_runout_normalized)");
+  const Csv series = read_series(a.run_dir + "/series.csv");
+  const auto t = column(series.names, series.rows, "t_over_tau_c");
+  const auto rn = column(series.names, series.rows, "runout_normalized");
+  if (t.empty() || rn.empty())
+    throw io_error("'" + a.run_dir + "/series.csv' lacks the t_over_tau_c or runout_normalized column");
+
+  // the scalars from summary.json (null when the run did not record them), the series from series.csv
+  nlohmann::json out = nlohmann::json::object();
+  for (const Key& k : kKeys) out[k.name] = summary.contains(k.name) ? summary[k.name] : nlohmann::json(nullptr);
+  out["fluid"] = summary.value("fluid", false);
+  out["slope_deg"] = summary.contains("slope_deg") ? summary["slope_deg"] : nlohmann::json(nullptr);
+  out["froude_series"] = froude_series(series.names, series.rows);
+  out["runout_series"] = {{"t_over_tau_c", array(t)}, {"runout_normalized", array(rn)}};
+  if (a.json) {
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+  }
+  std::printf("run %s (%s, slope %s deg), %zu series samples to t = %.3g tau_c\n", a.run_dir.c_str(),
+              out["fluid"].get<bool>() ? "submerged" : "dry", out["slope_deg"].dump().c_str(), t.size(), t.back());
+  for (const Key& k : kKeys) {
+    const auto& v = out[k.name];
+    std::printf("  %-38s %14s %s\n", k.name, v.is_null() ? "null" : v.dump().c_str(), v.is_null() ? "" : k.unit);
+  }
+  std::printf("  froude_series, runout_series: in series.csv (or with --json)\n");
+  return 0;
+}
+
+}  // namespace runout::app

@@ -1,0 +1,286 @@
+// The study's measurements (src/analysis/metrics.hpp) on constructed snapshots with known
+// answers, and the bed force the DEM reports for them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/metrics.hpp"
+#include "dem/dem.hpp"
+
+using namespace runout;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// a block of touching grains of radius r on a square lattice: cols x rows from (x_start, 0)
+void add_block(snapshot::Snapshot& s, int cols, int rows, double r, double x_start = 0.0) {
+  auto& g = s.grains;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i) {
+      g.x.push_back(x_start + r + 2 * r * i);
+      g.y.push_back(r + 2 * r * j);
+      g.r.push_back(r);
+    }
+  const std::size_t n = g.x.size();
+  for (auto* v : {&g.vx, &g.vy, &g.angle, &g.omega, &g.fx_hydro, &g.fy_hydro, &g.fy_bed}) v->resize(n, 0.0);
+  g.layer.resize(n, 0);
+}
+
+// 40 x 5 grains of 1 mm: 80 mm long, 10 mm high, L_f = 80 mm
+snapshot::Snapshot block(bool submerged) {
+  snapshot::Snapshot s;
+  add_block(s, 40, 5, 1e-3);
+  s.runout = 0.08;
+  s.length_initial = 0.05;
+  s.height_initial = 0.01;
+  s.submerged = submerged;
+  s.t_tau = 2.0;
+  return s;
+}
+
+}  // namespace
+
+TEST(Metrics, FrontRegionIsFifteenDiametersBehindTheFurthestGrainWithoutRunaways) {
+  snapshot::Snapshot s = block(true);
+  // a runaway grain beyond L_f
+  s.grains.x.push_back(0.1);
+  s.grains.y.push_back(1e-3);
+  s.grains.r.push_back(1e-3);
+  for (auto* v : {&s.grains.vx, &s.grains.vy, &s.grains.angle, &s.grains.omega, &s.grains.fx_hydro,
+                  &s.grains.fy_hydro, &s.grains.fy_bed})
+    v->push_back(0.0);
+  s.grains.layer.push_back(0);
+  const analysis::MetricsParams p;
+  EXPECT_DOUBLE_EQ(analysis::mean_diameter(s.grains), 2e-3);
+  const auto f = analysis::front_region(s, p);
+  EXPECT_NEAR(f.x0, 0.05, 1e-12);
+  EXPECT_NEAR(f.x1, 0.08, 1e-12);
+  // columns with centres 51, 53, ..., 79 mm: 15 columns of 5 grains
+  EXPECT_EQ(f.grains.size(), 75u);
+  EXPECT_NEAR(analysis::front_thickness(s, f, p), 0.01, 1e-12);
+}
+
+TEST(Metrics, FroudeNumberBothForms) {
+  snapshot::Snapshot s = block(true);
+  for (auto& v : s.grains.vx) v = 0.5;
+  s.slope_deg = 5.0;
+  const analysis::MetricsParams p;
+  const auto fr = analysis::froude(s, p);
+  ASSERT_TRUE(fr.has_value());
+  EXPECT_NEAR(fr->velocity, 0.5, 1e-12);
+  EXPECT_NEAR(fr->thickness, 0.01, 1e-12);
+  const double want = 0.5 / std::sqrt(1.65 * 9.81 * 0.01 * std::cos(5.0 * kPi / 180.0));
+  const double printed = 0.5 / std::sqrt(2.65 * 9.81 * 0.01);
+  EXPECT_NEAR(fr->densimetric, want, 1e-12 * want);
+  EXPECT_NEAR(fr->printed, printed, 1e-12 * printed);
+  // dry: no densimetric Froude number
+  s.submerged = false;
+  EXPECT_FALSE(analysis::froude(s, p).has_value());
+}
+
+TEST(Metrics, FrontEffectiveStressIsTheBedForceOverTheWindow) {
+  snapshot::Snapshot s = block(false);
+  const analysis::MetricsParams p;
+  // 2 N/m on each bottom grain: 15 of them in the 30 mm window
+  for (std::size_t i = 0; i < s.grains.size(); ++i)
+    if (s.grains.y[i] < 1.5e-3) s.grains.fy_bed[i] = 2.0;
+  const auto st = analysis::front_effective_stress(s, p);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_NEAR(*st, 15 * 2.0 / 0.03, 1e-9);
+  // no bed force in the snapshot: null
+  s.grains.fy_bed.clear();
+  EXPECT_FALSE(analysis::front_effective_stress(s, p).has_value());
+}
+
+TEST(Metrics, HydroForceRatioOfTheFront) {
+  snapshot::Snapshot s = block(true);
+  const analysis::MetricsParams p;
+  const double mg = 2650.0 * kPi * 1e-6 * 9.81;
+  // (3, 4) k on every grain of the front, a large force behind it that must not count
+  for (std::size_t i = 0; i < s.grains.size(); ++i) {
+    const bool front = s.grains.x[i] >= 0.05;
+    s.grains.fx_hydro[i] = front ? 3 * 0.02 * mg : 100.0;
+    s.grains.fy_hydro[i] = front ? 4 * 0.02 * mg : 100.0;
+  }
+  const auto r = analysis::hydro_force_ratio(s, p);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(*r, 0.1, 1e-12);
+  s.submerged = false;
+  EXPECT_FALSE(analysis::hydro_force_ratio(s, p).has_value());
+}
+
+TEST(Metrics, FreeSurfaceOfARectangleAndOfAStep) {
+  const analysis::MetricsParams p;  // bins of 2 d = 4 mm
+  snapshot::Snapshot s = block(true);
+  auto fs = analysis::free_surface(s, p);
+  // top 80 mm plus the front face 10 mm; over L_i H_i = 5e-4 m^2
+  EXPECT_NEAR(fs.length, 0.09, 1e-12);
+  EXPECT_NEAR(fs.normalized, 0.09 / 5e-4, 1e-9);
+  // 20 columns 10 mm high, then 20 columns 4 mm high: bins 0-9 at 10 mm, 10-19 at 4 mm
+  snapshot::Snapshot t;
+  add_block(t, 20, 5, 1e-3);
+  add_block(t, 20, 2, 1e-3, 0.04);
+  t.runout = 0.08;
+  t.length_initial = 0.05;
+  t.height_initial = 0.01;
+  fs = analysis::free_surface(t, p);
+  EXPECT_NEAR(fs.length, 0.038 + std::hypot(0.004, 0.006) + 0.038 + 0.004, 1e-12);
+}
+
+namespace {
+// a full column L_i x H_i of 0.5 mm grains; above y = (L_i - x) tan(beta) they move at 0.5 m/s
+snapshot::Snapshot column(double beta_deg, double top = 0.02) {
+  snapshot::Snapshot s;
+  add_block(s, 100, int(std::lround(top / 1e-3)), 0.5e-3);
+  s.length_initial = 0.1;
+  s.height_initial = 0.02;
+  s.runout = 0.1;
+  s.submerged = true;
+  s.t_tau = 1.0;
+  const double t = std::tan(beta_deg * kPi / 180.0);
+  for (std::size_t i = 0; i < s.grains.size(); ++i)
+    if (s.grains.y[i] > (0.1 - s.grains.x[i]) * t) s.grains.vx[i] = 0.5;
+  return s;
+}
+// pressure field p(x, y) on 0.5 mm nodes over [0, 0.2] x [0, 0.04]
+template <class F>
+void fill_pressure(snapshot::Snapshot& s, F p) {
+  auto& f = s.field;
+  f.nx = 400;
+  f.ny = 80;
+  f.dx = f.dy = 0.5e-3;
+  f.x0 = f.y0 = 0.25e-3;
+  f.pressure.resize(f.nodes());
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) f.pressure[i + f.nx * j] = float(p(i, j, f.x0 + i * f.dx, f.y0 + j * f.dy));
+}
+}  // namespace
+
+TEST(Metrics, FailurePlaneFromTheMobilizedGrains) {
+  analysis::MetricsParams p;
+  for (double beta : {40.0, 50.0, 60.0}) {
+    const auto fp = analysis::failure_plane(column(beta), p);
+    EXPECT_TRUE(fp.from_velocity) << beta;
+    EXPECT_NEAR(fp.angle_deg, beta, 1.0) << beta;
+    EXPECT_EQ(fp.misclassified, 0.0) << beta;
+  }
+  // nothing moves: the configured angle
+  snapshot::Snapshot still = column(50.0);
+  for (auto& v : still.grains.vx) v = 0.0;
+  p.failure_angle_deg = 46.0;
+  const auto fp = analysis::failure_plane(still, p);
+  EXPECT_FALSE(fp.from_velocity);
+  EXPECT_EQ(fp.angle_deg, 46.0);
+}
+
+TEST(Metrics, PorePressureAveragedAlongThePlaneInsideTheColumn) {
+  const analysis::MetricsParams p;
+  // p = -0.3 + 2 y / H_i along the plane from the toe to the top (y from 0 to H_i): mean 0.7
+  snapshot::Snapshot s = column(50.0);
+  fill_pressure(s, [](int, int, double, double y) { return -0.3 + 2.0 * y / 0.02; });
+  auto pp = analysis::plane_pore_pressure(s, 50.0, p);
+  ASSERT_TRUE(pp.has_value());
+  EXPECT_NEAR(*pp, 0.7, 0.01);
+  // a column slumped to 10 mm: only the plane below its surface, mean y = 5 mm
+  snapshot::Snapshot low = column(50.0, 0.01);
+  fill_pressure(low, [](int, int, double, double y) { return -0.3 + 2.0 * y / 0.02; });
+  pp = analysis::plane_pore_pressure(low, 50.0, p);
+  ASSERT_TRUE(pp.has_value());
+  EXPECT_NEAR(*pp, 0.2, 0.01);
+  // NaN nodes (inside grains) are skipped: a uniform field stays exact
+  fill_pressure(s, [](int i, int j, double, double) { return (i + j) % 3 == 0 ? NAN : -0.25; });
+  pp = analysis::plane_pore_pressure(s, 50.0, p);
+  ASSERT_TRUE(pp.has_value());
+  EXPECT_NEAR(*pp, -0.25, 1e-6);
+  // dry or without a field: null
+  s.submerged = false;
+  EXPECT_FALSE(analysis::plane_pore_pressure(s, 50.0, p).has_value());
+  EXPECT_FALSE(analysis::plane_pore_pressure(column(50.0), 50.0, p).has_value());
+}
+
+TEST(Metrics, TimeAboveAThresholdIsInterpolatedBetweenSamples) {
+  // a triangle 1 - |t - 5| / 5 sampled at integers: above 0.4 for |t - 5| < 3
+  std::vector<double> t, v;
+  for (int k = 0; k <= 10; ++k) {
+    t.push_back(k);
+    v.push_back(1.0 - std::abs(k - 5.0) / 5.0);
+  }
+  EXPECT_NEAR(analysis::time_above(t, v, 0.4), 6.0, 1e-12);
+  EXPECT_EQ(analysis::time_above(t, v, 2.0), 0.0);
+  v[5] = NAN;  // a missing sample drops its two intervals
+  EXPECT_NEAR(analysis::time_above(t, v, 0.4), 4.0, 1e-12);
+}
+
+TEST(Metrics, TrackerSeriesAndFinalMetrics) {
+  const analysis::MetricsParams p;
+  analysis::Tracker wet(p, true), dry(p, false);
+  EXPECT_EQ(dry.columns(), (std::vector<std::string>{"front_velocity", "front_thickness"}));
+  EXPECT_EQ(wet.columns().size(), 5u);
+  const double mg = 2650.0 * kPi * 1e-6 * 9.81;
+  const double fr_per_speed = 1.0 / std::sqrt(1.65 * 9.81 * 0.01);
+  // the front speeds up to Fr = 1 at 2 tau_c and slows down linearly to 0 at 4 tau_c,
+  // sampled every 0.5 tau_c; the hydrodynamic force peaks at 0.3 of the weight at 1.5 tau_c
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.5 * k;
+    snapshot::Snapshot s = block(true);
+    s.t_tau = t;
+    const double fr = t <= 2.0 ? t / 2.0 : std::max(0.0, (4.0 - t) / 2.0);
+    for (auto& v : s.grains.vx) v = fr / fr_per_speed;
+    const double ratio = t == 1.5 ? 0.3 : 0.1;
+    for (auto& f : s.grains.fx_hydro) f = ratio * mg;
+    for (std::size_t i = 0; i < s.grains.size(); ++i) s.grains.fy_bed[i] = s.grains.y[i] < 1.5e-3 ? t : 0.0;
+    EXPECT_EQ(wet.wants_fields(t), t >= 1.0 && k <= 2) << t;
+    if (wet.wants_fields(t)) fill_pressure(s, [](int, int, double, double) { return -0.125; });
+    const auto row = wet.sample(s);
+    ASSERT_EQ(row.size(), 5u);
+    EXPECT_NEAR(row[2], fr, 1e-12);
+    s.submerged = false;
+    dry.sample(s);
+  }
+  const auto m = wet.metrics(false);
+  ASSERT_TRUE(m.froude_peak && m.hydroplaning_duration_tc && m.excess_pore_pressure_shear_plane_1tc);
+  EXPECT_NEAR(*m.froude_peak, 1.0, 1e-12);
+  // Fr = t / 2 above 0.4 from 0.8 tau_c, (4 - t) / 2 until 3.2 tau_c
+  EXPECT_NEAR(*m.hydroplaning_duration_tc, 2.4, 1e-12);
+  EXPECT_NEAR(*m.excess_pore_pressure_shear_plane_1tc, -0.125, 1e-6);
+  EXPECT_FALSE(*m.failure_plane_from_velocity);  // the block moves as a whole
+  ASSERT_TRUE(m.hydro_force_peak_normalized && m.free_surface_normalized);
+  EXPECT_NEAR(*m.hydro_force_peak_normalized, 0.3, 1e-12);
+  EXPECT_NEAR(*m.hydro_force_peak_t_tc, 1.5, 1e-12);
+  EXPECT_NEAR(*m.free_surface_normalized, 0.09 / 5e-4, 1e-9);
+  // the front stress frozen at 4 tau_c: 15 bottom grains carrying t = 4 N/m over 30 mm
+  ASSERT_TRUE(m.front_effective_stress_4tc);
+  EXPECT_NEAR(*m.front_effective_stress_4tc, 15 * 4.0 / 0.03, 1e-9);
+  // dry: fluid metrics null, the stress there
+  const auto d = dry.metrics(false);
+  EXPECT_FALSE(d.froude_peak || d.hydroplaning_duration_tc || d.excess_pore_pressure_shear_plane_1tc ||
+               d.hydro_force_peak_normalized || d.free_surface_normalized);
+  ASSERT_TRUE(d.front_effective_stress_4tc);
+  EXPECT_NEAR(*d.front_effective_stress_4tc, 15 * 4.0 / 0.03, 1e-9);
+  // a run that stopped at rest before 4 tau_c: the last stress stands for it, else null
+  analysis::Tracker early(p, false);
+  snapshot::Snapshot s = block(false);
+  s.t_tau = 3.0;
+  for (auto& f : s.grains.fy_bed) f = 1.0;
+  early.sample(s);
+  EXPECT_FALSE(early.metrics(false).front_effective_stress_4tc);
+  ASSERT_TRUE(early.metrics(true).front_effective_stress_4tc);
+  EXPECT_NEAR(*early.metrics(true).front_effective_stress_4tc, 75 * 1.0 / 0.03, 1e-9);
+}
+
+TEST(Metrics, BedNormalForceOfARestingDiscIsItsWeight) {
+  // a disc settling on the floor under gravity: the floor carries m g once it is at rest
+  dem::Material mat;
+  const std::vector<dem::Wall> walls = {{-0.01, 0.0, 0.01, 0.0, "floor"}, {-0.01, 0.01, 0.01, 0.01, "lid"}};
+  const dem::Model m = dem::make_model(mat, walls, 0.0, -9.81, dem::time_step(mat, 1e-3, 40), 1e-4, 1);
+  dem::State s = dem::make_state(m, {0.0}, {1.0e-3}, {1e-3});
+  dem::step(m, s, 200000);
+  const auto f = dem::wall_normal_forces(m, s, "floor");
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NEAR(f[0], s.mass[0] * 9.81, 1e-6 * s.mass[0] * 9.81);
+  EXPECT_EQ(dem::wall_normal_forces(m, s, "lid")[0], 0.0);
+  dem::set_wall_active(m, s, "floor", false);
+  EXPECT_EQ(dem::wall_normal_forces(m, s, "floor")[0], 0.0);
+}
