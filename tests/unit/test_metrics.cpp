@@ -284,3 +284,17 @@ TEST(Metrics, BedNormalForceOfARestingDiscIsItsWeight) {
   dem::set_wall_active(m, s, "floor", false);
   EXPECT_EQ(dem::wall_normal_forces(m, s, "floor")[0], 0.0);
 }
+
+TEST(Metrics, BedCarriesTheWholeWeightOfAPileAtRest) {
+  // two discs on the floor and one on them, at rest: the floor carries 3 m g in total
+  dem::Material mat;
+  const std::vector<dem::Wall> walls = {{-0.01, 0.0, 0.01, 0.0, "floor"}};
+  const dem::Model m = dem::make_model(mat, walls, 0.0, -9.81, dem::time_step(mat, 1e-3, 40), 1e-4, 1);
+  dem::State s = dem::make_state(m, {-1.0e-3, 1.0e-3, 0.0}, {1.0e-3, 1.0e-3, 2.8e-3}, {1e-3, 1e-3, 1e-3});
+  dem::step(m, s, 300000);
+  const auto f = dem::wall_normal_forces(m, s, "floor");
+  const double w = s.mass[0] * 9.81;
+  EXPECT_NEAR(f[0] + f[1] + f[2], 3 * w, 1e-4 * w);
+  EXPECT_NEAR(f[0], f[1], 1e-4 * w);
+  EXPECT_EQ(f[2], 0.0);
+}
