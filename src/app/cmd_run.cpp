@@ -31,6 +31,8 @@ namespace runout::app {
 
 nlohmann::json case_json(const scenario::CaseResult& r);
 void write_case_tables(const std::string& dir, const scenario::CaseResult& r);
+// the study's metrics of a collapse, under their summary.json keys (cmd_analyze.cpp)
+nlohmann::json metrics_json(const scenario::CollapseResult& r);
 
 namespace {
 
@@ -124,31 +126,25 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
                 " --video` remakes them from run.h5");
   }
 
-  // run.h5: the series columns are known once the run has begun (the first checkpoint or the end)
+  // run.h5: frames from the first snapshot on (a writer thread), series rows at checkpoints
+  // and at the end
   std::unique_ptr<io::RunFile> h5;
   std::unique_ptr<H5Writer> h5_writer;
-  std::vector<std::string> h5_notes;
-  const auto open_h5 = [&](const std::vector<std::string>& columns) {
-    if (h5 || !c.output.h5) return;
+  if (c.output.h5) {
     const std::string path = out + "/run.h5";
+    std::vector<std::string> notes;
     h5 = std::make_unique<io::RunFile>(
         resume && std::filesystem::exists(path)
-            ? io::RunFile::resume(path, config_text, version(), git_hash(), columns, rows0, int(frames0), h5_notes)
-            : io::RunFile::create(path, config_text, version(), git_hash(), columns));
-    for (const auto& n : h5_notes) log::info(n);
-    if (resume && h5->rows() < rows0) rows0 = h5->rows();  // a new file takes the series from the checkpoint
-  };
-  // frames go to the file from the first snapshot on, so the file is opened before the run
-  // with the columns every collapse writes (the fluid's extra column only when submerged)
-  std::vector<std::string> columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy"};
-  if (c.fluid.enabled) columns.push_back("mass_corrected");
-  open_h5(columns);
-  if (h5) h5_writer = std::make_unique<H5Writer>(*h5);
+            ? io::RunFile::resume(path, config_text, version(), git_hash(), rows0, int(frames0), notes)
+            : io::RunFile::create(path, config_text, version(), git_hash()));
+    for (const auto& n : notes) log::info(n);
+    h5_writer = std::make_unique<H5Writer>(*h5);
+  }
   std::uint64_t rows_in_h5 = h5 ? h5->rows() : 0;
   const auto sync_h5 = [&](const scenario::Table& series) {
     if (!h5) return;
     h5_writer->drain();
-    h5->append_rows(series.rows, std::size_t(rows_in_h5));
+    h5->append_rows(series.columns, series.rows, std::size_t(rows_in_h5));
     rows_in_h5 = series.rows.size();
     h5->flush();
   };
@@ -235,6 +231,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
                       {"git_hash", git_hash()},
                       {"state_hash", dem::hash_hex(r.state_hash)},
                       {"notes", r.notes}};
+  j.update(metrics_json(r));
   io::write_text(out + "/summary.json", j.dump(2) + "\n");
   std::printf("collapse: %ld grains, (L_f - L_i)/L_i = %.4f (a = %.3f: %.2f a) at t = %.2f tau_c%s in %.1f s; run directory %s "
               "(config.toml, series.csv, summary.json%s)\n",

@@ -160,5 +160,9 @@ void save(const State& s, Archive& a, const std::string& prefix);
 // Restore what `save` wrote into a state made by make_state from the same grains; it then
 // steps on bit for bit. Error(Exit::io) naming the entry when the archive does not fit.
 void load(State& s, const Archive& a, const std::string& prefix);
+// Normal contact force of the walls named `wall` on each grain now, N/m (positive: the wall
+// pushes the grain away; 0 for grains not touching it or an inactive wall): the spring
+// k_n delta plus the dashpot c_n v_n on the current velocity (v_n > 0 approaching).
+std::vector<double> wall_normal_forces(const Model& model, const State& s, const std::string& wall);
 
 }  // namespace runout::dem

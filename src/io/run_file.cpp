@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "core/error.hpp"
@@ -30,15 +31,13 @@ std::string frame_name(int k) {
   return b;
 }
 
-void write_header(H5File& f, const std::string& config, const std::string& version, const std::string& git,
-                  const std::vector<std::string>& columns) {
+void write_header(H5File& f, const std::string& config, const std::string& version, const std::string& git) {
   f.write_text("/config", config);
   f.set_attr("/config", "version", version);
   f.set_attr("/config", "git_hash", git);
   f.set_attr("/", "schema", "runout run file 1 (docs/run-h5.md)");
   f.make_groups("/series");
   f.make_groups("/frames");
-  for (const auto& c : columns) f.create_series("/series/" + c, series_units(c));
 }
 
 // (the fields a frame stores, their units; the speed is |u|, made again when read)
@@ -61,25 +60,24 @@ std::vector<float>& field_of(snapshot::FieldGrid& g, const std::string& n) {
 }  // namespace
 
 RunFile RunFile::create(const std::string& path, const std::string& config, const std::string& version,
-                        const std::string& git, const std::vector<std::string>& columns) {
+                        const std::string& git) {
   RunFile r;
   r.f_ = H5File::create(path);
-  r.columns_ = columns;
-  write_header(r.f_, config, version, git, columns);
+  write_header(r.f_, config, version, git);
   r.flush();
   return r;
 }
 
 RunFile RunFile::resume(const std::string& path, const std::string& config, const std::string& version,
-                        const std::string& git, const std::vector<std::string>& columns, std::uint64_t rows,
-                        int frames, std::vector<std::string>& notes) {
+                        const std::string& git, std::uint64_t rows, int frames, std::vector<std::string>& notes) {
   RunFile r;
-  r.columns_ = columns;
   bool usable = false;
+  std::vector<std::string> columns;
   try {
     r.f_ = H5File::open(path, true);
-    usable = true;
-    for (const auto& c : columns) usable = usable && r.f_.exists("/series/" + c) && r.f_.length("/series/" + c) >= rows;
+    columns = r.f_.children("/series");
+    usable = rows == 0 || !columns.empty();
+    for (const auto& c : columns) usable = usable && r.f_.length("/series/" + c) >= rows;
     usable = usable && int(frame_names(r.f_).size()) >= frames;
   } catch (const Error&) {
     usable = false;
@@ -92,7 +90,7 @@ RunFile RunFile::resume(const std::string& path, const std::string& config, cons
     notes.push_back("run.h5 could not be continued (damaged by the interruption?); it was moved to run.h5.damaged "
                     "and a new run.h5 holds the series from the checkpoint on, frames from the resume on");
     r.f_ = H5File::create(path);
-    write_header(r.f_, config, version, git, columns);
+    write_header(r.f_, config, version, git);
     r.rows_ = 0;
     r.frames_ = 0;
     return r;
@@ -108,13 +106,20 @@ RunFile RunFile::resume(const std::string& path, const std::string& config, cons
   return r;
 }
 
-void RunFile::append_rows(const std::vector<std::vector<double>>& rows, std::size_t from) {
+void RunFile::append_rows(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows,
+                          std::size_t from) {
   if (from >= rows.size()) return;
-  for (std::size_t c = 0; c < columns_.size(); ++c) {
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const std::string path = "/series/" + columns[c];
+    if (!f_.exists(path)) {
+      if (rows_ > 0) throw io_error("HDF5 file '" + f_.path() + "': series column '" + columns[c] + "' appeared late");
+      f_.create_series(path, series_units(columns[c]));
+    }
     std::vector<double> col;
     col.reserve(rows.size() - from);
-    for (std::size_t k = from; k < rows.size(); ++k) col.push_back(c < rows[k].size() ? rows[k][c] : 0.0);
-    f_.append("/series/" + columns_[c], col);
+    for (std::size_t k = from; k < rows.size(); ++k)
+      col.push_back(c < rows[k].size() ? rows[k][c] : std::numeric_limits<double>::quiet_NaN());
+    f_.append(path, col);
   }
   rows_ += rows.size() - from;
 }

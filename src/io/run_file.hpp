@@ -22,19 +22,20 @@ std::string series_units(const std::string& column);
 
 class RunFile {
  public:
-  // a new run.h5 (replacing any) with /config and the empty series columns
+  // a new run.h5 (replacing any) with /config; the series columns come with the first rows
   static RunFile create(const std::string& path, const std::string& config_toml, const std::string& version,
-                        const std::string& git_hash, const std::vector<std::string>& columns);
+                        const std::string& git_hash);
   // an existing run.h5 continued by a resumed run: series rows beyond `rows` and frames from
   // index `frames` on (written after the checkpoint) are dropped. When the file cannot be
   // opened (the kill hit it mid-write) it is moved aside to run.h5.damaged and made anew, and
   // `notes` says so.
   static RunFile resume(const std::string& path, const std::string& config_toml, const std::string& version,
-                        const std::string& git_hash, const std::vector<std::string>& columns, std::uint64_t rows,
-                        int frames, std::vector<std::string>& notes);
+                        const std::string& git_hash, std::uint64_t rows, int frames, std::vector<std::string>& notes);
 
-  // rows[from..] appended to the series (each row as long as the columns)
-  void append_rows(const std::vector<std::vector<double>>& rows, std::size_t from);
+  // rows[from..] appended to the series (each row as long as the columns; a column is made
+  // on its first rows)
+  void append_rows(const std::vector<std::string>& columns, const std::vector<std::vector<double>>& rows,
+                   std::size_t from);
   std::uint64_t rows() const { return rows_; }
   // the next frame group, /frames/NNNNNN
   void write_frame(const snapshot::Snapshot& s);
@@ -46,7 +47,6 @@ class RunFile {
  private:
   void write_xdmf();
   H5File f_;
-  std::vector<std::string> columns_;
   std::uint64_t rows_ = 0;
   int frames_ = 0;
 };

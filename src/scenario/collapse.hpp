@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/archive.hpp"
+#include "analysis/metrics.hpp"
 #include "core/config.hpp"
 #include "scenario/frames.hpp"
 #include "scenario/validation.hpp"
@@ -35,6 +36,7 @@ struct CollapseResult {
   std::uint64_t state_hash = 0;      // of the final grain state
   bool interrupted = false;          // stopped on request (a checkpoint holds the state)
   bool resumed = false;              // continued from a checkpoint
+  analysis::Metrics metrics;         // the study's measurements (null: not measured, or dry)
   std::vector<std::string> notes;
 };
 

@@ -92,9 +92,9 @@ TEST(RunFile, FramesAndSeriesRoundTripAndResumeDropsWhatCameAfter) {
   spec.ny = 16;
   const snapshot::Snapshot s = snapshot::synthetic(spec);
   {
-    io::RunFile f = io::RunFile::create(d + "/run.h5", "a = 1\n", "0.1.0", "abc", cols);
+    io::RunFile f = io::RunFile::create(d + "/run.h5", "a = 1\n", "0.1.0", "abc");
     std::vector<std::vector<double>> rows = {{0, 0, 1}, {1, 0.5, 1.1}, {2, 1, 1.2}};
-    f.append_rows(rows, 0);
+    f.append_rows(cols, rows, 0);
     f.write_frame(s);
     f.write_frame(s);
     f.write_frame(s);
@@ -123,11 +123,11 @@ TEST(RunFile, FramesAndSeriesRoundTripAndResumeDropsWhatCameAfter) {
   // a resume from a checkpoint that had 2 rows and 1 frame
   std::vector<std::string> notes;
   {
-    io::RunFile f = io::RunFile::resume(d + "/run.h5", "a = 1\n", "0.1.0", "abc", cols, 2, 1, notes);
+    io::RunFile f = io::RunFile::resume(d + "/run.h5", "a = 1\n", "0.1.0", "abc", 2, 1, notes);
     EXPECT_TRUE(notes.empty());
     EXPECT_EQ(f.rows(), 2u);
     EXPECT_EQ(f.frames(), 1);
-    f.append_rows({{0, 0, 1}, {1, 0.5, 1.1}, {2, 1, 7}}, 2);
+    f.append_rows(cols, {{0, 0, 1}, {1, 0.5, 1.1}, {2, 1, 7}}, 2);
     f.write_frame(s);
     f.close();
   }
@@ -140,7 +140,7 @@ TEST(RunFile, ADamagedRunFileIsMovedAsideOnResume) {
   const std::string d = temp_dir("damagedrun");
   std::ofstream(d + "/run.h5") << "garbage";
   std::vector<std::string> notes;
-  io::RunFile f = io::RunFile::resume(d + "/run.h5", "", "0.1.0", "abc", {"t"}, 5, 2, notes);
+  io::RunFile f = io::RunFile::resume(d + "/run.h5", "", "0.1.0", "abc", 5, 2, notes);
   EXPECT_EQ(notes.size(), 1u);
   EXPECT_TRUE(fs::exists(d + "/run.h5.damaged"));
   EXPECT_EQ(f.rows(), 0u);

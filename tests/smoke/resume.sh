@@ -56,6 +56,10 @@ for run in ["killed", "term"]:
     s = json.load(open(f"{w}/{run}/summary.json"))
     assert s["resumed"] is True, (run, s["resumed"])
     assert s["state_hash"] == ref["state_hash"], (run, s["state_hash"], ref["state_hash"])
+    # every result (the paper's metrics included) as the uninterrupted run's
+    for k, v in ref.items():
+        if k not in ("wall_seconds", "resumed", "notes", "deposit_from_cache", "deposit_steps", "deposit_cache"):
+            assert s.get(k) == v, f"{run}: summary.json {k}: {s.get(k)} vs {v}"
     assert open(f"{w}/{run}/series.csv").read() == open(w + "/ref/series.csv").read(), run + ": series.csv differs"
     with h5py.File(f"{w}/ref/run.h5", "r") as a, h5py.File(f"{w}/{run}/run.h5", "r") as b:
         for k in a["series"]:
