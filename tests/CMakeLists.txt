@@ -14,10 +14,10 @@ set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # HDF5 files, checkpoints and resume (src/io with the scenarios)
-add_executable(io_tests io/test_h5.cpp io/test_resume.cpp)
+add_executable(io_tests io/test_h5.cpp io/test_resume.cpp io/test_fuzz.cpp)
 target_link_libraries(io_tests PRIVATE runout_io runout_scenario GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-runout_include_view(io_tests test_io core io snapshot scenario)
+runout_include_view(io_tests test_io core io snapshot scenario lbm dem coupling setup analysis)
 gtest_discover_tests(io_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 
 # snapshot and exchange channels (threaded; also the target the tsan preset checks)

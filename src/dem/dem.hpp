@@ -160,6 +160,13 @@ void save(const State& s, Archive& a, const std::string& prefix);
 // Restore what `save` wrote into a state made by make_state from the same grains; it then
 // steps on bit for bit. Error(Exit::io) naming the entry when the archive does not fit.
 void load(State& s, const Archive& a, const std::string& prefix);
+// The deepest overlap of two grains now (among the neighbour-list pairs): overlap over the
+// smaller radius, and the pair (-1 when none overlap). Runs check it against a bound.
+struct Overlap {
+  double relative = 0.0;
+  int i = -1, j = -1;
+};
+Overlap deepest_overlap(const State& s);
 // Normal contact force of the walls named `wall` on each grain now, N/m (positive: the wall
 // pushes the grain away; 0 for grains not touching it or an inactive wall): the spring
 // k_n delta plus the dashpot c_n v_n on the current velocity (v_n > 0 approaching).

@@ -1,5 +1,7 @@
 // Saving and restoring the DEM state (checkpoints): every array that changes while stepping,
 // the contact history included, so a restored state steps on bit for bit.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/archive.hpp"
@@ -86,6 +88,23 @@ void load(State& s, const Archive& a, const std::string& pre) {
   s.step = long(a.get_int(pre + "step"));
   s.external = a.get_int(pre + "external") != 0;
   s.forces_current = a.get_int(pre + "forces_current") != 0;
+}
+
+}  // namespace runout::dem
+
+namespace runout::dem {
+
+// the deepest overlap among the candidate pairs, relative to the smaller radius
+Overlap deepest_overlap(const State& s) {
+  Overlap o;
+  const ContactTable& c = s.contacts;
+  for (std::size_t k = 0; k < c.pi.size(); ++k) {
+    const int i = c.pi[k], j = c.pj[k];
+    const double d = std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]);
+    const double rel = (s.radius[i] + s.radius[j] - d) / std::min(s.radius[i], s.radius[j]);
+    if (rel > o.relative) o = {rel, i, j};
+  }
+  return o;
 }
 
 }  // namespace runout::dem

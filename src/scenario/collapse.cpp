@@ -92,6 +92,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
     res.steps += n;
     obs.sample(s, s.t_si);
     obs.frame(s, s.t_si, res.steps, window);
+    check_grains(s, res.steps, s.t_si / res.tau_c);
     if (progress && s.t_si / res.tau_c >= next_report) {
       progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
                fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");

@@ -98,6 +98,21 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
   ++frames_done_;
 }
 
+void check_grains(const dem::State& s, long step, double t_tau) {
+  const auto at = [&](int i) { return "(" + fmt(s.x[std::size_t(i)]) + ", " + fmt(s.y[std::size_t(i)]) + ") m"; };
+  for (std::size_t i = 0; i < dem::size(s); ++i)
+    if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]))
+      throw unstable_error("grain " + std::to_string(i) + " is not finite (x = " + fmt(s.x[i]) + ", v = " + fmt(s.vx[i]) +
+                           ") at step " + std::to_string(step) + ", t = " + fmt(t_tau) + " tau_c");
+  const dem::Overlap o = dem::deepest_overlap(s);
+  if (o.relative > kMaxOverlap)
+    throw unstable_error("grains " + std::to_string(o.i) + " and " + std::to_string(o.j) + " overlap by " +
+                         fmt(std::round(o.relative * 1000) / 10) + " % of the smaller radius (bound " +
+                         fmt(kMaxOverlap * 100) + " %) at " + at(o.i) + ", step " + std::to_string(step) + ", t = " +
+                         fmt(t_tau) + " tau_c: the contacts are too soft for the load (grains.stiffness) or the time "
+                         "step too long (grains.steps_per_contact)");
+}
+
 bool checkpoint_point(const RunHooks& hooks, CollapseResult& res, const std::function<void(Archive&)>& fill) {
   const bool stop = hooks.stop_requested && hooks.stop_requested();
   if (hooks.checkpoint && (stop || (hooks.checkpoint_due && !res.series.rows.empty() && hooks.checkpoint_due(res.series.rows.back()[1])))) {

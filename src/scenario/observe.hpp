@@ -62,6 +62,16 @@ class Observer {
   std::shared_ptr<snapshot::Snapshot> snapshot_at(const dem::State& s, double t, long step) const;
 };
 
+// Grains overlapping deeper than this fraction of the smaller radius stop the run (exit 3):
+// the contact law no longer describes them (overlaps at rest are ~0.1 % here).
+inline constexpr double kMaxOverlap = 0.2;
+// Lattice velocities above this stop the run (exit 3): the weakly compressible LBM is far
+// outside its range (Mach u / c_s > 0.7) and about to blow up.
+inline constexpr double kMaxLatticeVelocity = 0.4;
+// After a series row: exit 3 (runout::unstable_error) naming the step, the time, what blew
+// up and where, when a grain is not finite or two overlap past kMaxOverlap.
+void check_grains(const dem::State& s, long step, double t_tau);
+
 // After a series row: a checkpoint (filled by `fill`) when the hooks say one is due or the
 // run is asked to stop. Returns true when the run should stop now (res.interrupted is set).
 bool checkpoint_point(const RunHooks& hooks, CollapseResult& res, const std::function<void(Archive&)>& fill);

@@ -132,6 +132,41 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
     }
 }
 
+void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau) {
+  const bool finite = fluid.finite();
+  lbm::Moments m;
+  fluid.moments(m);
+  double fastest = 0;
+  std::size_t where = 0;
+  bool nan = false;
+  for (std::size_t k = 0; k < m.ux.size(); ++k) {
+    const double u2 = m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k];
+    if (!std::isfinite(u2) || !std::isfinite(m.rho[k])) {
+      nan = true;
+      where = k;
+      break;
+    }
+    if (u2 > fastest) {
+      fastest = u2;
+      where = k;
+    }
+  }
+  fastest = std::sqrt(fastest);
+  const std::string node = "node (" + std::to_string(where % std::size_t(m.nx)) + ", " +
+                           std::to_string(where / std::size_t(m.nx)) + ") at (" +
+                           fmt((double(where % std::size_t(m.nx)) + 0.5) * dx) + ", " +
+                           fmt((double(where / std::size_t(m.nx)) + 0.5) * dx) + ") m";
+  const std::string when = " at LBM step " + std::to_string(step) + ", t = " + fmt(std::round(t_tau * 1000) / 1000) + " tau_c";
+  if (!finite || nan)
+    throw unstable_error("submerged collapse: the fluid is not finite" + (nan ? " at " + node : std::string()) + when +
+                         " (a smaller fluid.dx or larger fluid.tau keeps the lattice Mach number down)");
+  if (fastest > kMaxLatticeVelocity)
+    throw unstable_error("submerged collapse: the fluid moves at " + fmt(std::round(fastest * 1000) / 1000) +
+                         " lattice units (Mach " + fmt(std::round(fastest * std::sqrt(3.0) * 100) / 100) + ", bound " +
+                         fmt(kMaxLatticeVelocity) + ") at " + node + when +
+                         "; lower fluid.tau or fluid.dx (and fluid.max_mach) so the flow stays below Mach 0.3");
+}
+
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const RunHooks& hooks) {
   SubmergedSystem sys(c, dep);
@@ -199,9 +234,8 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
     const double t = s.t_si - t0;
     obs.sample(s, t, {fluid->mass_corrected() / mass0});
     obs.frame(s, t, done, window, fields);
-    if (!fluid->finite())
-      throw unstable_error("submerged collapse: the fluid went non-finite at LBM step " + std::to_string(done) +
-                           " (t = " + fmt(t / tau_c) + " tau_c)");
+    check_fluid(*fluid, fd.units.dx, done, t / tau_c);
+    check_grains(s, done, t / tau_c);
     if (progress && t / tau_c >= next_report) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double mlups = double(fd.nx) * fd.ny * (done - done0) / wall / 1e6;

@@ -44,6 +44,10 @@ struct SubmergedSystem {
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const RunHooks& hooks);
 
+// Exit 3 (runout::unstable_error) naming the step, the time and the node (lattice and SI,
+// spacing dx) when the fluid is not finite or faster than kMaxLatticeVelocity (observe.hpp).
+void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau);
+
 // Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
 inline constexpr double kExpectedCoupledMlups = 40.0;     // coupled LBM-DEM lattice updates
 inline constexpr double kExpectedDemSteps = 3.0e7;        // DEM particle-steps per second

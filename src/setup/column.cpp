@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -160,7 +161,8 @@ void write_deposit(const std::string& path, std::uint64_t key, const Deposit& d)
   Fnv f;
   f.bytes(buf.data(), buf.size());
   put(&f.h, 8);
-  const std::string tmp = path + ".tmp";
+  // a name of this process's own: two runs making the same deposit at once do not mix
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* fp = std::fopen(tmp.c_str(), "wb");
   if (!fp) throw io_error("cannot write the deposit cache '" + tmp + "': " + std::strerror(errno));
   const bool ok = std::fwrite(buf.data(), 1, buf.size(), fp) == buf.size() && std::fflush(fp) == 0;
@@ -244,8 +246,14 @@ Deposit deposit_column(const Config& c, const ProgressFn& progress) {
       d.from_cache = true;
       return d;
     }
-    if (std::filesystem::exists(d.cache_file))
-      log::warn("deposit cache '" + d.cache_file + "' is unusable (" + why + "); rebuilding it");
+    if (std::filesystem::exists(d.cache_file)) {
+      // another format or other inputs: rebuilt; damaged: the user should know
+      if (why.rfind("format", 0) == 0 || why.rfind("made from", 0) == 0)
+        log::warn("deposit cache '" + d.cache_file + "' is unusable (" + why + "); rebuilding it");
+      else
+        throw io_error("deposit cache '" + d.cache_file + "' is damaged (" + why +
+                       "); delete it to rebuild the deposit, or run with --set setup.cache=false");
+    }
   }
 
   // release positions: a staggered loose lattice filling the box from the floor up; each row

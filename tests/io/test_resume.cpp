@@ -6,7 +6,12 @@
 
 #include "core/config.hpp"
 #include "io/h5.hpp"
+#include "dem/dem.hpp"
+#include "lbm/fluid.hpp"
 #include "scenario/collapse.hpp"
+#include "scenario/observe.hpp"
+#include "scenario/submerged.hpp"
+#include <cmath>
 
 using namespace runout;
 namespace fs = std::filesystem;
@@ -70,4 +75,55 @@ TEST(Resume, ACheckpointOfTheOtherKindIsRefused) {
     EXPECT_NE(std::string(e.what()).find("checkpoint"), std::string::npos);
   }
   fs::remove(file);
+}
+
+// the instability checks name what blew up and where
+TEST(Instability, FastOrNonFiniteFluidIsExit3NamingTheNode) {
+  for (double u : {0.5, std::nan("")}) {
+    lbm::FluidParams p;
+    p.tau = 0.6;
+    auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
+    fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
+      rho = 1.0;
+      ux = (x == 7 && y == 3) ? u : 0.0;
+    });
+    try {
+      scenario::check_fluid(*fluid, 1e-4, 42, 1.5);
+      FAIL() << "no error for u = " << u;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(e.code(), Exit::unstable) << m;
+      EXPECT_NE(m.find("node (7, 3)"), std::string::npos) << m;
+      EXPECT_NE(m.find("step 42"), std::string::npos) << m;
+      EXPECT_NE(m.find(std::isnan(u) ? "not finite" : "lattice units"), std::string::npos) << m;
+    }
+  }
+  // a calm fluid passes
+  lbm::FluidParams p;
+  p.tau = 0.6;
+  auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
+  fluid->init_equilibrium([](int, int, double& rho, double& ux, double&) {
+    rho = 1.0;
+    ux = 0.1;
+  });
+  EXPECT_NO_THROW(scenario::check_fluid(*fluid, 1e-4, 1, 0.1));
+}
+
+TEST(Instability, DeepOverlapOrNonFiniteGrainIsExit3NamingTheGrains) {
+  dem::Model model = dem::make_model(dem::Material{}, {}, 0.0, -9.81, 1e-6, 1e-4, 1);
+  dem::State s = dem::make_state(model, {0.0, 1.5e-3, 5e-3}, {0.0, 0.0, 0.0}, {1e-3, 1e-3, 1e-3});
+  dem::step(model, s, 1);  // builds the neighbour list
+  try {
+    scenario::check_grains(s, 7, 0.5);
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.code(), Exit::unstable) << m;
+    EXPECT_NE(m.find("grains 0 and 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("step 7"), std::string::npos) << m;
+  }
+  dem::State t = dem::make_state(model, {0.0, 5e-3}, {0.0, 0.0}, {1e-3, 1e-3});
+  EXPECT_NO_THROW(scenario::check_grains(t, 1, 0.1));
+  t.vx[1] = std::nan("");
+  EXPECT_THROW(scenario::check_grains(t, 1, 0.1), Error);
 }

@@ -69,7 +69,7 @@ TEST(Setup, CacheRoundTripAndCorruptionIsDetected) {
   fs::remove_all(dir);
 }
 
-TEST(Setup, CorruptCacheIsRebuiltAndThenReused) {
+TEST(Setup, DamagedCacheIsAnIoErrorNamingTheFileAndTheFix) {
   const std::string dir = temp_dir("rebuild");
   const Config c = default_config({"column.length=0.02", "column.height=0.004", "fluid.enabled=false",
                                    "setup.cache_dir=\"" + dir + "\"", "run.threads=1"});
@@ -78,6 +78,16 @@ TEST(Setup, CorruptCacheIsRebuiltAndThenReused) {
     std::ofstream f(path, std::ios::binary);
     f << "garbage";
   }
+  try {
+    setup::deposit_column(c);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::io);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("delete it"), std::string::npos) << e.what();
+  }
+  // deleted: rebuilt, then reused
+  fs::remove(path);
   const setup::Deposit a = setup::deposit_column(c);
   EXPECT_FALSE(a.from_cache);
   EXPECT_GT(a.x.size(), 10u);
