@@ -59,17 +59,20 @@ runout_module(render
   DEPS core snapshot
   LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
 
-# the window context: a separate library so headless binaries link neither GLFW nor X11
+# the window context: a separate library so the headless test binaries link neither GLFW nor X11
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 add_library(runout_render_glfw STATIC render/context_glfw.cpp)
 target_link_libraries(runout_render_glfw PUBLIC runout_render PkgConfig::GLFW3)
 runout_include_view(runout_render_glfw render_glfw render)
 
+# the executable links the window library too: libglfw needs only libX11 at load time and
+# loads libGL itself (dlopen) when `runout gui` opens a window, so the headless commands
+# still never load libGL (tests: no_libgl_runout, no_libgl_loaded_run)
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-          app/bench_render.cpp
+          app/bench_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp app/gui_backend.cpp
   DEPS core lbm dem setup analysis scenario io snapshot render
-  LIBS CLI11::CLI11 OpenMP::OpenMP_CXX)
+  LIBS CLI11::CLI11 OpenMP::OpenMP_CXX runout_render_glfw)
 
 add_executable(runout app/main.cpp)
 target_link_libraries(runout PRIVATE runout_app)

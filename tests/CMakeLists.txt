@@ -39,12 +39,32 @@ add_test(NAME render_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<
 # module a suppression could name; leak checking is off for this one test
 set_tests_properties(render_window PROPERTIES LABELS render TIMEOUT 120 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
+# `runout gui` in a virtual X server: 60 frames and a screenshot of the whole window
+add_executable(check_png render/check_png.cpp)
+target_link_libraries(check_png PRIVATE PkgConfig::STB)
+add_test(NAME gui_window COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout> -DXVFB_RUN=${XVFB_RUN}
+         -DCHECK_PNG=$<TARGET_FILE:check_png> -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml
+         -DPNG=${CMAKE_CURRENT_BINARY_DIR}/gui_window.png -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui.cmake)
+set_tests_properties(gui_window PROPERTIES LABELS render TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+# bad input: exit 2 with a message; no display: a clear exit 4
+add_test(NAME gui_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
+         -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_errors.cmake)
+set_tests_properties(gui_errors PROPERTIES LABELS render TIMEOUT 120)
+
 # the headless binaries must not link libGL (it would shadow OSMesa's GL symbols)
 foreach(t runout render_tests)
   add_test(NAME no_libgl_${t}
            COMMAND sh -c "readelf -d \"$1\" | grep NEEDED > /dev/null && ! readelf -d \"$1\" | grep -E 'NEEDED.*(libGL\\.so|libGLX|libOpenGL|libEGL)'" _ $<TARGET_FILE:${t}>)
   set_tests_properties(no_libgl_${t} PROPERTIES LABELS render)
 endforeach()
+# runout links GLFW for `gui` (libglfw needs only libX11); a headless render must still never
+# load libGL, not even through a dependency: the dynamic loader's log of an offscreen frame
+add_test(NAME no_libgl_loaded_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/no_libgl_loaded.sh $<TARGET_FILE:runout>
+                 ${CMAKE_CURRENT_BINARY_DIR}/no_libgl_loaded.log)
+set_tests_properties(no_libgl_loaded_run PROPERTIES LABELS render ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:")
 
 # validation cases through the command line, labelled `validation`; one thread each, since
 # ctest already runs two at a time
@@ -103,7 +123,7 @@ set_tests_properties(smoke_tiny_frames PROPERTIES LABELS smoke TIMEOUT 600
 
 # every shipped config loads, passes its checks and has a plan (label `unit`)
 file(GLOB RUNOUT_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/configs/*.toml ${PROJECT_SOURCE_DIR}/configs/paper/*.toml
-     ${PROJECT_SOURCE_DIR}/configs/validation/*.toml)
+     ${PROJECT_SOURCE_DIR}/configs/validation/*.toml ${PROJECT_SOURCE_DIR}/configs/teaching/*.toml)
 add_test(NAME shipped_configs_check
          COMMAND sh -c "for f in \"$@\"; do \"$0\" run \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# configs ok\""
                  $<TARGET_FILE:runout> ${RUNOUT_SHIPPED_CONFIGS})

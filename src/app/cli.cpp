@@ -27,6 +27,16 @@ int main_cli(int argc, char** argv) {
   r->add_flag("--video", run.video, "write <field>.mp4 (needs the ffmpeg program)");
   r->add_flag("--check", run.check, "check the config, print what the run would do and its expected time, run nothing");
 
+  GuiArgs gui;
+  auto* g = app.add_subcommand("gui", "the desktop window: dry and submerged runs side by side, live (needs a display)");
+  g->add_option("config", gui.config, "config file (TOML), a collapse")->required()->check(CLI::ExistingFile);
+  g->add_option("--set", gui.sets, "override a config key: --set bed.slope_deg=5 (repeatable)");
+  g->add_option("--view", gui.view, "runs shown (default: both when fluid.enabled, else dry)")
+      ->check(CLI::IsMember({"both", "dry", "submerged"}));
+  g->add_option("--exit-after-frames", gui.exit_after_frames, "close the window after N window frames (automation)")
+      ->check(CLI::Range(1L, 100000000L));
+  g->add_option("--screenshot", gui.screenshot, "write a PNG of the whole window at the last frame");
+
   ValidateArgs val;
   auto* v = app.add_subcommand("validate", "run a validation case against its published or analytic reference");
   v->add_option("case", val.name, "cavity, poiseuille, taylor-green, dem-collision, dem-energy, dem-incline, deposition, dem-determinism")->required();
@@ -67,6 +77,7 @@ int main_cli(int argc, char** argv) {
   try {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
+    if (*g) return cmd_gui(gui);
     if (*b) {
       if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
       return cmd_bench(bench);

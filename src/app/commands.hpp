@@ -15,6 +15,13 @@ struct RunArgs {
   bool video = false;   // <field>.mp4
   bool check = false;   // check the config and print the plan, run nothing
 };
+struct GuiArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string view;             // "both", "dry", "submerged"; empty: both when fluid.enabled, else dry
+  long exit_after_frames = 0;   // 0: run until the window is closed
+  std::string screenshot;       // PNG of the whole window at the last frame (empty: none)
+};
 struct ValidateArgs {
   std::string name;
   std::string out;  // empty: validation/<case>
@@ -43,6 +50,8 @@ struct BenchArgs {
 
 int cmd_run(const RunArgs& a);
 int cmd_validate(const ValidateArgs& a);
+// The desktop window (needs a display; GLFW + ImGui); see cmd_gui.cpp.
+int cmd_gui(const GuiArgs& a);
 int cmd_bench(const BenchArgs& a);
 int bench_render(const BenchArgs& a);
 

@@ -548,6 +548,14 @@ struct Renderer::Impl {
     gl.BlitFramebuffer(0, 0, w, h, dx, dy, dx + dw, dy + dh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
   }
+
+  void present_rect(int x, int y, int rw, int rh) {
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.BlitFramebuffer(0, 0, w, h, x, y, x + rw, y + rh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+  }
 };
 
 Renderer::Renderer(GlContext& ctx, int width, int height) : impl_(std::make_unique<Impl>(ctx, width, height)) {}
@@ -561,6 +569,7 @@ Image Renderer::read_back() {
   return im;
 }
 void Renderer::present(int w, int h) { impl_->present(w, h); }
+void Renderer::present_rect(int x, int y, int w, int h) { impl_->present_rect(x, y, w, h); }
 int Renderer::width() const { return impl_->w; }
 int Renderer::height() const { return impl_->h; }
 const char* Renderer::gl_renderer() const { return impl_->renderer_name.c_str(); }

@@ -67,6 +67,9 @@ class Renderer {
   Image read_back();
   // copy the frame into framebuffer 0 (a window's back buffer) of w x h pixels, letterboxed
   void present(int w, int h);
+  // copy the frame, stretched, into the rectangle (x, y, w, h) of framebuffer 0, in GL
+  // window pixels (origin at the bottom left), without clearing the rest (panels of a window)
+  void present_rect(int x, int y, int w, int h);
 
   int width() const;
   int height() const;

@@ -1,0 +1,394 @@
+// `runout gui CONFIG`: the desktop window. One GLFW window (OpenGL 3.3 core; GL entry
+// points from glfwGetProcAddress, libGL is loaded by GLFW itself and never linked), Dear
+// ImGui for the controls (ImGui's GLFW input backend, our own GL backend), one frame
+// renderer per panel, and one solver thread per run (gui_lane.hpp). The window thread only
+// reads published snapshots.
+// GLFW without its GL header: the GL types come from glcorearb.h (render/gl.hpp)
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "app/gui_backend.hpp"
+#include "app/gui_lane.hpp"
+#include "app/gui_panels.hpp"
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "render/context_glfw.hpp"
+#include "render/frames.hpp"
+#include "render/gl.hpp"
+#include "render/renderer.hpp"
+#include "scenario/collapse.hpp"
+#include "setup/column.hpp"
+
+namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWindowW = 1600, kWindowH = 900;
+constexpr float kSidebarW = 400.0f;
+
+// the runs of a setup: the config with the edited slope and area (aspect ratio kept), as a
+// dry and/or a submerged run; two lanes share the 2 cores, one thread each
+std::vector<std::pair<std::string, Config>> lane_configs(const Config& base, const RunSetup& s) {
+  Config c = base;
+  const setup::ColumnSize cs = setup::column_size(base);
+  // values the sidebar left alone stay exactly the config's (same deposit cache key)
+  if (s.area_cm2 != float(cs.length_si * cs.height_si * 1e4)) {
+    const double a = cs.height_si / cs.length_si;
+    const double area = double(s.area_cm2) * 1e-4;
+    c.column.area = 0.0;
+    c.column.aspect_ratio = 0.0;
+    c.column.length = std::sqrt(area / a);
+    c.column.height = a * c.column.length;
+  }
+  if (s.slope_deg != float(base.bed.slope_deg)) c.bed.slope_deg = s.slope_deg;
+  std::vector<std::pair<std::string, Config>> out;
+  if (s.view != View::submerged) {
+    Config d = c;
+    d.fluid.enabled = false;
+    out.emplace_back("dry", d);
+  }
+  if (s.view != View::dry) {
+    Config w = c;
+    w.fluid.enabled = true;
+    out.emplace_back("submerged", w);
+  }
+  for (auto& [name, cfg] : out) {
+    // side by side the dry run waits for the submerged one (lockstep): it needs one thread
+    if (out.size() > 1 && name == "dry") cfg.run.threads = 1;
+    check_config(cfg);
+    scenario::check_collapse_config(cfg);
+  }
+  return out;
+}
+
+// the first free "<stem>-NNN<ext>" in the working directory
+fs::path free_name(const std::string& stem, const std::string& ext) {
+  for (int k = 1;; ++k) {
+    char b[32];
+    std::snprintf(b, sizeof b, "-%03d", k);
+    fs::path p = stem + b + ext;
+    if (!fs::exists(p)) return p;
+  }
+}
+
+// one panel: a run's latest snapshot drawn by its own renderer into the window
+struct Panel {
+  std::unique_ptr<render::Renderer> renderer;
+  snapshot::SnapshotPtr shown;
+  std::uint64_t seen = 0;
+  bool dirty = true;
+};
+
+class Window {
+ public:
+  Window(const GuiArgs& a, Config base, View view)
+      : args_(a), base_(std::move(base)), ctx_(kWindowW, kWindowH, "runout gui: " + fs::path(a.config).stem().string()) {
+    gl_ = render::load_gl(ctx_.loader());
+    glfwSwapInterval(0);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // nothing written next to the user's files
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOther(ctx_.window(), true);
+    ui_ = std::make_unique<UiBackend>(ctx_.loader());
+
+    // the setup the sidebar edits starts from the config
+    const setup::ColumnSize cs = setup::column_size(base_);
+    g_.edit.slope_deg = float(base_.bed.slope_deg);
+    g_.edit.area_cm2 = float(cs.length_si * cs.height_si * 1e4);
+    g_.edit.view = view;
+    g_.area_min_cm2 = std::max(0.5f, 0.25f * g_.edit.area_cm2);
+    g_.area_max_cm2 = 4.0f * g_.edit.area_cm2;
+    g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
+    start(g_.edit);
+  }
+
+  ~Window() {
+    lanes_.clear();  // cancel and join the solver threads before the GL objects go
+    panels_.clear();
+    ui_.reset();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+
+  int loop() {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last = t0;
+    long frames = 0;
+    bool exit_now = false;
+    while (!ctx_.should_close() && !exit_now) {
+      // ~60 frames per second at most: the solvers need the cores more than the window
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
+      glfwWaitEventsTimeout(std::max(0.0, 1.0 / 60.0 - since));
+      last = std::chrono::steady_clock::now();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+
+      // what the runs published, then the sidebar
+      std::vector<LaneInfo> infos = lane_infos();
+      const render::RenderOptions before = g_.opt;
+      g_.frames = frames;
+      g_.fps = ImGui::GetIO().Framerate;
+      int fw = 0, fh = 0;
+      ctx_.framebuffer_size(fw, fh);
+      draw_sidebar(g_, infos, kSidebarW, float(fh));
+      apply_controls();
+      if (!same(before, g_.opt))
+        for (auto& p : panels_) p.dirty = true;
+
+      // panels: stacked in the area right of the sidebar, redrawn only when needed
+      const bool drew = draw_panels(infos, fw, fh);
+      ImGui::Render();
+      gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+      gl_.Viewport(0, 0, fw, fh);
+      gl_.Disable(GL_SCISSOR_TEST);
+      gl_.ClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+      gl_.Clear(GL_COLOR_BUFFER_BIT);
+      for (std::size_t k = 0; k < panels_.size(); ++k) {
+        const Rect r = panel_rect(k, fw, fh);
+        if (panels_[k].renderer && panels_[k].shown) panels_[k].renderer->present_rect(r.x, fh - r.y - r.h, r.w, r.h);
+      }
+      ui_->render(ImGui::GetDrawData(), fw, fh);
+
+      // captures read the finished back buffer
+      ++frames;
+      exit_now = args_.exit_after_frames > 0 && frames >= args_.exit_after_frames;
+      if (g_.screenshot_requested) {
+        g_.screenshot_requested = false;
+        const fs::path p = free_name("runout-screenshot", ".png");
+        render::write_png(p, grab(fw, fh));
+        g_.message = "screenshot: " + p.string();
+      }
+      if (exit_now && !args_.screenshot.empty()) screenshot(fw, fh);
+      record(drew, fw, fh);
+      ctx_.swap_buffers();
+    }
+    if (!exit_now && !args_.screenshot.empty()) log::warn("--screenshot: the window closed before its frame was taken");
+    if (recorder_) stop_recording();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("gui: %ld window frames in %.1f s (%.1f fps)", frames, wall, double(frames) / wall);
+    for (const auto& l : lanes_) {
+      std::vector<float> t, r;
+      l->series(t, r);
+      std::printf("; %s: %llu snapshots", l->name().c_str(), static_cast<unsigned long long>(l->frames()));
+      if (!r.empty()) std::printf(", t = %.2f tau_c, (L_f - L_i)/L_i = %.3f", t.back(), r.back());
+    }
+    std::printf("\n");
+    return 0;
+  }
+
+ private:
+  struct Rect {
+    int x, y, w, h;  // window pixels, y down
+  };
+
+  static bool same(const render::RenderOptions& a, const render::RenderOptions& b) {
+    const auto rng = [](const std::optional<render::ValueRange>& r) {
+      return r ? std::pair(r->lo, r->hi) : std::pair(0.0f, -1.0f);
+    };
+    return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
+           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays;
+  }
+
+  Rect panel_rect(std::size_t k, int fw, int fh) const {
+    const int x0 = int(kSidebarW), n = int(std::max<std::size_t>(1, panels_.size()));
+    const int h = fh / n;
+    return {x0, int(k) * h, std::max(16, fw - x0), std::max(16, h)};
+  }
+
+  void start(const RunSetup& s) {
+    std::vector<std::pair<std::string, Config>> cfgs;
+    try {
+      cfgs = lane_configs(base_, s);
+    } catch (const Error& e) {
+      g_.message = std::string("cannot restart: ") + e.what();
+      return;
+    }
+    lanes_.clear();  // cancel and join the old runs
+    panels_.clear();
+    {
+      std::lock_guard lock(controls_.m);
+      controls_.published.clear();
+    }
+    for (auto& [name, cfg] : cfgs) {
+      lanes_.push_back(std::make_unique<SolverLane>(cfg, name, controls_));
+      panels_.emplace_back();
+    }
+    g_.active = s;
+  }
+
+  std::vector<LaneInfo> lane_infos() const {
+    std::vector<LaneInfo> out;
+    for (std::size_t k = 0; k < lanes_.size(); ++k) {
+      const SolverLane& l = *lanes_[k];
+      LaneInfo i;
+      i.name = l.name();
+      i.phase = phase_name(l.phase());
+      i.status = l.status();
+      l.series(i.t_tau, i.runout);
+      i.rate = l.rate();
+      i.latest = panels_[k].shown;
+      out.push_back(std::move(i));
+    }
+    return out;
+  }
+
+  void apply_controls() {
+    {
+      std::lock_guard lock(controls_.m);
+      controls_.paused = g_.paused;
+      controls_.speed = g_.limit_speed ? double(g_.speed) : 0.0;
+    }
+    controls_.cv.notify_all();
+    if (g_.step_requested) {
+      g_.step_requested = false;
+      for (auto& l : lanes_) l->step();
+    }
+    if (g_.restart_requested) {
+      g_.restart_requested = false;
+      start(g_.edit);
+    }
+    if (g_.recording_toggled) {
+      g_.recording_toggled = false;
+      if (recorder_) stop_recording();
+      else start_recording();
+    }
+  }
+
+  // take new snapshots; redraw a panel's frame when its snapshot, size or options changed
+  bool draw_panels(std::vector<LaneInfo>& infos, int fw, int fh) {
+    bool drew = false;
+    for (std::size_t k = 0; k < panels_.size(); ++k) {
+      Panel& p = panels_[k];
+      if (auto s = lanes_[k]->take_newer(p.seen)) {
+        p.shown = *s;
+        p.dirty = true;
+        infos[k].latest = p.shown;
+      }
+      const Rect r = panel_rect(k, fw, fh);
+      if (!p.renderer || p.renderer->width() != r.w || p.renderer->height() != r.h) {
+        p.renderer = std::make_unique<render::Renderer>(ctx_, r.w, r.h);
+        p.dirty = true;
+      }
+      if (p.dirty && p.shown) {
+        p.renderer->draw(*p.shown, g_.opt);
+        p.dirty = false;
+        drew = true;
+      }
+      // a run without a frame yet says what it is doing
+      if (!p.shown) {
+        ImDrawList* dl = ImGui::GetBackgroundDrawList();
+        const std::string line = infos[k].name + ": " + infos[k].phase + " - " + infos[k].status;
+        dl->AddText(ImVec2(float(r.x) + 20.0f, float(r.y) + 20.0f), IM_COL32(230, 230, 230, 255), line.c_str());
+      }
+    }
+    return drew;
+  }
+
+  // the back buffer, top row first
+  render::Image grab(int fw, int fh) {
+    render::Image im(fw, fh);
+    std::vector<std::uint8_t> rows(im.rgb.size());
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    gl_.ReadBuffer(GL_BACK);
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl_.ReadPixels(0, 0, fw, fh, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+    const std::size_t row = std::size_t(fw) * 3;
+    for (int y = 0; y < fh; ++y) std::copy_n(rows.data() + std::size_t(fh - 1 - y) * row, row, im.rgb.data() + std::size_t(y) * row);
+    return im;
+  }
+
+  void screenshot(int fw, int fh) {
+    render::write_png(args_.screenshot, grab(fw, fh));
+    log::info("gui: screenshot " + args_.screenshot + " (" + std::to_string(fw) + "x" + std::to_string(fh) + ")");
+  }
+
+  void start_recording() {
+    record_dir_ = free_name("runout-recording", "");
+    fs::create_directories(record_dir_);
+    recorder_ = std::make_unique<render::PngPool>(1, 4);
+    recorded_ = 0;
+    g_.recording = true;
+    g_.message = "recording into " + record_dir_.string() + "/";
+  }
+
+  void stop_recording() {
+    try {
+      recorder_->finish();
+      g_.message = "recorded " + std::to_string(recorded_) + " frames into " + record_dir_.string() + "/";
+    } catch (const Error& e) {
+      g_.message = std::string("recording failed: ") + e.what();
+    }
+    recorder_.reset();
+    g_.recording = false;
+  }
+
+  // one PNG of the whole window per new frame of the runs
+  void record(bool drew, int fw, int fh) {
+    if (!recorder_ || !drew) return;
+    char b[32];
+    std::snprintf(b, sizeof b, "window_%06ld.png", recorded_++);
+    recorder_->submit(record_dir_ / b, grab(fw, fh));
+  }
+
+  const GuiArgs& args_;
+  Config base_;
+  render::GlfwContext ctx_;
+  render::Gl gl_;
+  std::unique_ptr<UiBackend> ui_;
+  GuiState g_;
+  LaneControls controls_;
+  std::vector<std::unique_ptr<SolverLane>> lanes_;
+  std::vector<Panel> panels_;
+  std::unique_ptr<render::PngPool> recorder_;
+  fs::path record_dir_;
+  long recorded_ = 0;
+};
+
+}  // namespace
+
+int cmd_gui(const GuiArgs& a) {
+  // solver threads sleep at OpenMP barriers rather than spin: the window needs a core too
+  // (read when OpenMP starts, which has not happened yet)
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  // the config and the runs it gives are checked before any window opens (exit 2)
+  Config base = load_config(a.config, a.sets);
+  if (base.run.scenario != "collapse")
+    throw config_error("runout gui shows a collapse: config key run.scenario is \"" + base.run.scenario +
+                       "\"; allowed: \"collapse\"");
+  View view = base.fluid.enabled ? View::both : View::dry;
+  if (a.view == "dry") view = View::dry;
+  else if (a.view == "submerged") view = View::submerged;
+  else if (a.view == "both") view = View::both;
+  for (const auto& f : base.output.fields) render::parse_field(f);
+  {
+    const setup::ColumnSize cs = setup::column_size(base);
+    RunSetup s;
+    s.slope_deg = float(base.bed.slope_deg);
+    s.area_cm2 = float(cs.length_si * cs.height_si * 1e4);
+    s.view = view;
+    lane_configs(base, s);
+  }
+  if (!a.screenshot.empty()) {
+    const fs::path dir = fs::path(a.screenshot).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir)) throw io_error("--screenshot: folder '" + dir.string() + "' does not exist");
+  }
+  Window w(a, std::move(base), view);
+  return w.loop();
+}
+
+}  // namespace runout::app

@@ -1,0 +1,102 @@
+// One solver thread of the window (`runout gui`): a dry or submerged collapse run by
+// scenario::run_collapse on its own thread, publishing every output snapshot into a
+// LatestSlot the window reads (latest wins; the window may skip frames). The window never
+// touches solver state.
+//
+// Play, pause, single step and speed act inside the run's FrameSink: the solver publishes a
+// snapshot, then waits there while the run is paused (one frame is released per step) or
+// while it is ahead of the requested speed. Cancelling makes the sink return false (and the
+// progress callback throw), which ends run_collapse with an error the lane swallows.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/config.hpp"
+#include "snapshot/channels.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace runout::app {
+
+// Play/pause and speed, shared by the lanes of one window so that both panels move together.
+// In lockstep no lane runs ahead of another: a lane that published frame k waits until every
+// other running lane has published frame k too (the dry run waits for the slower submerged
+// one, so both panels show the same t/tau_c).
+struct LaneControls {
+  std::mutex m;
+  std::condition_variable cv;
+  bool paused = false;    // guarded by m
+  double speed = 0.0;     // simulated t/tau_c per wall second; 0: as fast as the solver runs (m)
+  bool lockstep = true;   // (m)
+  std::vector<long> published;  // per lane: frames published; LONG_MAX once it has ended (m)
+};
+
+class SolverLane {
+ public:
+  enum class Phase { preparing, running, finished, failed, cancelled };
+
+  // Starts the run of `config` (a collapse) on a new thread. `name` labels the lane
+  // ("dry", "submerged").
+  SolverLane(Config config, std::string name, LaneControls& controls);
+  // Cancels and joins.
+  ~SolverLane();
+  SolverLane(const SolverLane&) = delete;
+  SolverLane& operator=(const SolverLane&) = delete;
+
+  // Ask the run to stop at its next snapshot or progress report; returns at once.
+  void cancel();
+  // While paused: let the run go on to its next snapshot.
+  void step();
+
+  // The newest snapshot if newer than `seen` (see LatestSlot::take_newer).
+  std::optional<snapshot::SnapshotPtr> take_newer(std::uint64_t& seen) const { return slot_.take_newer(seen); }
+  // Snapshots published so far.
+  std::uint64_t frames() const { return slot_.version(); }
+  // Normalized runout (L_f - L_i)/L_i at each published snapshot, and its t/tau_c.
+  void series(std::vector<float>& t_tau, std::vector<float>& runout) const;
+
+  Phase phase() const { return phase_.load(); }
+  // The last progress line (preparing), or the error (failed).
+  std::string status() const;
+  const std::string& name() const { return name_; }
+  const Config& config() const { return config_; }
+  // Simulated t/tau_c advanced per wall second over the last snapshots (0 before two).
+  double rate() const;
+
+ private:
+  void run();
+  void run_collapse_here();
+  bool on_frame(snapshot::SnapshotPtr s);
+  void on_progress(const std::string& line);
+  bool cancelled() const;
+  // another running lane has published fewer than k frames (ctl_.m held)
+  bool behind_others(long k) const;
+
+  const Config config_;
+  const std::string name_;
+  LaneControls& ctl_;
+  snapshot::LatestSlot<snapshot::SnapshotPtr> slot_;
+
+  // guarded by ctl_.m
+  std::size_t id_ = 0;  // index in ctl_.published
+  bool cancel_ = false;
+  int steps_ = 0;  // frames released while paused
+  std::chrono::steady_clock::time_point last_release_{};
+
+  // guarded by info_m_
+  mutable std::mutex info_m_;
+  std::string status_;
+  std::vector<float> t_tau_, runout_;
+  std::vector<std::pair<double, double>> wall_t_;  // (wall s, t/tau_c) of recent snapshots
+
+  std::atomic<Phase> phase_{Phase::preparing};
+  std::thread thread_;
+};
+
+const char* phase_name(SolverLane::Phase p);
+
+}  // namespace runout::app

@@ -1,0 +1,165 @@
+#include "app/gui_panels.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "render/style.hpp"
+
+namespace runout::app {
+
+const char* view_name(View v) {
+  switch (v) {
+    case View::both: return "dry and submerged";
+    case View::dry: return "dry only";
+    case View::submerged: return "submerged only";
+  }
+  return "?";
+}
+
+namespace {
+
+const ImVec4 kLaneColour[2] = {ImVec4(0.95f, 0.75f, 0.30f, 1.0f), ImVec4(0.35f, 0.70f, 1.00f, 1.0f)};
+
+ImVec4 lane_colour(const std::string& name) { return name == "dry" ? kLaneColour[0] : kLaneColour[1]; }
+
+// play/pause, step, speed
+void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
+  if (ImGui::Button(g.paused ? "Play" : "Pause", ImVec2(80, 0))) g.paused = !g.paused;
+  ImGui::SameLine();
+  if (!g.paused) ImGui::BeginDisabled();
+  if (ImGui::Button("Step", ImVec2(80, 0))) g.step_requested = true;
+  if (!g.paused) ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::TextUnformatted(g.paused ? "paused" : "running");
+  ImGui::Checkbox("limit speed", &g.limit_speed);
+  if (!g.limit_speed) ImGui::BeginDisabled();
+  ImGui::SliderFloat("t/tau_c per s", &g.speed, 0.02f, 2.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  if (!g.limit_speed) ImGui::EndDisabled();
+  for (const auto& l : lanes) {
+    ImGui::TextColored(lane_colour(l.name), "%-9s", l.name.c_str());
+    ImGui::SameLine();
+    if (l.latest)
+      ImGui::Text("%s, t = %.2f tau_c, %.2f tau_c/s", l.phase.c_str(), l.latest->t_tau, l.rate);
+    else
+      ImGui::Text("%s", l.phase.c_str());
+    if (!l.latest || l.phase == "failed") ImGui::TextWrapped("  %s", l.status.c_str());
+  }
+}
+
+// field, colour range, layers
+void display_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
+  static const char* fields[] = {"vorticity", "pressure", "speed", "solid", "none"};
+  static const render::Field values[] = {render::Field::vorticity, render::Field::pressure, render::Field::speed,
+                                         render::Field::solid, render::Field::none};
+  int cur = int(std::find(std::begin(values), std::end(values), g.opt.field) - std::begin(values));
+  if (ImGui::Combo("field", &cur, fields, IM_ARRAYSIZE(fields))) g.opt.field = values[cur];
+  // a snapshot that carries fluid fields, for the automatic range
+  snapshot::SnapshotPtr fluid;
+  for (const auto& l : lanes)
+    if (l.latest && !l.latest->field.vorticity.empty()) fluid = l.latest;
+  if (ImGui::Checkbox("auto colour range", &g.auto_range) && !g.auto_range) {
+    // start the fixed range from what the automatic one shows now
+    const render::ValueRange r = fluid ? render::auto_range(*fluid, g.opt.field) : render::ValueRange{-1.0f, 1.0f};
+    g.range_lo = r.lo;
+    g.range_hi = r.hi;
+  }
+  if (g.auto_range) ImGui::BeginDisabled();
+  const float step = std::max(1e-4f, 0.005f * (g.range_hi - g.range_lo));
+  ImGui::DragFloatRange2("range", &g.range_lo, &g.range_hi, step, 0.0f, 0.0f, "%.3g", "%.3g");
+  if (g.auto_range) ImGui::EndDisabled();
+  if (!g.auto_range && g.range_hi > g.range_lo) g.opt.range = render::ValueRange{g.range_lo, g.range_hi};
+  else g.opt.range.reset();
+  ImGui::Checkbox("grains", &g.opt.grains);
+  ImGui::SameLine();
+  ImGui::Checkbox("arrows", &g.opt.arrows);
+  ImGui::SameLine();
+  ImGui::Checkbox("overlays", &g.opt.overlays);
+  bool by_speed = g.opt.grain_colour == render::GrainColour::speed;
+  if (ImGui::Checkbox("grains coloured by speed (else by layer)", &by_speed))
+    g.opt.grain_colour = by_speed ? render::GrainColour::speed : render::GrainColour::layer;
+}
+
+// slope, volume, dry/submerged; restart
+void setup_section(GuiState& g) {
+  ImGui::SliderFloat("slope, deg", &g.edit.slope_deg, 0.0f, 15.0f, "%.1f");
+  ImGui::SliderFloat("area, cm^2", &g.edit.area_cm2, g.area_min_cm2, g.area_max_cm2, "%.1f");
+  int v = int(g.edit.view);
+  const char* views[] = {view_name(View::both), view_name(View::dry), view_name(View::submerged)};
+  if (ImGui::Combo("runs", &v, views, 3)) g.edit.view = View(v);
+  const bool changed = g.edit.slope_deg != g.active.slope_deg || g.edit.area_cm2 != g.active.area_cm2 ||
+                       g.edit.view != g.active.view;
+  if (ImGui::Button(changed ? "Restart with these" : "Restart", ImVec2(160, 0))) g.restart_requested = true;
+  ImGui::SameLine();
+  ImGui::TextDisabled("(deposit from the cache)");
+  ImGui::Text("running: %.1f deg, %.1f cm^2, %s", g.active.slope_deg, g.active.area_cm2, view_name(g.active.view));
+}
+
+// normalized runout against t/tau_c; the curves share one x axis (frame index) and one
+// y scale; the shorter curve holds its last value until the other one's end
+void plot_section(const std::vector<LaneInfo>& lanes, float width) {
+  std::size_t n = 0;
+  float lo = 0.0f, hi = 0.5f, t_max = 0.0f;
+  for (const auto& l : lanes) {
+    n = std::max(n, l.runout.size());
+    for (float r : l.runout) {
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+    if (!l.t_tau.empty()) t_max = std::max(t_max, l.t_tau.back());
+  }
+  hi *= 1.1f;
+  const ImVec2 size(width, 150.0f);
+  const ImVec2 at = ImGui::GetCursorPos();
+  bool first = true;
+  for (const auto& l : lanes) {
+    if (l.runout.empty()) continue;
+    std::vector<float> v = l.runout;
+    v.resize(n, v.back());
+    ImGui::SetCursorPos(at);
+    ImGui::PushStyleColor(ImGuiCol_PlotLines, lane_colour(l.name));
+    if (!first) ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0, 0, 0, 0));
+    ImGui::PlotLines(("##runout_" + l.name).c_str(), v.data(), int(v.size()), 0, nullptr, lo, hi, size);
+    if (!first) ImGui::PopStyleColor();
+    ImGui::PopStyleColor();
+    first = false;
+  }
+  if (first) ImGui::Dummy(size);
+  ImGui::Text("(L_f - L_i)/L_i, 0 to %.2f; t/tau_c 0 to %.2f", hi, t_max);
+  for (const auto& l : lanes) {
+    if (l.runout.empty()) continue;
+    ImGui::TextColored(lane_colour(l.name), "%s: %.3f", l.name.c_str(), l.runout.back());
+    ImGui::SameLine();
+  }
+  ImGui::NewLine();
+}
+
+}  // namespace
+
+void draw_sidebar(GuiState& g, const std::vector<LaneInfo>& lanes, float width, float height) {
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(width, height));
+  ImGui::Begin("runout", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::PushItemWidth(width * 0.5f);
+  ImGui::TextUnformatted("runout: granular column collapse");
+  ImGui::Separator();
+  if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) run_section(g, lanes);
+  if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) display_section(g, lanes);
+  if (ImGui::CollapsingHeader("Column and bed", ImGuiTreeNodeFlags_DefaultOpen)) setup_section(g);
+  if (ImGui::CollapsingHeader("Runout", ImGuiTreeNodeFlags_DefaultOpen)) plot_section(lanes, width - 20.0f);
+  if (ImGui::CollapsingHeader("Capture", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::Button("Screenshot", ImVec2(120, 0))) g.screenshot_requested = true;
+    ImGui::SameLine();
+    if (ImGui::Button(g.recording ? "Stop recording" : "Record", ImVec2(140, 0))) g.recording_toggled = true;
+  }
+  ImGui::Separator();
+  ImGui::Text("window: %.0f fps, frame %ld", g.fps, g.frames);
+  if (!g.message.empty()) ImGui::TextWrapped("%s", g.message.c_str());
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+}  // namespace runout::app
