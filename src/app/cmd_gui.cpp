@@ -387,6 +387,11 @@ int cmd_gui(const GuiArgs& a) {
     const fs::path dir = fs::path(a.screenshot).parent_path();
     if (!dir.empty() && !fs::is_directory(dir)) throw io_error("--screenshot: folder '" + dir.string() + "' does not exist");
   }
+  // this GLFW talks to X11 only: say so before it fails with its own words
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display)
+    throw io_error("runout gui needs an X display (DISPLAY is not set); run it under `xvfb-run -a` for a virtual "
+                   "one; `runout run` needs no display");
   Window w(a, std::move(base), view);
   return w.loop();
 }
