@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@
 #include "render/gl.hpp"
 #include "render/renderer.hpp"
 #include "scenario/collapse.hpp"
+#include "scenario/submerged.hpp"
 #include "setup/column.hpp"
 
 namespace runout::app {
@@ -224,6 +226,13 @@ class Window {
       std::lock_guard lock(controls_.m);
       controls_.published.clear();
     }
+    common_.reset();
+    if (cfgs.size() > 1) {
+      const Config& w = cfgs.back().second;
+      const setup::ColumnSize cs = setup::column_size(w);
+      const scenario::FluidDomain fd = scenario::fluid_domain(w, cs.length_si, cs.height_si);
+      common_ = snapshot::Extent{0.0, 0.0, fd.length_si, fd.height_si};
+    }
     for (auto& [name, cfg] : cfgs) {
       lanes_.push_back(std::make_unique<SolverLane>(cfg, name, controls_));
       panels_.emplace_back();
@@ -276,6 +285,12 @@ class Window {
       Panel& p = panels_[k];
       if (auto s = lanes_[k]->take_newer(p.seen)) {
         p.shown = *s;
+        // side by side, the dry panel shows the submerged run's domain (same scale, same L_i)
+        if (common_ && !p.shown->submerged) {
+          auto c = std::make_shared<snapshot::Snapshot>(*p.shown);  // grains only: a small copy
+          c->domain = *common_;
+          p.shown = std::move(c);
+        }
         p.dirty = true;
         infos[k].latest = p.shown;
       }
@@ -354,6 +369,7 @@ class Window {
   LaneControls controls_;
   std::vector<std::unique_ptr<SolverLane>> lanes_;
   std::vector<Panel> panels_;
+  std::optional<snapshot::Extent> common_;  // both runs: the submerged domain, for both panels
   std::unique_ptr<render::PngPool> recorder_;
   fs::path record_dir_;
   long recorded_ = 0;
