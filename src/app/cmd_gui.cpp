@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -120,7 +121,10 @@ class Window {
   }
 
   ~Window() {
-    lanes_.clear();  // cancel and join the solver threads before the GL objects go
+    for (auto& l : lanes_) l->cancel();
+    for (auto& l : retiring_) l->cancel();
+    lanes_.clear();  // join the solver threads before the GL objects go
+    retiring_.clear();
     panels_.clear();
     ui_.reset();
     ImGui_ImplGlfw_Shutdown();
@@ -148,7 +152,9 @@ class Window {
       int fw = 0, fh = 0;
       ctx_.framebuffer_size(fw, fh);
       draw_sidebar(g_, infos, kSidebarW, float(fh));
+      scripted(frames);
       apply_controls();
+      infos = lane_infos();  // a restart may have replaced the runs
       if (!same(before, g_.opt))
         for (auto& p : panels_) p.dirty = true;
 
@@ -220,12 +226,18 @@ class Window {
       g_.message = std::string("cannot restart: ") + e.what();
       return;
     }
-    lanes_.clear();  // cancel and join the old runs
-    panels_.clear();
-    {
-      std::lock_guard lock(controls_.m);
-      controls_.published.clear();
+    // the old runs stop at their next snapshot or progress report; they are joined once
+    // ended (reap()), so the window never waits for them
+    for (auto& l : lanes_) {
+      l->cancel();
+      retiring_.push_back(std::move(l));
     }
+    lanes_.clear();
+    panels_.clear();
+    // the new runs pace each other (lockstep) and nobody else
+    controls_ = std::make_shared<LaneControls>();
+    controls_->paused = g_.paused;
+    controls_->speed = g_.limit_speed ? double(g_.speed) : 0.0;
     common_.reset();
     if (cfgs.size() > 1) {
       const Config& w = cfgs.back().second;
@@ -256,13 +268,48 @@ class Window {
     return out;
   }
 
+  // test hook: RUNOUT_GUI_SCRIPT="FRAME:ACTION;..." presses the sidebar's buttons at given
+  // window frames (ACTION: pause, play, step, screenshot, record, restart, slope=DEG,
+  // area=CM2, view=both|dry|submerged), so ctest can drive the window without a mouse
+  void scripted(long frame) {
+    const char* env = std::getenv("RUNOUT_GUI_SCRIPT");
+    if (!env) return;
+    std::string all = env;
+    std::size_t at = 0;
+    while (at < all.size()) {
+      std::size_t end = all.find(';', at);
+      if (end == std::string::npos) end = all.size();
+      const std::string item = all.substr(at, end - at);
+      at = end + 1;
+      const std::size_t colon = item.find(':');
+      if (colon == std::string::npos || std::atol(item.c_str()) != frame) continue;
+      const std::string act = item.substr(colon + 1);
+      const auto value = [&](const char* key) { return act.rfind(key, 0) == 0 ? act.substr(std::strlen(key)) : std::string(); };
+      if (act == "pause") g_.paused = true;
+      else if (act == "play") g_.paused = false;
+      else if (act == "step") g_.step_requested = true;
+      else if (act == "screenshot") g_.screenshot_requested = true;
+      else if (act == "record") g_.recording_toggled = true;
+      else if (act == "restart") g_.restart_requested = true;
+      else if (auto v = value("slope="); !v.empty()) g_.edit.slope_deg = std::stof(v);
+      else if (auto v2 = value("area="); !v2.empty()) g_.edit.area_cm2 = std::stof(v2);
+      else if (act == "view=dry") g_.edit.view = View::dry;
+      else if (act == "view=submerged") g_.edit.view = View::submerged;
+      else if (act == "view=both") g_.edit.view = View::both;
+      else log::warn("RUNOUT_GUI_SCRIPT: unknown action '" + act + "'");
+      log::info("gui: frame " + std::to_string(frame) + ": " + act);
+    }
+  }
+
   void apply_controls() {
     {
-      std::lock_guard lock(controls_.m);
-      controls_.paused = g_.paused;
-      controls_.speed = g_.limit_speed ? double(g_.speed) : 0.0;
+      std::lock_guard lock(controls_->m);
+      controls_->paused = g_.paused;
+      controls_->speed = g_.limit_speed ? double(g_.speed) : 0.0;
     }
-    controls_.cv.notify_all();
+    controls_->cv.notify_all();
+    // join the cancelled runs that have ended
+    std::erase_if(retiring_, [](const std::unique_ptr<SolverLane>& l) { return l->ended(); });
     if (g_.step_requested) {
       g_.step_requested = false;
       for (auto& l : lanes_) l->step();
@@ -366,8 +413,9 @@ class Window {
   render::Gl gl_;
   std::unique_ptr<UiBackend> ui_;
   GuiState g_;
-  LaneControls controls_;
+  std::shared_ptr<LaneControls> controls_ = std::make_shared<LaneControls>();
   std::vector<std::unique_ptr<SolverLane>> lanes_;
+  std::vector<std::unique_ptr<SolverLane>> retiring_;  // cancelled, not yet ended
   std::vector<Panel> panels_;
   std::optional<snapshot::Extent> common_;  // both runs: the submerged domain, for both panels
   std::unique_ptr<render::PngPool> recorder_;

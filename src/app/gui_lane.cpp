@@ -37,8 +37,8 @@ const char* phase_name(SolverLane::Phase p) {
   return "?";
 }
 
-SolverLane::SolverLane(Config config, std::string name, LaneControls& controls)
-    : config_(std::move(config)), name_(std::move(name)), ctl_(controls) {
+SolverLane::SolverLane(Config config, std::string name, std::shared_ptr<LaneControls> controls)
+    : config_(std::move(config)), name_(std::move(name)), controls_(std::move(controls)), ctl_(*controls_) {
   status_ = "waiting for the deposit";
   {
     std::lock_guard lock(ctl_.m);
@@ -160,6 +160,7 @@ void SolverLane::run() {
     ctl_.published[id_] = std::numeric_limits<long>::max();
   }
   ctl_.cv.notify_all();
+  ended_.store(true);
 }
 
 void SolverLane::run_collapse_here() {

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -41,8 +42,8 @@ class SolverLane {
 
   // Starts the run of `config` (a collapse) on a new thread. `name` labels the lane
   // ("dry", "submerged").
-  SolverLane(Config config, std::string name, LaneControls& controls);
-  // Cancels and joins.
+  SolverLane(Config config, std::string name, std::shared_ptr<LaneControls> controls);
+  // Cancels and joins (returns once the run reaches its next snapshot or progress report).
   ~SolverLane();
   SolverLane(const SolverLane&) = delete;
   SolverLane& operator=(const SolverLane&) = delete;
@@ -60,6 +61,8 @@ class SolverLane {
   void series(std::vector<float>& t_tau, std::vector<float>& runout) const;
 
   Phase phase() const { return phase_.load(); }
+  // The run has ended (finished, failed or cancelled): the destructor joins at once.
+  bool ended() const { return ended_.load(); }
   // The last progress line (preparing), or the error (failed).
   std::string status() const;
   const std::string& name() const { return name_; }
@@ -78,6 +81,7 @@ class SolverLane {
 
   const Config config_;
   const std::string name_;
+  const std::shared_ptr<LaneControls> controls_;  // shared by the lanes started together
   LaneControls& ctl_;
   snapshot::LatestSlot<snapshot::SnapshotPtr> slot_;
 
@@ -94,6 +98,7 @@ class SolverLane {
   std::vector<std::pair<double, double>> wall_t_;  // (wall s, t/tau_c) of recent snapshots
 
   std::atomic<Phase> phase_{Phase::preparing};
+  std::atomic<bool> ended_{false};
   std::thread thread_;
 };
 
