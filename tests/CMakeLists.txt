@@ -47,6 +47,12 @@ add_test(NAME gui_window COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
          -DPNG=${CMAKE_CURRENT_BINARY_DIR}/gui_window.png -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui.cmake)
 set_tests_properties(gui_window PROPERTIES LABELS render TIMEOUT 300
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+# the sidebar's buttons through the RUNOUT_GUI_SCRIPT hook (pause, step, restart, capture)
+add_test(NAME gui_controls COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout> -DXVFB_RUN=${XVFB_RUN}
+         -DCHECK_PNG=$<TARGET_FILE:check_png> -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml
+         -DDIR=${CMAKE_CURRENT_BINARY_DIR}/gui_controls -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_controls.cmake)
+set_tests_properties(gui_controls PROPERTIES LABELS render TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 # bad input: exit 2 with a message; no display: a clear exit 4
 add_test(NAME gui_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
          -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}
