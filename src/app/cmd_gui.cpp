@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/commands.hpp"
@@ -70,8 +71,10 @@ std::vector<std::pair<std::string, Config>> lane_configs(const Config& base, con
     out.emplace_back("submerged", w);
   }
   for (auto& [name, cfg] : out) {
-    // side by side the dry run waits for the submerged one (lockstep): it needs one thread
-    if (out.size() > 1 && name == "dry") cfg.run.threads = 1;
+    // side by side, one OpenMP thread per run: with the window and llvmpipe on the same 2
+    // cores, a 2-thread team that sleeps at its barriers ran ~6x slower here (0.22 against
+    // 1.26 tau_c in 30 s); the dry run mostly waits for the submerged one (lockstep)
+    if (out.size() > 1) cfg.run.threads = 1;
     check_config(cfg);
     scenario::check_collapse_config(cfg);
   }
@@ -137,9 +140,14 @@ class Window {
     long frames = 0;
     bool exit_now = false;
     while (!ctx_.should_close() && !exit_now) {
-      // ~60 frames per second at most: the solvers need the cores more than the window
+      // 30 frames per second at most, and none while nothing happens (input and new
+      // snapshots wake the window): the solvers need the cores more than the window;
+      // automation (--exit-after-frames) keeps the steady 30
       const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
-      glfwWaitEventsTimeout(std::max(0.0, 1.0 / 60.0 - since));
+      if (since < 1.0 / 30.0) std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / 30.0 - since));
+      if (args_.exit_after_frames > 0 || busy_frames_ > 0) glfwPollEvents();
+      else glfwWaitEventsTimeout(0.5);
+      busy_frames_ = std::max(0, busy_frames_ - 1);
       last = std::chrono::steady_clock::now();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -160,6 +168,9 @@ class Window {
 
       // panels: stacked in the area right of the sidebar, redrawn only when needed
       const bool drew = draw_panels(infos, fw, fh);
+      // keep drawing a few frames after any input or new frame (ImGui settles its widgets)
+      if (drew || ImGui::IsAnyItemActive() || ImGui::GetIO().MouseDelta.x != 0.0f || ImGui::GetIO().MouseDelta.y != 0.0f)
+        busy_frames_ = 3;
       ImGui::Render();
       gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
       gl_.Viewport(0, 0, fw, fh);
@@ -236,6 +247,7 @@ class Window {
     panels_.clear();
     // the new runs pace each other (lockstep) and nobody else
     controls_ = std::make_shared<LaneControls>();
+    controls_->wake = [] { glfwPostEmptyEvent(); };  // a new frame wakes the window
     controls_->paused = g_.paused;
     controls_->speed = g_.limit_speed ? double(g_.speed) : 0.0;
     common_.reset();
@@ -421,6 +433,7 @@ class Window {
   std::unique_ptr<render::PngPool> recorder_;
   fs::path record_dir_;
   long recorded_ = 0;
+  int busy_frames_ = 3;  // frames to draw before waiting for events again
 };
 
 }  // namespace

@@ -118,6 +118,7 @@ bool SolverLane::on_frame(snapshot::SnapshotPtr s) {
   }
   phase_.store(Phase::running);
   slot_.publish(std::move(s));
+  if (ctl_.wake) ctl_.wake();
 
   // wait while ahead of another lane, while paused (a step releases one frame) or while
   // ahead of the requested speed

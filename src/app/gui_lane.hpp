@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,6 +35,7 @@ struct LaneControls {
   double speed = 0.0;     // simulated t/tau_c per wall second; 0: as fast as the solver runs (m)
   bool lockstep = true;   // (m)
   std::vector<long> published;  // per lane: frames published; LONG_MAX once it has ended (m)
+  std::function<void()> wake;   // called (from the solver thread) after each publish; set before any lane starts
 };
 
 class SolverLane {
