@@ -19,6 +19,14 @@ target_link_libraries(snapshot_tests PRIVATE runout_snapshot GTest::gtest_main)
 runout_include_view(snapshot_tests test_snapshot snapshot)
 gtest_discover_tests(snapshot_tests PROPERTIES LABELS unit TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
+# the window's solver lanes (pause, step, cancel, lockstep) without a window; threaded, so
+# also worth a tsan build
+add_executable(gui_lane_tests unit/test_gui_lane.cpp)
+target_link_libraries(gui_lane_tests PRIVATE runout_app GTest::gtest_main)
+runout_include_view(gui_lane_tests test_gui_lane app)
+gtest_discover_tests(gui_lane_tests PROPERTIES LABELS unit TIMEOUT 300 DISCOVERY_TIMEOUT 60
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+
 # renderer and frame files, offscreen (OSMesa; no display), labelled `render`
 add_executable(render_tests render/test_render.cpp render/test_frames.cpp)
 target_link_libraries(render_tests PRIVATE runout_render GTest::gtest_main)
