@@ -16,3 +16,4 @@ expect_exit("unknown key" 2 "bed.slop" "${RUNOUT}" gui "${CONFIG}" --set bed.slo
 expect_exit("bad value" 2 "fluid.tau" "${RUNOUT}" gui "${CONFIG}" --set fluid.tau=0.5 --exit-after-frames 1)
 expect_exit("no display" 4 "display" ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
             "${RUNOUT}" gui "${CONFIG}" --exit-after-frames 1)
+expect_exit("screenshot without an end" 2 "exit-after-frames" "${RUNOUT}" gui "${CONFIG}" --screenshot "${OUT}/never.png")

@@ -196,7 +196,7 @@ class Window {
       record(drew, fw, fh);
       ctx_.swap_buffers();
     }
-    if (!exit_now && !args_.screenshot.empty()) log::warn("--screenshot: the window closed before its frame was taken");
+    if (!exit_now && !args_.screenshot.empty()) log::warn("--screenshot: the window was closed before its last frame");
     if (recorder_) stop_recording();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("gui: %ld window frames in %.1f s (%.1f fps)", frames, wall, double(frames) / wall);
