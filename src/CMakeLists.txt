@@ -81,7 +81,7 @@ runout_include_view(runout_render_glfw render_glfw render)
 # still never load libGL (tests: no_libgl_runout, no_libgl_loaded_run)
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-          app/bench_render.cpp app/cmd_analyze.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp
+          app/bench_render.cpp app/cmd_analyze.cpp app/cmd_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp
           app/gui_backend.cpp
   DEPS core lbm dem setup analysis scenario io snapshot render
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX runout_render_glfw)

@@ -49,6 +49,18 @@ int main_cli(int argc, char** argv) {
   v->add_option("--threads", val.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
 
   AnalyzeArgs an;
+  RenderArgs rend;
+  auto* rd = app.add_subcommand("render", "draw frames and videos again from the snapshots a run saved in run.h5");
+  rd->add_option("run", rend.run, "run directory or its run.h5")->required();
+  rd->add_option("--out", rend.out, "output folder (default: <run dir>/render)");
+  rd->add_option("--field", rend.fields, "field to draw: vorticity, pressure, speed, solid (repeatable; default: the run's output.fields)")
+      ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid"}));
+  rd->add_option("--range", rend.range, "colour range LO:HI of the field (default: automatic)");
+  rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  rd->add_option("--height", rend.height, "frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
+  rd->add_flag("--video", rend.video, "write <field>.mp4 (needs the ffmpeg program); PNG frames only with --frames too");
+  rd->add_flag("--frames", rend.frames, "with --video: PNG frames as well");
+
   auto* an_cmd = app.add_subcommand("analyze", "print the study's measurements of a finished run (docs/metrics.md)");
   an_cmd->add_option("run_dir", an.run_dir, "run directory (holds summary.json and series.csv)")->required();
   an_cmd->add_flag("--json", an.json, "print one JSON object (with runout_series and froude_series)");
@@ -85,6 +97,7 @@ int main_cli(int argc, char** argv) {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
     if (*an_cmd) return cmd_analyze(an);
+    if (*rd) return cmd_render(rend);
     if (*g) return cmd_gui(gui);
     if (*b) {
       if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;

@@ -54,7 +54,19 @@ struct AnalyzeArgs {
   bool json = false;  // one JSON object instead of text
 };
 
+struct RenderArgs {
+  std::string run;                  // run directory or its run.h5
+  std::string out;                  // empty: <run dir>/render
+  std::vector<std::string> fields;  // empty: the run's output.fields
+  std::string range;                // "LO:HI" colour range of the field (empty: automatic)
+  int width = 1920;
+  int height = 1080;
+  bool video = false;               // <field>.mp4
+  bool frames = false;              // also PNG frames when --video is given
+};
+
 int cmd_run(const RunArgs& a);
+int cmd_render(const RenderArgs& a);
 int cmd_analyze(const AnalyzeArgs& a);
 int cmd_validate(const ValidateArgs& a);
 // The desktop window (needs a display; GLFW + ImGui); see cmd_gui.cpp.

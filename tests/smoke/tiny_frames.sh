@@ -21,3 +21,16 @@ for f in vorticity pressure; do
   echo "$f: $n PNG frames; mp4 $frames"
   case "$frames" in h264,yuv420p,$n) ;; *) echo "unexpected mp4: $frames (want h264,yuv420p,$n)"; exit 1 ;; esac
 done
+
+# runout render: the same snapshots from run.h5, another field and size
+"$runout" render "$out" --out "$out/again" --field speed --width 320 --height 180 --video --frames
+n0=$(ls "$out"/frames/vorticity_*.png | wc -l)
+n=$(ls "$out"/again/frames/speed_*.png | wc -l)
+[ "$n" = "$n0" ] || { echo "render: $n frames, the run had $n0"; exit 1; }
+frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=width,height,nb_read_frames -of csv=p=0 "$out/again/speed.mp4")
+[ "$frames" = "320,180,$n" ] || { echo "render: mp4 $frames"; exit 1; }
+echo "render: $n speed frames at 320x180 and speed.mp4 from run.h5"
+rc=0; "$runout" render "$out/nothing_here" 2>/dev/null || rc=$?
+[ "$rc" = 4 ] || { echo "render of a missing run: exit $rc, want 4"; exit 1; }
+rc=0; "$runout" render "$out" --range 3 2>/dev/null || rc=$?
+[ "$rc" = 2 ] || { echo "render --range 3: exit $rc, want 2"; exit 1; }
