@@ -40,6 +40,10 @@ void write_header(H5File& f, const std::string& config, const std::string& versi
   f.make_groups("/frames");
 }
 
+// gzip level of the fields: 1 compresses float fields nearly as well as 4-6 at a fraction of
+// the time (the writer shares the cores with the solver)
+constexpr int kFieldGzip = 1;
+
 // (the fields a frame stores, their units; the speed is |u|, made again when read)
 const std::vector<std::pair<const char*, const char*>> kFields = {
     {"ux", "m/s"}, {"uy", "m/s"}, {"pressure", "1 (excess pore pressure / (gamma_w H_i))"},
@@ -163,7 +167,7 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
     for (const auto& [name, units] : kFields) {
       const auto& v = field_of(fg, name);
       if (v.size() != fg.nodes()) continue;
-      f_.write(fgp + "/" + name, v, {std::uint64_t(fg.ny), std::uint64_t(fg.nx)}, 4);
+      f_.write(fgp + "/" + name, v, {std::uint64_t(fg.ny), std::uint64_t(fg.nx)}, kFieldGzip);
       f_.set_attr(fgp + "/" + name, "units", units);
     }
   }

@@ -24,7 +24,12 @@ namespace {
 void set_png_level() {
   // stb reads this global on every call: set it once, before any encoder thread runs
   static std::once_flag once;
-  std::call_once(once, [] { stbi_write_png_compression_level = kPngLevel; });
+  // no per-row filter: rendered frames are mostly flat colour, where "none" compresses as
+  // well as stb's five-way filter search (smaller here) at half the encoding time
+  std::call_once(once, [] {
+    stbi_write_png_compression_level = kPngLevel;
+    stbi_write_force_png_filter = 0;
+  });
 }
 
 void append(void* ctx, void* data, int size) {
