@@ -39,6 +39,8 @@ struct SetupConfig {
   double rest_ke = 1e-4;        // at rest when the mean kinetic energy per grain is below
                                 // rest_ke m g d (mean grain mass, diameter)
   double max_time = 5.0;        // give up relaxing after this much simulated time, s
+  double friction_deg = 2.0;    // contact friction while depositing (-1: grains.friction_deg);
+                                // 2 deg packs the column at the paper's 0.84 (28 deg: 0.82)
   bool cache = true;            // reuse a cached deposit with the same inputs
   std::string cache_dir = "";   // where deposits are cached ("": $RUNOUT_CACHE_DIR or "cache")
 };
@@ -230,6 +232,8 @@ void describe(Config& c, V& v) {
   v("setup.rest_ke", c.setup.rest_ke,
     pos("", "deposit at rest when the mean kinetic energy per grain < rest_ke m g d"));
   v("setup.max_time", c.setup.max_time, pos("s", "longest simulated deposition before giving up"));
+  v("setup.friction_deg", c.setup.friction_deg,
+    range("deg", "contact friction while depositing (-1: grains.friction_deg); 2 packs at the paper's 0.84, 28 at 0.82", -1.0, 89.0, false, false));
   v("setup.cache", c.setup.cache, KeySpec{"", "reuse a cached deposit made from the same inputs", std::nullopt, std::nullopt, false, false, {}});
   v("setup.cache_dir", c.setup.cache_dir,
     KeySpec{"", "deposit cache folder (\"\": $RUNOUT_CACHE_DIR, else ./cache)", std::nullopt, std::nullopt, false, false, {}});

@@ -200,12 +200,12 @@ CaseResult run_deposition(const Config& c, const ProgressFn& progress) {
   res.name = "deposition";
   const setup::Deposit d = setup::deposit_column(c, progress);
   const double diameter = 2 * c.grains.r_max;
-  res.metrics.push_back(compare("packing_fraction", d.packing, 0.84, 0.04));
+  res.metrics.push_back(compare("packing_fraction", d.packing, 0.84, 0.01));
   res.metrics.push_back(bound("height_error", d.top_si - d.height_si, diameter));
   res.metrics.push_back({"grains", double(d.x.size()), std::nullopt, 1.0, d.x.size() >= 10});
   res.notes.push_back(std::to_string(d.x.size()) + " grains, L_i = " + fmt(d.length_si) + " m, H_i = " +
                       fmt(d.height_si) + " m, top " + fmt(d.top_si) + " m, bulk packing " + fmt(d.packing) +
-                      " (paper ~0.84, tolerance 0.04); height within one diameter " + fmt(diameter) + " m" +
+                      " (paper ~0.84, tolerance 0.01); height within one diameter " + fmt(diameter) + " m" +
                       (d.from_cache ? "; loaded from " + d.cache_file : "; " + std::to_string(d.steps) + " steps"));
   return res;
 }

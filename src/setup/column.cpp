@@ -121,7 +121,8 @@ std::uint64_t deposit_key(const Config& c) {
   f.value(kVersion);
   for (double v : {c.grains.r_min, c.grains.r_max, c.grains.density, c.grains.friction_deg, c.grains.stiffness,
                    c.grains.restitution, c.grains.tangential_ratio, c.grains.rolling_friction, c.grains.skin,
-                   c.bed.slope_deg, cs.length_si, cs.height_si, c.setup.overfill, c.setup.rest_ke, c.setup.max_time})
+                   c.bed.slope_deg, cs.length_si, cs.height_si, c.setup.overfill, c.setup.rest_ke, c.setup.max_time,
+                   c.setup.friction_deg})
     f.value(v);
   f.value(std::int64_t(c.grains.steps_per_contact));
   f.value(std::int64_t(c.setup.seed));
@@ -275,7 +276,10 @@ Deposit deposit_column(const Config& c, const ProgressFn& progress) {
   }
   const double release_top = y.back() + rmax;
   const auto [gx, gy] = dem::gravity(g_si, c.bed.slope_deg);
-  dem::Model model = dem::make_model(material(c), column_walls(L, release_top + 4 * rmax, L), gx, gy,
+  // the deposit may form with less friction than the collapse uses (denser packing)
+  dem::Material mat = material(c);
+  if (c.setup.friction_deg >= 0) mat.mu = std::tan(c.setup.friction_deg * std::numbers::pi / 180.0);
+  dem::Model model = dem::make_model(mat, column_walls(L, release_top + 4 * rmax, L), gx, gy,
                                      dem_time_step(c), dem_skin(c), c.run.threads);
   dem::State st = dem::make_state(model, x, y, r);
   if (progress)
