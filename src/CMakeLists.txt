@@ -7,13 +7,13 @@ runout_module(lbm
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
 runout_module(dem
-  SOURCES dem/dem.cpp
+  SOURCES dem/dem.cpp dem/neighbours.cpp dem/contacts.cpp dem/integrate.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
 # the pair kernel gathers 8 pairs per AVX-512 vector (GCC prefers 256-bit vectors otherwise);
 # a preference only, harmless without AVX-512
 if(RUNOUT_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(dem/dem.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+  set_source_files_properties(dem/contacts.cpp dem/integrate.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
 endif()
 runout_module(setup
   SOURCES setup/column.cpp

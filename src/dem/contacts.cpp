@@ -1,0 +1,259 @@
+// Contact kernel: the contact law for grain pairs (vectorized) and grain-wall contacts.
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+#include "dem/detail.hpp"
+
+namespace runout::dem::detail {
+
+namespace {
+
+// The dashpot force jumps to c_n v_n when a contact starts and from -c_n v_n to zero when it
+// ends; a force evaluation stands for the kick interval [t - dt/2, t + dt/2], so the dashpot
+// is weighted by the share of that interval the contact is active, from the linearly
+// extrapolated overlap delta + v_n s. This removes the O(dt) impulse error of the jump
+// (about 2 zeta w0 dt of the collision impulse: +-15 % on e = 0.26 at t_c/40, depending on the
+// phase of the first touch) and leaves the law unchanged everywhere else.
+inline double onset_share(double delta, double vn, double dt) {
+  const double avn = std::abs(vn) * dt;
+  if (delta >= 0.5 * avn) return 1.0;
+  if (avn <= 0.0) return 0.0;
+  return std::clamp(0.5 + delta / avn, 0.0, 1.0);
+}
+
+// the share of the dashpot of a pair that does not overlap yet (or no longer), within half a
+// step of touching; returns the normal force on i along -n (only the dashpot acts)
+inline double gap_dashpot(double gap_delta, double vn, double cn, double dt) {
+  return cn * vn * onset_share(gap_delta, vn, dt);
+}
+
+// the contact law for one contact; n points from grain i to the other body, delta > 0 is the
+// overlap, (vn, vt) the relative velocity of i with respect to the other body at the contact
+// (vn > 0 approaching), w_rel the relative angular velocity; updates the tangential and
+// rolling springs and returns the force on i along n (negative: repulsion) and along t
+struct ContactForce {
+  double fn;   // repulsive normal force magnitude, N/m
+  double ft;   // tangential force on i along t = (-n_y, n_x), N/m
+  double mr;   // rolling resistance torque on i, N m/m
+};
+
+inline ContactForce contact_law(double delta, double vn, double vt, double w_rel, double cn, double kn, double kt,
+                                double mu, double dt, double& xi, bool rolling, double mu_r, double r_eff,
+                                double& roll) {
+  ContactForce f;
+  // normal: spring + dashpot (Cundall & Strack 1979; Luding 2008)
+  f.fn = kn * delta + cn * vn * onset_share(delta, vn, dt);
+  const double fn_pos = f.fn > 0 ? f.fn : 0.0;
+  // tangential: history spring capped at the Coulomb limit (Cundall & Strack 1979)
+  const double x = xi + vt * dt;
+  const double ft = -kt * x;
+  const double fmax = mu * fn_pos;
+  const double ftc = std::min(std::max(ft, -fmax), fmax);
+  xi = ftc == ft ? x : -ftc / kt;  // sliding: the spring keeps the Coulomb limit
+  f.ft = ftc;
+  f.mr = 0.0;
+  // rolling: elastic-plastic spring (Ai et al. 2011)
+  if (rolling) {
+    const double kr = 2.25 * kn * mu_r * mu_r * r_eff * r_eff;
+    double a = roll + w_rel * dt;
+    double m = -kr * a;
+    const double mmax = mu_r * r_eff * fn_pos;
+    if (std::abs(m) > mmax) {
+      m = std::copysign(mmax, m);
+      a = kr > 0 ? -m / kr : 0.0;
+    }
+    roll = a;
+    f.mr = m;
+  }
+  return f;
+}
+
+// Pair forces of pairs [b0, b0 + m) into fx/fy (force on i) and ti/tj (torques on i and j),
+// branch-free so that the loop vectorizes (gathers of the packed grain data, masks for
+// touching / within the dashpot band / far). The arithmetic is that of contact_law and
+// gap_dashpot operation for operation (no contraction: -ffp-contract=off), so the result is
+// the scalar kernel's bit for bit; far pairs give exact zeros. Also resets / advances the
+// tangential and rolling springs of the pairs.
+template <bool ROLL>
+inline void pair_block(const double* __restrict H, const int* __restrict pi, const int* __restrict pj,
+                       const double* __restrict cn, double* __restrict xi, double* __restrict roll, long b0, int m,
+                       double kn, double kt, double mu, double mu_r, double dt, double band, double* __restrict bfx,
+                       double* __restrict bfy, double* __restrict bti, double* __restrict btj) {
+  const double kr0 = 2.25 * kn * mu_r * mu_r;
+#pragma omp simd
+  for (int q = 0; q < m; ++q) {
+    const long p = b0 + q;
+    const int i = pi[p], j = pj[p];
+    const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
+                 ri = H[8 * i + 5];
+    const double xj = H[8 * j + 0], yj = H[8 * j + 1], vxj = H[8 * j + 2], vyj = H[8 * j + 3], wj = H[8 * j + 4],
+                 rj = H[8 * j + 5];
+    const double dx = xj - xi_, dy = yj - yi;
+    const double d2 = dx * dx + dy * dy;
+    const double rs = ri + rj;
+    const bool touch = d2 < rs * rs;
+    const double rb = rs + band;
+    const bool near = d2 < rb * rb;
+    // touching: inv = 1/sqrt(d2), d = d2 inv, n = dx inv; in the band: d = sqrt(d2), n = dx / d
+    const double sq = std::sqrt(d2);
+    const double inv = 1.0 / sq;
+    const double d = touch ? d2 * inv : sq;
+    const double nx = touch ? dx * inv : dx / sq, ny = touch ? dy * inv : dy / sq;
+    const double rvx = vxi - vxj, rvy = vyi - vyj;
+    const double vn = rvx * nx + rvy * ny;
+    const double delta = rs - d;
+    // onset_share(delta, vn, dt)
+    const double avn = std::abs(vn) * dt;
+    const double sh0 = 0.5 + delta / avn;
+    const double shc = sh0 < 0.0 ? 0.0 : (sh0 > 1.0 ? 1.0 : sh0);
+    const double share = delta >= 0.5 * avn ? 1.0 : (avn <= 0.0 ? 0.0 : shc);
+    const double dash = cn[p] * vn * share;
+    const double fn_t = kn * delta + dash;
+    const double fn = touch ? fn_t : (near ? dash : 0.0);
+    // tangential history spring, capped (touching only)
+    const double fn_pos = fn_t > 0 ? fn_t : 0.0;
+    const double vt = -rvx * ny + rvy * nx + (wi * ri + wj * rj);
+    const double x = xi[p] + vt * dt;
+    const double ft0 = -kt * x;
+    const double fmax = mu * fn_pos;
+    const double ftc = std::min(std::max(ft0, -fmax), fmax);
+    const double xn = ftc == ft0 ? x : -ftc / kt;
+    xi[p] = touch ? xn : 0.0;
+    const double ft = touch ? ftc : 0.0;
+    double mr = 0.0;
+    if constexpr (ROLL) {
+      const double r_eff = ri * rj / rs;
+      const double kr = kr0 * r_eff * r_eff;
+      const double a = roll[p] + (wi - wj) * dt;
+      const double mm = -kr * a;
+      const double mmax = mu_r * r_eff * fn_pos;
+      const bool cap = std::abs(mm) > mmax;
+      const double mc = cap ? std::copysign(mmax, mm) : mm;
+      const double ac = cap ? (kr > 0 ? -mc / kr : 0.0) : a;
+      roll[p] = touch ? ac : 0.0;
+      mr = touch ? mc : 0.0;
+    } else {
+      roll[p] = touch ? roll[p] : 0.0;  // as the scalar kernel: reset when apart, untouched else
+    }
+    bfx[q] = -fn * nx - ft * ny;
+    bfy[q] = -fn * ny + ft * nx;
+    bti[q] = ri * ft + mr;
+    btj[q] = rj * ft - mr;
+  }
+}
+
+// forces of all contacts into the per-thread accumulators; called inside a parallel region
+// dt: the time the springs advance by (0 re-evaluates the forces of the current state)
+template <bool ROLL>
+void pair_forces(const Model& model, State& s, double* acc, int n, double dt) {
+  const ContactTable& c = s.contacts;
+  const Material& mat = model.material;
+  const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, mu_r = mat.mu_roll;
+  const double band = 0.5 * kBandSpeed * model.dt_si;  // gap within which a dashpot share may act
+  double* __restrict ax = acc;
+  double* __restrict ay = acc + n;
+  double* __restrict at = acc + 2 * n;
+  const double* __restrict H = s.vpred.data();
+  const int* pi = c.pi.data();
+  const int* pj = c.pj.data();
+  const double* cn = c.cn.data();
+  double* xi = s.contacts.xi.data();
+  double* roll = s.contacts.roll.data();
+  const long np = long(c.pi.size());
+  // this thread's contiguous share of the pairs; the pairs are sorted by i, so the forces on
+  // i are summed in registers and stored once per grain
+  const int tid = omp_get_thread_num(), nth = omp_get_num_threads();
+  const long lo = np * tid / nth, hi = np * (tid + 1) / nth;
+  constexpr int B = 256;
+  alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
+  int cur = -1;
+  double sx = 0, sy = 0, st = 0;  // running sums of the forces on cur
+  for (long b0 = lo; b0 < hi; b0 += B) {
+    const int m = int(std::min<long>(B, hi - b0));
+    pair_block<ROLL>(H, pi, pj, cn, xi, roll, b0, m, kn, kt, mu, mu_r, dt, band, bfx, bfy, bti, btj);
+    for (int q = 0; q < m; ++q) {
+      const int i = pi[b0 + q], j = pj[b0 + q];
+      if (i != cur) {
+        if (cur >= 0) {
+          ax[cur] += sx;
+          ay[cur] += sy;
+          at[cur] += st;
+        }
+        cur = i;
+        sx = sy = st = 0;
+      }
+      sx += bfx[q];
+      sy += bfy[q];
+      st += bti[q];
+      ax[j] -= bfx[q];
+      ay[j] -= bfy[q];
+      at[j] += btj[q];
+    }
+  }
+  if (cur >= 0) {
+    ax[cur] += sx;
+    ay[cur] += sy;
+    at[cur] += st;
+  }
+}
+
+}  // namespace
+
+void accumulate_contacts(const Model& model, State& s, double* acc, int n, double dt) {
+  const ContactTable& c = s.contacts;
+  const Material& mat = model.material;
+  const double kn = mat.kn_si, kt = model.kt_si, mu = mat.mu, mu_r = mat.mu_roll;
+  const bool rolling = mu_r > 0;
+  const double band = 0.5 * kBandSpeed * model.dt_si;  // gap within which a dashpot share may act
+  double* __restrict ax = acc;
+  double* __restrict ay = acc + n;
+  double* __restrict at = acc + 2 * n;
+  const double* __restrict H = s.vpred.data();
+  if (rolling) pair_forces<true>(model, s, acc, n, dt);
+  else pair_forces<false>(model, s, acc, n, dt);
+  const long nw = long(c.wi.size());
+  const int* wi = c.wi.data();
+  const int* ww = c.ww.data();
+  double* wxi = s.contacts.wxi.data();
+  double* wroll = s.contacts.wroll.data();
+#pragma omp for schedule(static) nowait
+  for (long p = 0; p < nw; ++p) {
+    const int i = wi[p];
+    const Wall& wall = model.walls[ww[p]];
+    if (!s.wall_active[ww[p]]) {
+      wxi[p] = 0.0;
+      wroll[p] = 0.0;
+      continue;
+    }
+    double cx, cy;
+    closest_on_wall(wall, H[8 * i + 0], H[8 * i + 1], cx, cy);
+    const double dx = cx - H[8 * i + 0], dy = cy - H[8 * i + 1];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 == 0.0) continue;
+    if (d2 >= H[8 * i + 5] * H[8 * i + 5]) {
+      wxi[p] = 0.0;
+      wroll[p] = 0.0;
+      const double rb = H[8 * i + 5] + band;
+      if (d2 >= rb * rb) continue;
+      const double d = std::sqrt(d2);
+      const double nx = dx / d, ny = dy / d;
+      const double fn = gap_dashpot(H[8 * i + 5] - d, H[8 * i + 2] * nx + H[8 * i + 3] * ny, c.wcn[p], dt);
+      ax[i] -= fn * nx;
+      ay[i] -= fn * ny;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;
+    const double vn = H[8 * i + 2] * nx + H[8 * i + 3] * ny;
+
+    const double vt = -H[8 * i + 2] * ny + H[8 * i + 3] * nx + H[8 * i + 4] * H[8 * i + 5];
+    const ContactForce f = contact_law(H[8 * i + 5] - d, vn, vt, H[8 * i + 4], c.wcn[p], kn, kt, mu, dt, wxi[p], rolling, mu_r,
+                                       H[8 * i + 5], wroll[p]);
+    ax[i] += -f.fn * nx - f.ft * ny;
+    ay[i] += -f.fn * ny + f.ft * nx;
+    at[i] += H[8 * i + 5] * f.ft + f.mr;
+  }
+}
+
+}  // namespace runout::dem::detail
