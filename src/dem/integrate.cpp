@@ -51,9 +51,12 @@ void contact_phase(const Model& model, State& s, double dt) {
 // positions are reduced from the thread accumulators and the second half kick of the previous
 // step applied; with DRIFT the first half kick and the drift of the next step follow, and the
 // velocities the dashpots will see are predicted. Returns 1 when a grain left half the skin
-// (or became non-finite).
-template <bool KICK2, bool DRIFT, bool EXT>
+// (or became non-finite). NT > 0: the thread count as a constant (so the reduction unrolls and
+// the pass vectorizes), 0: reduce.nt. The total forces are stored only by the last pass (KICK2
+// without DRIFT): in between, each pass uses the forces it has just reduced.
+template <int NT, bool KICK2, bool DRIFT, bool EXT>
 int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double lim) {
+  const int nt = NT > 0 ? NT : reduce.nt;
   const double h = 0.5 * dt;
   const int n = int(size(s));
   double* __restrict x = s.x.data();
@@ -78,6 +81,7 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
   int moved = 0;
 #pragma omp simd reduction(| : moved)
   for (int i = lo; i < hi; ++i) {
+    double f[3];  // total force and torque on i
     if constexpr (KICK2) {
       // thread order: deterministic for a given thread count
       double gx = m[i] * reduce.gx, gy = m[i] * reduce.gy, gt = 0.0;
@@ -86,22 +90,31 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
         gy += ey[i];
         gt += et[i];
       }
-      for (int k = 0; k < reduce.nt; ++k) {
+      for (int k = 0; k < nt; ++k) {
         double* a = a0 + std::size_t(3) * n * k;
         gx += a[i];
         gy += a[n + i];
         gt += a[2 * n + i];
         a[i] = a[n + i] = a[2 * n + i] = 0.0;  // ready for the next force evaluation
       }
-      fx[i] = gx;
-      fy[i] = gy;
-      tq[i] = gt;
+      if constexpr (!DRIFT) {
+        fx[i] = gx;
+        fy[i] = gy;
+        tq[i] = gt;
+      }
       vx[i] += h * gx * im[i];
       vy[i] += h * gy * im[i];
       w[i] += h * gt * iI[i];
+      f[0] = gx;
+      f[1] = gy;
+      f[2] = gt;
+    } else {
+      f[0] = fx[i];
+      f[1] = fy[i];
+      f[2] = tq[i];
     }
     if constexpr (DRIFT) {
-      const double ax = fx[i] * im[i], ay = fy[i] * im[i], aw = tq[i] * iI[i];
+      const double ax = f[0] * im[i], ay = f[1] * im[i], aw = f[2] * iI[i];
       const double ux = vx[i] + h * ax, uy = vy[i] + h * ay, uw = w[i] + h * aw;
       vx[i] = ux;
       vy[i] = uy;
@@ -121,6 +134,18 @@ int integrate(State& s, const Reducer& reduce, int lo, int hi, double dt, double
     }
   }
   return moved;
+}
+
+// the pass of step k of nsteps (k = 0: first half kick and drift only; k = nsteps: second
+// half kick only)
+template <int NT>
+int verlet_pass(State& s, const Reducer& reduce, int lo, int hi, double dt, double lim, long k, long nsteps, bool ext) {
+  if (k == 0) return integrate<NT, false, true, false>(s, reduce, lo, hi, dt, lim);
+  if (k < nsteps)
+    return ext ? integrate<NT, true, true, true>(s, reduce, lo, hi, dt, lim)
+               : integrate<NT, true, true, false>(s, reduce, lo, hi, dt, lim);
+  return ext ? integrate<NT, true, false, true>(s, reduce, lo, hi, dt, lim)
+             : integrate<NT, true, false, false>(s, reduce, lo, hi, dt, lim);
 }
 
 void step_plain(const Model& model, State& s, long nsteps);
@@ -202,12 +227,9 @@ void step_plain(const Model& model, State& s, long nsteps) {
     for (long k = 0; k <= nsteps; ++k) {
       const int par = int(k & 1);
       int local = 0;
-      if (k == 0) local = integrate<false, true, false>(s, reduce, lo, hi, dt, lim);
-      else if (k < nsteps)
-        local = ext ? integrate<true, true, true>(s, reduce, lo, hi, dt, lim)
-                    : integrate<true, true, false>(s, reduce, lo, hi, dt, lim);
-      else if (ext) integrate<true, false, true>(s, reduce, lo, hi, dt, lim);
-      else integrate<true, false, false>(s, reduce, lo, hi, dt, lim);
+      if (nt == 1) local = verlet_pass<1>(s, reduce, lo, hi, dt, lim, k, nsteps, ext);
+      else if (nt == 2) local = verlet_pass<2>(s, reduce, lo, hi, dt, lim, k, nsteps, ext);
+      else local = verlet_pass<0>(s, reduce, lo, hi, dt, lim, k, nsteps, ext);
       if (local) {
 #pragma omp atomic update
         moved[par] |= local;
