@@ -1,6 +1,7 @@
 // Contact kernel: the contact law for grain pairs (vectorized) and grain-wall contacts.
 #include <algorithm>
 #include <cmath>
+#include <immintrin.h>
 #include <omp.h>
 
 #include "dem/detail.hpp"
@@ -75,14 +76,15 @@ inline ContactForce contact_law(double delta, double vn, double vt, double w_rel
 // gap_dashpot operation for operation (no contraction: -ffp-contract=off), so the result is
 // the scalar kernel's bit for bit; far pairs give exact zeros. Also resets / advances the
 // tangential and rolling springs of the pairs.
-template <bool ROLL>
+template <bool ROLL, bool LIST>
 inline void pair_block(const double* __restrict H, const int* __restrict pi, const int* __restrict pj,
                        const double* __restrict cn, double* __restrict xi, double* __restrict roll, long b0, int m,
-                       double kn, double kt, double mu, double mu_r, double dt, double band, double* __restrict bfx,
-                       double* __restrict bfy, double* __restrict bti, double* __restrict btj) {
+                       const int* __restrict list, double kn, double kt, double mu, double mu_r, double dt, double band,
+                       double* __restrict bfx, double* __restrict bfy, double* __restrict bti, double* __restrict btj) {
   const double kr0 = 2.25 * kn * mu_r * mu_r;
 #pragma omp simd
-  for (int q = 0; q < m; ++q) {
+  for (int r = 0; r < m; ++r) {
+    const int q = LIST ? list[r] : r;
     const long p = b0 + q;
     const int i = pi[p], j = pj[p];
     const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
@@ -143,6 +145,87 @@ inline void pair_block(const double* __restrict H, const int* __restrict pi, con
   }
 }
 
+// The common cases of pair_block without rolling resistance, with its arithmetic, at two
+// divisions per pair instead of five: pairs in touch past the dashpot onset (share 1) and far
+// pairs (exact zeros). Pairs in the dashpot band or within half a step of touching (about one
+// candidate in six) are flagged in fix, their springs untouched, for pair_block; sliding pairs
+// (spring at the Coulomb limit) get xi = ftc here and are flagged in slide for the division
+// xi = -ftc / k_t. So the result is pair_block's bit for bit.
+inline void pair_common(const double* __restrict H, const int* __restrict pi, const int* __restrict pj,
+                        const double* __restrict cn, double* __restrict xi, double* __restrict roll, long b0, int m,
+                        double kn, double kt, double mu, double dt, double band, double* __restrict bfx,
+                        double* __restrict bfy, double* __restrict bti, double* __restrict btj, int* __restrict fix,
+                        int* __restrict slide) {
+#pragma omp simd
+  for (int q = 0; q < m; ++q) {
+    const long p = b0 + q;
+    const int i = pi[p], j = pj[p];
+    const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
+                 ri = H[8 * i + 5];
+    const double xj = H[8 * j + 0], yj = H[8 * j + 1], vxj = H[8 * j + 2], vyj = H[8 * j + 3], wj = H[8 * j + 4],
+                 rj = H[8 * j + 5];
+    const double dx = xj - xi_, dy = yj - yi;
+    const double d2 = dx * dx + dy * dy;
+    const double rs = ri + rj;
+    const bool touch = d2 < rs * rs;
+    const double rb = rs + band;
+    const bool near = d2 < rb * rb;
+    // the touching branch: inv = 1/sqrt(d2), d = d2 inv, n = dx inv
+    const double sq = std::sqrt(d2);
+    const double inv = 1.0 / sq;
+    const double d = d2 * inv;
+    const double nx = dx * inv, ny = dy * inv;
+    const double rvx = vxi - vxj, rvy = vyi - vyj;
+    const double vn = rvx * nx + rvy * ny;
+    const double delta = rs - d;
+    // onset_share is 1 from half a step into the contact on; before, and in the band: pair_block
+    const double avn = std::abs(vn) * dt;
+    const bool full = delta >= 0.5 * avn;
+    const bool fx_ = (touch & !full) | (!touch & near);
+    const double dash = cn[p] * vn;  // share 1
+    const double fn_t = kn * delta + dash;
+    const double fn = touch ? fn_t : 0.0;
+    // tangential history spring, capped
+    const double fn_pos = fn_t > 0 ? fn_t : 0.0;
+    const double vt = -rvx * ny + rvy * nx + (wi * ri + wj * rj);
+    const double x = xi[p] + vt * dt;
+    const double ft0 = -kt * x;
+    const double fmax = mu * fn_pos;
+    const double ftc = std::min(std::max(ft0, -fmax), fmax);
+    const bool sl = touch & !fx_ & !(ftc == ft0);
+    xi[p] = fx_ ? xi[p] : (touch ? (sl ? ftc : x) : 0.0);
+    const double ft = touch ? ftc : 0.0;
+    roll[p] = (touch | fx_) ? roll[p] : 0.0;  // as pair_block: reset when apart, untouched else
+    bfx[q] = -fn * nx - ft * ny;
+    bfy[q] = -fn * ny + ft * nx;
+    bti[q] = ri * ft;
+    btj[q] = rj * ft;
+    fix[q] = fx_;
+    slide[q] = sl;
+  }
+}
+
+// the positions q < m with flag[q] != 0, in order, into out (m + 16 slots); returns how many
+inline int flagged(const int* __restrict flag, int m, int* __restrict out) {
+  int k = 0, q = 0;
+#if defined(__AVX512F__)
+  __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i sixteen = _mm512_set1_epi32(16);
+  for (; q + 16 <= m; q += 16) {
+    const __m512i f = _mm512_loadu_si512(flag + q);
+    const __mmask16 mk = _mm512_test_epi32_mask(f, f);
+    _mm512_storeu_si512(out + k, _mm512_maskz_compress_epi32(mk, idx));
+    k += __builtin_popcount(unsigned(mk));
+    idx = _mm512_add_epi32(idx, sixteen);
+  }
+#endif
+  for (; q < m; ++q) {
+    out[k] = q;
+    k += flag[q] != 0;
+  }
+  return k;
+}
+
 // forces of all contacts into the per-thread accumulators; called inside a parallel region
 // dt: the time the springs advance by (0 re-evaluates the forces of the current state)
 template <bool ROLL>
@@ -167,11 +250,25 @@ void pair_forces(const Model& model, State& s, double* acc, int n, double dt) {
   const long lo = np * tid / nth, hi = np * (tid + 1) / nth;
   constexpr int B = 256;
   alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
+  alignas(64) int fix[B], slide[B], list[B + 16];
   int cur = -1;
   double sx = 0, sy = 0, st = 0;  // running sums of the forces on cur
   for (long b0 = lo; b0 < hi; b0 += B) {
     const int m = int(std::min<long>(B, hi - b0));
-    pair_block<ROLL>(H, pi, pj, cn, xi, roll, b0, m, kn, kt, mu, mu_r, dt, band, bfx, bfy, bti, btj);
+    if constexpr (ROLL) {
+      pair_block<true, false>(H, pi, pj, cn, xi, roll, b0, m, nullptr, kn, kt, mu, mu_r, dt, band, bfx, bfy, bti, btj);
+    } else {
+      // the common cases, then the pairs in the band or at the onset, then the sliding springs
+      pair_common(H, pi, pj, cn, xi, roll, b0, m, kn, kt, mu, dt, band, bfx, bfy, bti, btj, fix, slide);
+      const int nf = flagged(fix, m, list);
+      if (nf > 0) pair_block<false, true>(H, pi, pj, cn, xi, roll, b0, nf, list, kn, kt, mu, mu_r, dt, band, bfx, bfy, bti, btj);
+      const int ns = flagged(slide, m, list);
+#pragma omp simd
+      for (int r = 0; r < ns; ++r) {
+        const long p = b0 + list[r];
+        xi[p] = -xi[p] / kt;
+      }
+    }
     for (int q = 0; q < m; ++q) {
       const int i = pi[b0 + q], j = pj[b0 + q];
       if (i != cur) {
