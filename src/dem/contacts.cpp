@@ -3,6 +3,7 @@
 #include <cmath>
 #include <immintrin.h>
 #include <omp.h>
+#include <vector>
 
 #include "dem/detail.hpp"
 
@@ -205,6 +206,95 @@ inline void pair_common(const double* __restrict H, const int* __restrict pi, co
   }
 }
 
+// keep ? v : +0.0 without a branch (a compiler turns the plain select into one, which the
+// irregular runs of equal i mispredict)
+inline double keep_or_zero(double v, bool keep) {
+#if defined(__SSE2__)
+  const __m128d mask = _mm_castsi128_pd(_mm_cvtsi64_si128(-static_cast<long long>(keep)));
+  return _mm_cvtsd_f64(_mm_and_pd(_mm_set_sd(v), mask));
+#else
+  return keep ? v : 0.0;
+#endif
+}
+
+// The pair forces of a block (pairs pi[q], pj[q], q < m, sorted by i) into the accumulator:
+// the j sides straight, in pair order; the i sides as running sums over each run of equal i
+// (from +0, in pair order), kept per grain in run_x/y/t with has = 1 and added to the
+// accumulator by the caller once the run is complete. A grain's j sides all come before its
+// own run, so every grain gets the same sums in the same order as when each run is added at
+// its end, without a branch per pair. The i sides go as two interleaved streams split at a run
+// boundary, so two chains of additions overlap. cur, sx, sy, st: the run going on (carried
+// from block to block).
+[[gnu::noinline]] void add_block(const int* __restrict pi, const int* __restrict pj, int m, const double* __restrict bfx,
+                                 const double* __restrict bfy, const double* __restrict bti,
+                                 const double* __restrict btj, double* __restrict ax, double* __restrict ay,
+                                 double* __restrict at, double* __restrict run_x, double* __restrict run_y,
+                                 double* __restrict run_t, int* __restrict has, int& cur, double& sx, double& sy,
+                                 double& st) {
+  for (int q = 0; q < m; ++q) {
+    const int j = pj[q];
+    ax[j] -= bfx[q];
+    ay[j] -= bfy[q];
+    at[j] += btj[q];
+  }
+  // the second stream starts at the first run boundary from the middle on
+  int h = m / 2;
+  while (h < m && h > 0 && pi[h] == pi[h - 1]) ++h;
+  if (h == 0) h = m;
+  int c1 = cur, c2 = -1;
+  double x1 = sx, y1 = sy, t1 = st, x2 = 0, y2 = 0, t2 = 0;
+  const int n2 = m - h;
+  const int both = std::min(h, n2);
+  for (int r = 0; r < both; ++r) {
+    const int i1 = pi[r], i2 = pi[h + r];
+    const bool k1 = i1 == c1, k2 = i2 == c2;
+    x1 = keep_or_zero(x1, k1) + bfx[r];
+    y1 = keep_or_zero(y1, k1) + bfy[r];
+    t1 = keep_or_zero(t1, k1) + bti[r];
+    x2 = keep_or_zero(x2, k2) + bfx[h + r];
+    y2 = keep_or_zero(y2, k2) + bfy[h + r];
+    t2 = keep_or_zero(t2, k2) + bti[h + r];
+    run_x[i1] = x1;
+    run_y[i1] = y1;
+    run_t[i1] = t1;
+    has[i1] = 1;
+    run_x[i2] = x2;
+    run_y[i2] = y2;
+    run_t[i2] = t2;
+    has[i2] = 1;
+    c1 = i1;
+    c2 = i2;
+  }
+  // the rest of the longer stream
+  auto tail = [&](int from, int to, int& c, double& x, double& y, double& tt) {
+    for (int q = from; q < to; ++q) {
+      const int i = pi[q];
+      const bool k = i == c;
+      x = keep_or_zero(x, k) + bfx[q];
+      y = keep_or_zero(y, k) + bfy[q];
+      tt = keep_or_zero(tt, k) + bti[q];
+      run_x[i] = x;
+      run_y[i] = y;
+      run_t[i] = tt;
+      has[i] = 1;
+      c = i;
+    }
+  };
+  tail(both, h, c1, x1, y1, t1);
+  tail(h + both, m, c2, x2, y2, t2);
+  if (n2 > 0) {
+    cur = c2;
+    sx = x2;
+    sy = y2;
+    st = t2;
+  } else {
+    cur = c1;
+    sx = x1;
+    sy = y1;
+    st = t1;
+  }
+}
+
 // the positions q < m with flag[q] != 0, in order, into out (m + 16 slots); returns how many
 inline int flagged(const int* __restrict flag, int m, int* __restrict out) {
   int k = 0, q = 0;
@@ -253,6 +343,18 @@ void pair_forces(const Model& model, State& s, double* acc, int n, double dt) {
   alignas(64) int fix[B], slide[B], list[B + 16];
   int cur = -1;
   double sx = 0, sy = 0, st = 0;  // running sums of the forces on cur
+  // per grain: the running sums of its run and whether it has one not yet added (this thread's)
+  thread_local std::vector<double> runs;
+  thread_local std::vector<int> has_run;
+  if (has_run.size() != std::size_t(n)) {
+    runs.assign(std::size_t(3) * n, 0.0);
+    has_run.assign(n, 0);
+  }
+  double* __restrict run_x = runs.data();
+  double* __restrict run_y = run_x + n;
+  double* __restrict run_t = run_y + n;
+  int* __restrict has = has_run.data();
+  int flo = lo < hi ? pi[lo] : 0;  // first grain whose run is not added yet
   for (long b0 = lo; b0 < hi; b0 += B) {
     const int m = int(std::min<long>(B, hi - b0));
     if constexpr (ROLL) {
@@ -269,29 +371,21 @@ void pair_forces(const Model& model, State& s, double* acc, int n, double dt) {
         xi[p] = -xi[p] / kt;
       }
     }
-    for (int q = 0; q < m; ++q) {
-      const int i = pi[b0 + q], j = pj[b0 + q];
-      if (i != cur) {
-        if (cur >= 0) {
-          ax[cur] += sx;
-          ay[cur] += sy;
-          at[cur] += st;
-        }
-        cur = i;
-        sx = sy = st = 0;
+    add_block(pi + b0, pj + b0, m, bfx, bfy, bti, btj, ax, ay, at, run_x, run_y, run_t, has, cur, sx, sy, st);
+    // the grains whose runs are complete: [flo, fhi) (the last run may go on in the next block)
+    const long e = b0 + m;
+    const int last = pi[e - 1];
+    const int fhi = e < hi && pi[e] == last ? last : last + 1;
+#pragma omp simd
+    for (int g = flo; g < fhi; ++g) {
+      if (has[g]) {
+        ax[g] += run_x[g];
+        ay[g] += run_y[g];
+        at[g] += run_t[g];
+        has[g] = 0;
       }
-      sx += bfx[q];
-      sy += bfy[q];
-      st += bti[q];
-      ax[j] -= bfx[q];
-      ay[j] -= bfy[q];
-      at[j] += btj[q];
     }
-  }
-  if (cur >= 0) {
-    ax[cur] += sx;
-    ay[cur] += sy;
-    at[cur] += st;
+    flo = fhi;
   }
 }
 
