@@ -1,9 +1,11 @@
 // Contact kernel: the contact law for grain pairs (vectorized) and grain-wall contacts.
 #include <algorithm>
 #include <cmath>
-#include <immintrin.h>
 #include <omp.h>
 #include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "dem/detail.hpp"
 
