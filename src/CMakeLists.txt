@@ -67,7 +67,7 @@ runout_include_view(runout_render_glfw render_glfw render)
 
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-          app/bench_render.cpp
+          app/bench_render.cpp app/sweep.cpp app/cmd_sweep.cpp
   DEPS core lbm dem setup analysis scenario io snapshot render
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX)
 

@@ -36,6 +36,19 @@ int main_cli(int argc, char** argv) {
   v->add_flag("--full", val.full, "double the CI-sized resolution of the case");
   v->add_option("--threads", val.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
 
+  SweepArgs sweep;
+  auto* sw = app.add_subcommand("sweep", "run the cases of a sweep file (also under mpirun, or one per SLURM array task)");
+  sw->add_option("sweep", sweep.sweep, "sweep file (TOML: base = CONFIG, [vary] keys to lists, optional [set])")->required();
+  sw->add_option("--out", sweep.out, "sweep directory (default: sweeps/<name>)");
+  sw->add_option("--jobs", sweep.jobs, "cases at a time (per rank under mpirun)")->check(CLI::Range(1, 1024))->capture_default_str();
+  sw->add_option("--threads", sweep.threads, "OpenMP threads per case (default: cores / jobs, at least 1)")->check(CLI::Range(1, 1024));
+  sw->add_option("--emit-slurm", sweep.emit_slurm, "write a SLURM job-array script (one case per task) to this file, run nothing");
+  sw->add_option("--case", sweep.case_index, "run only case K (0-based; what a SLURM array task does)")->check(CLI::Range(0, 1000000));
+  sw->add_flag("--collect", sweep.collect, "only write sweep.csv and sweep.json from the case folders");
+  sw->add_flag("--check", sweep.check, "check every case, print the cases and the expected cost, run nothing");
+  sw->add_option("--wait-timeout", sweep.wait_timeout, "under mpirun: rank 0 gives up on a rank silent this long, s")
+      ->check(CLI::Range(1.0, 1e7))->capture_default_str();
+
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
   b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled", "render"}))->required();
@@ -67,6 +80,7 @@ int main_cli(int argc, char** argv) {
   try {
     if (*r) return cmd_run(run);
     if (*v) return cmd_validate(val);
+    if (*sw) return cmd_sweep(sweep);
     if (*b) {
       if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
       return cmd_bench(bench);

@@ -23,6 +23,17 @@ struct ValidateArgs {
   bool full = false;
   int threads = 0;
 };
+struct SweepArgs {
+  std::string sweep;       // the sweep file
+  std::string out;         // empty: sweeps/<name>
+  int jobs = 1;            // cases at a time (per rank under mpirun)
+  int threads = 0;         // per case; 0: cores / (jobs x ranks on this node), at least 1
+  std::string emit_slurm;  // write a SLURM job-array script here and run nothing
+  int case_index = -1;     // run only this case (a SLURM array task); no tables
+  bool collect = false;    // only (re)write sweep.csv and sweep.json from the case folders
+  bool check = false;      // check every case, print them and their expected cost, run nothing
+  double wait_timeout = 600;  // rank 0: give up on a rank silent for this long, s
+};
 struct BenchArgs {
   std::string what = "lbm";
   std::string size;  // empty: the bench's own default (lbm 2048x2048, coupled 2000x1000)
@@ -44,6 +55,7 @@ struct BenchArgs {
 int cmd_run(const RunArgs& a);
 int cmd_validate(const ValidateArgs& a);
 int cmd_bench(const BenchArgs& a);
+int cmd_sweep(const SweepArgs& a);
 int bench_render(const BenchArgs& a);
 
 // Run the command line; returns the process exit code (DESIGN.md section 1).

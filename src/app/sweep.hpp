@@ -1,0 +1,78 @@
+// Parameter sweeps: the sweep file, its cases (Cartesian product of [vary]), case folder
+// names, the table of results and the threshold volume. The running of cases (child
+// processes, ranks, SLURM) is in cmd_sweep.cpp.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace runout::app {
+
+// one value of a varied key
+struct VaryValue {
+  std::string toml;   // as TOML text, for --set (strings quoted)
+  std::string label;  // as written in names and tables (strings unquoted)
+};
+
+struct VaryKey {
+  std::string key;  // dotted config key
+  std::vector<VaryValue> values;
+};
+
+struct SweepCase {
+  int index = 0;
+  std::string name;                    // folder name under the sweep's output folder (sanitized)
+  std::vector<std::size_t> choice;     // index into each VaryKey's values
+  std::vector<std::string> overrides;  // --set assignments: the sweep's [set], then its values
+  Config config;                       // resolved and checked
+  double volume_m2 = 0;                // column area (2D volume), m^2
+  double expected_seconds = 0;         // from the run --check plan (0: unknown)
+  std::uint64_t deposit_key = 0;       // cases with equal keys share a cached deposit
+};
+
+struct Sweep {
+  std::string file;        // the sweep file, as given
+  std::string base;        // the base config, absolute
+  std::string name;        // `name` in the file, else the file's stem
+  std::vector<std::string> sets;  // [set] table as KEY=VALUE
+  std::vector<VaryKey> vary;      // in file order; the last one varies fastest
+  std::vector<SweepCase> cases;
+};
+
+// Read and check a sweep file and every case's config (the checks of `run --check`);
+// throws Error(Exit::usage) naming the sweep file, the key, the value and what is allowed,
+// Error(Exit::io) when a file cannot be read.
+Sweep load_sweep(const std::string& path);
+
+// A value turned into part of a folder name: only [A-Za-z0-9._+-] stay, everything else
+// (slash, backslash, control characters, spaces...) becomes '_', no "..", no leading '.',
+// at most 48 characters; when anything had to change, a short hash of the original is
+// appended so distinct values keep distinct names.
+std::string sanitize_component(const std::string& value);
+
+// The folder name of a case from its labels: key1-value1_key2-value2 (last part of each key).
+std::string case_name(const std::vector<std::string>& keys, const std::vector<std::string>& labels);
+
+// summary.json keys copied into sweep.csv (missing or null: empty)
+const std::vector<std::string>& sweep_metric_keys();
+
+// Threshold volume for one group of cases (same slope and other keys): the smallest volume at
+// which submerged runs further than dry, linearly interpolated in volume on diff = submerged
+// minus dry final runout, between the neighbouring volumes where diff changes sign.
+struct ThresholdPoint {
+  double volume_m2;
+  double diff;  // submerged - dry final normalized runout
+};
+struct Threshold {
+  std::optional<double> volume_m2;  // none when submerged never runs further in the range
+  std::string note;                 // "interpolated", "below the smallest volume", "not reached"...
+};
+Threshold threshold_volume(std::vector<ThresholdPoint> points);
+
+// CSV field quoting (RFC 4180: quotes when needed)
+std::string csv_field(const std::string& s);
+
+}  // namespace runout::app
