@@ -114,3 +114,26 @@ add_test(NAME video_needs_ffmpeg
          COMMAND sh -c "rm -rf \"$2\"; PATH=/nonexistent \"$0\" run \"$1\" --video --out \"$2\"; rc=$?; [ $rc -eq 4 ] && [ ! -e \"$2\" ] || { echo \"exit $rc, out exists: $(ls -d \"$2\" 2>/dev/null)\"; exit 1; }"
                  $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/no_ffmpeg)
 set_tests_properties(video_needs_ffmpeg PROPERTIES LABELS unit)
+
+# sweeps: helpers (names, threshold volume), bad sweep files and path-escaping values
+# (label `unit`), and the 4-case tiny sweep under mpirun with its SLURM script and figures
+# (label `smoke`)
+add_executable(sweep_tests unit/test_sweep.cpp)
+target_link_libraries(sweep_tests PRIVATE runout_app GTest::gtest_main)
+runout_include_view(sweep_tests test_sweep app)
+gtest_discover_tests(sweep_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_test(NAME sweep_errors
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_errors.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_errors)
+set_tests_properties(sweep_errors PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+find_program(MPIRUN mpirun)
+if(MPIRUN)
+  add_test(NAME sweep_tiny_mpi
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_sweep.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/sweep_tiny)
+  set_tests_properties(sweep_tiny_mpi PROPERTIES LABELS smoke TIMEOUT 600
+                       ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+else()
+  message(WARNING "mpirun not found (scripts/deps installs openmpi-bin): test sweep_tiny_mpi left out")
+endif()

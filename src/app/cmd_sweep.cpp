@@ -106,7 +106,8 @@ void touch(const fs::path& p, const std::string& text) {
 
 std::string hours(double s) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.2f h", s / 3600.0);
+  if (s < 3600.0) std::snprintf(b, sizeof b, "%.1f min", s / 60.0);
+  else std::snprintf(b, sizeof b, "%.2f h", s / 3600.0);
   return b;
 }
 

@@ -28,6 +28,12 @@ std::string at(const std::string& file, const toml::node& n) {
 // a TOML value as TOML text
 std::string toml_text(const toml::node& n) {
   std::ostringstream s;
+  if (auto d = n.value_exact<double>()) {
+    // shortest round-trip form, still a TOML float
+    std::string t = fmt(*d);
+    if (t.find_first_of(".eEni") == std::string::npos) t += ".0";
+    return t;
+  }
   if (const auto* a = n.as_array()) s << *a;
   else n.visit([&](const auto& v) { s << v; });
   return s.str();

@@ -1,0 +1,58 @@
+// Sweep helpers: folder names from values, the threshold volume.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <string>
+#include <vector>
+
+#include "app/sweep.hpp"
+
+using namespace runout::app;
+
+// values that could reach outside the sweep folder become plain names
+TEST(SweepNames, SanitizeKeepsSafeValues) {
+  EXPECT_EQ(sanitize_component("2.5"), "2.5");
+  EXPECT_EQ(sanitize_component("true"), "true");
+  EXPECT_EQ(sanitize_component("-1e-05"), "-1e-05");
+}
+
+TEST(SweepNames, SanitizeRemovesPathsAndControls) {
+  const std::vector<std::string> values = {"../../x", "..", ".", "/etc/passwd", "a/b", "a\\b", "a\nb", std::string("a\0b", 3),
+                              "", ".hidden", "sp ace", "\xc3\xa9t\xc3\xa9", std::string(300, 'x')};
+  for (const auto& v : values) {
+    const std::string s = sanitize_component(v);
+    SCOPED_TRACE(s);
+    EXPECT_FALSE(s.empty());
+    EXPECT_EQ(s.find('/'), std::string::npos);
+    EXPECT_EQ(s.find('\\'), std::string::npos);
+    EXPECT_EQ(s.find(".."), std::string::npos);
+    EXPECT_NE(s[0], '.');
+    EXPECT_LE(s.size(), 48u + 7u);
+    for (unsigned char ch : s) EXPECT_TRUE(std::isalnum(ch) || ch == '.' || ch == '_' || ch == '+' || ch == '-' || ch == '~');
+  }
+  // distinct values that sanitize alike keep distinct names
+  EXPECT_NE(sanitize_component("a/b"), sanitize_component("a b"));
+}
+
+TEST(SweepNames, CaseName) {
+  EXPECT_EQ(case_name({"bed.slope_deg", "fluid.enabled"}, {"2.5", "true"}), "slope_deg-2.5_enabled-true");
+}
+
+// smallest volume where submerged runs further, interpolated on the difference
+TEST(SweepThreshold, Interpolated) {
+  const auto t = threshold_volume({{0.03, 0.1}, {0.01, -0.2}, {0.02, -0.1}});
+  ASSERT_TRUE(t.volume_m2);
+  EXPECT_NEAR(*t.volume_m2, 0.025, 1e-12);
+}
+
+TEST(SweepThreshold, EdgesOfTheRange) {
+  EXPECT_FALSE(threshold_volume({{0.01, -0.2}, {0.02, -0.1}}).volume_m2);
+  EXPECT_FALSE(threshold_volume({}).volume_m2);
+  const auto below = threshold_volume({{0.01, 0.05}, {0.02, 0.1}});
+  ASSERT_TRUE(below.volume_m2);
+  EXPECT_DOUBLE_EQ(*below.volume_m2, 0.01);
+  // a zero difference is not "further"
+  const auto z = threshold_volume({{0.01, -0.1}, {0.02, 0.0}, {0.04, 0.2}});
+  ASSERT_TRUE(z.volume_m2);
+  EXPECT_NEAR(*z.volume_m2, 0.02, 1e-12);
+}

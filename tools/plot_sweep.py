@@ -1,0 +1,488 @@
+#!/usr/bin/python3
+"""Figures and a short report of a runout sweep: tools/plot_sweep.py SWEEP_OUT [--out DIR]
+
+Reads SWEEP_OUT/sweep.json (written by `runout sweep`) and each case's series.csv and
+summary.json, and writes PNG figures equivalent to Figures 3-9 of Wang, Hosseini & Kumar
+plus report.md (tables, figures, which of the paper's findings hold in this sweep) into
+SWEEP_OUT (or --out). A figure whose metric no case has is skipped with a note.
+
+Needs matplotlib (Debian: python3-matplotlib; scripts/deps installs it). The shebang names
+Debian's interpreter, which is the one those packages install into.
+
+Volumes: the paper's "cm^3" are read as 2D areas in mm^2 (DESIGN.md), so a column of
+0.01 m^2 is the paper's "10,000".
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SLOPE_MARKERS = ["x", "s", "o", "^", "v", "D", "P", "*"]
+
+
+# ---------------------------------------------------------------------------- reading
+def read_series(path):
+    """series.csv as a dict of column -> list of floats (None when unreadable)."""
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError:
+        return None
+    if len(rows) < 2:
+        return None
+    cols = {name: [] for name in rows[0]}
+    for row in rows[1:]:
+        for name, v in zip(rows[0], row):
+            try:
+                cols[name].append(float(v))
+            except ValueError:
+                cols[name].append(math.nan)
+    return cols
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def froude_column(series):
+    """The densimetric Froude column of a series (not the paper's printed form), if any."""
+    if not series:
+        return None
+    names = [n for n in series if n.lower().startswith("froude")]
+    names = [n for n in names if "printed" not in n and "paper" not in n] or names
+    return names[0] if names else None
+
+
+def load(sweep_dir):
+    top = read_json(os.path.join(sweep_dir, "sweep.json"))
+    if top is None:
+        sys.exit(f"plot_sweep: no readable sweep.json in {sweep_dir} (run `runout sweep` or `--collect` first)")
+    cases = []
+    for c in top.get("cases", []):
+        d = os.path.join(sweep_dir, c["dir"])
+        summary = read_json(os.path.join(d, "summary.json")) or {}
+        series = read_series(os.path.join(d, "series.csv"))
+        metrics = dict(c.get("metrics", {}))
+        for k, v in summary.items():
+            if metrics.get(k) is None:
+                metrics[k] = v
+        others = {k: v for k, v in c.get("values", {}).items()
+                  if k not in ("bed.slope_deg", "fluid.enabled") and not k.startswith("column.")}
+        cases.append({
+            "index": c["index"], "name": c["case"], "dir": d, "status": c.get("status"),
+            "slope": float(c.get("slope_deg", summary.get("slope_deg", 0.0))),
+            "fluid": bool(c.get("fluid", summary.get("fluid", False))),
+            "volume": float(c.get("volume_m2", 0.0)),
+            "other": ", ".join(f"{k}={v}" for k, v in sorted(others.items())),
+            "metrics": metrics, "series": series, "wall": c.get("wall_seconds"),
+        })
+    return top, cases
+
+
+# ---------------------------------------------------------------------------- helpers
+def vol_label(v):
+    """A volume in m^2 as the paper names it (mm^2, read as its cm^3)."""
+    return f"{v * 1e6:,.0f} mm²"
+
+
+def vol_k(v):
+    return v * 1e6 / 1e3  # in 10^3 mm^2
+
+
+def num(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def metric(c, key):
+    v = c["metrics"].get(key)
+    return float(v) if num(v) else None
+
+
+def done(cases):
+    return [c for c in cases if c["status"] == "done"]
+
+
+def sorted_unique(xs):
+    return sorted(set(xs))
+
+
+def colours(n):
+    cmap = plt.get_cmap("viridis")
+    return [cmap(0.1 + 0.8 * i / max(1, n - 1)) for i in range(n)]
+
+
+def fmt(x, digits=3):
+    return "" if x is None else f"{x:.{digits}g}"
+
+
+# ---------------------------------------------------------------------------- figures
+def fig3_runout_time(cases, out):
+    """Runout against t/tau_c per slope, dry and submerged, one colour per volume."""
+    cs = [c for c in done(cases) if c["series"] and "runout_normalized" in c["series"]]
+    if not cs:
+        return None, "no case has a series.csv with runout_normalized"
+    slopes = sorted_unique(c["slope"] for c in cs)
+    vols = sorted_unique(c["volume"] for c in cs)
+    col = dict(zip(vols, colours(len(vols))))
+    ncol = min(2, len(slopes))
+    nrow = math.ceil(len(slopes) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.2 * nrow), squeeze=False, sharey=True)
+    for ax, s in zip(axes.flat, slopes):
+        for c in sorted((c for c in cs if c["slope"] == s), key=lambda c: (c["volume"], c["fluid"])):
+            t = c["series"].get("t_over_tau_c")
+            r = c["series"]["runout_normalized"]
+            label = f"{vol_label(c['volume'])} {'submerged' if c['fluid'] else 'dry'}"
+            if c["other"]:
+                label += f" ({c['other']})"
+            ax.plot(t, r, ls="--" if c["fluid"] else "-", color=col[c["volume"]], lw=1.4, label=label)
+        ax.set_title(f"$\\theta$ = {s:g}$^\\circ$")
+        ax.set_xlabel("$t/\\tau_c$")
+        ax.set_ylabel("$(L_f - L_i)/L_i$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    for ax in list(axes.flat)[len(slopes):]:
+        ax.set_visible(False)
+    fig.suptitle("Runout evolution (solid: dry, dashed: submerged)")
+    fig.tight_layout()
+    path = os.path.join(out, "fig3_runout_time.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+def fig4_final_runout(cases, out):
+    """Final normalized runout against slope, one line per volume, dry and submerged."""
+    cs = [c for c in done(cases) if metric(c, "final_runout_normalized") is not None]
+    if not cs:
+        return None, "no finished case has final_runout_normalized"
+    vols = sorted_unique(c["volume"] for c in cs)
+    col = dict(zip(vols, colours(len(vols))))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for v in vols:
+        for fluid in (False, True):
+            pts = sorted((c["slope"], metric(c, "final_runout_normalized"))
+                         for c in cs if c["volume"] == v and c["fluid"] == fluid)
+            if not pts:
+                continue
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ls="--" if fluid else "-",
+                    marker="s" if fluid else "o", color=col[v],
+                    label=f"{vol_label(v)} {'submerged' if fluid else 'dry'}")
+    ax.set_xlabel("slope angle $\\theta$ (deg)")
+    ax.set_ylabel("final $(L_f - L_i)/L_i$")
+    ax.set_title("Final runout against slope (solid: dry, dashed: submerged)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    path = os.path.join(out, "fig4_final_runout.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+def pairs(cases):
+    """(slope, volume, other) -> {"dry": case, "wet": case} of finished cases."""
+    p = {}
+    for c in done(cases):
+        if metric(c, "final_runout_normalized") is None:
+            continue
+        p.setdefault((c["slope"], c["volume"], c["other"]), {})["wet" if c["fluid"] else "dry"] = c
+    return {k: v for k, v in p.items() if "dry" in v and "wet" in v}
+
+
+def fig5_difference(cases, thresholds, out):
+    """Submerged minus dry final runout as bubbles over (slope, volume), threshold curve."""
+    pr = pairs(cases)
+    if not pr:
+        return None, "no slope/volume has both a finished dry and submerged case"
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    diffs = {k: metric(v["wet"], "final_runout_normalized") - metric(v["dry"], "final_runout_normalized")
+             for k, v in pr.items()}
+    dmax = max(abs(d) for d in diffs.values()) or 1.0
+    for (s, v, _), d in diffs.items():
+        ax.scatter([s], [vol_k(v)], s=40 + 1200 * abs(d) / dmax, color="tab:red" if d > 0 else "tab:blue",
+                   alpha=0.55, edgecolors="k", linewidths=0.5)
+        ax.annotate(f"{d:+.3f}", (s, vol_k(v)), fontsize=7, ha="center", va="center")
+    tp = sorted((t["slope_deg"], t["threshold_volume_m2"]) for t in thresholds
+                if num(t.get("threshold_volume_m2")))
+    if tp:
+        ax.plot([p[0] for p in tp], [vol_k(p[1]) for p in tp], "-", color="red", lw=2,
+                label="threshold volume (submerged runs further above)")
+    ax.scatter([], [], color="tab:red", alpha=0.55, label="submerged further")
+    ax.scatter([], [], color="tab:blue", alpha=0.55, label="dry further")
+    ax.legend(fontsize=8)
+    ax.set_xlabel("slope angle $\\theta$ (deg)")
+    ax.set_ylabel("volume ($10^3$ mm$^2$, the paper's cm$^3$)")
+    ax.set_title("Final runout, submerged minus dry (bubble size: |difference|)")
+    ax.grid(alpha=0.3)
+    ax.margins(0.15)
+    fig.tight_layout()
+    path = os.path.join(out, "fig5_difference.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+def fig_metric_vs_volume(cases, key, ylabel, title, fname, out, fluids=(True,)):
+    """A scalar metric against volume, one line per slope (and state)."""
+    cs = [c for c in done(cases) if c["fluid"] in fluids and metric(c, key) is not None]
+    if not cs:
+        return None, f"no finished case has {key} in summary.json"
+    slopes = sorted_unique(c["slope"] for c in cs)
+    col = dict(zip(slopes, colours(len(slopes))))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for i, s in enumerate(slopes):
+        for fluid in fluids:
+            pts = sorted((c["volume"], metric(c, key)) for c in cs if c["slope"] == s and c["fluid"] == fluid)
+            if not pts:
+                continue
+            lab = f"$\\theta$ = {s:g}$^\\circ$" + ("" if len(fluids) == 1 else (" submerged" if fluid else " dry"))
+            ax.plot([vol_k(p[0]) for p in pts], [p[1] for p in pts], ls="--" if (fluid and len(fluids) > 1) else "-",
+                    marker=SLOPE_MARKERS[i % len(SLOPE_MARKERS)], color=col[s], label=lab)
+    ax.set_xlabel("volume ($10^3$ mm$^2$, the paper's cm$^3$)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = os.path.join(out, fname)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+def fig8_froude(cases, out):
+    """Densimetric Froude number of the front against t/tau_c, submerged, per slope."""
+    cs = [c for c in done(cases) if c["fluid"] and froude_column(c["series"])]
+    if not cs:
+        return None, "no submerged case has a Froude column in series.csv"
+    slopes = sorted_unique(c["slope"] for c in cs)
+    vols = sorted_unique(c["volume"] for c in cs)
+    col = dict(zip(vols, colours(len(vols))))
+    ncol = min(2, len(slopes))
+    nrow = math.ceil(len(slopes) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.4 * ncol, 4.2 * nrow), squeeze=False, sharey=True)
+    for ax, s in zip(axes.flat, slopes):
+        for c in sorted((c for c in cs if c["slope"] == s), key=lambda c: c["volume"]):
+            name = froude_column(c["series"])
+            ax.plot(c["series"].get("t_over_tau_c"), c["series"][name], color=col[c["volume"]], lw=1.3,
+                    label=vol_label(c["volume"]))
+        ax.axhline(0.4, color="k", ls=":", lw=1, label="0.4 (hydroplaning, Harbitz 2003)")
+        ax.set_title(f"$\\theta$ = {s:g}$^\\circ$")
+        ax.set_xlabel("$t/\\tau_c$")
+        ax.set_ylabel("densimetric Froude number $F_{rd}$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(slopes):]:
+        ax.set_visible(False)
+    fig.suptitle("Froude number of the front (submerged)")
+    fig.tight_layout()
+    path = os.path.join(out, "fig8_froude.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+def fig9_hydro_force(cases, out):
+    """Peak normalized hydrodynamic force against normalized free surface (submerged)."""
+    cs = [c for c in done(cases) if c["fluid"] and metric(c, "hydro_force_peak_normalized") is not None
+          and metric(c, "free_surface_normalized") is not None]
+    if not cs:
+        return None, "no submerged case has hydro_force_peak_normalized and free_surface_normalized"
+    slopes = sorted_unique(c["slope"] for c in cs)
+    vols = sorted_unique(c["volume"] for c in cs)
+    col = dict(zip(vols, colours(len(vols))))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for i, s in enumerate(slopes):
+        for c in (c for c in cs if c["slope"] == s):
+            ax.scatter(metric(c, "free_surface_normalized"), metric(c, "hydro_force_peak_normalized"),
+                       marker=SLOPE_MARKERS[i % len(SLOPE_MARKERS)], color=col[c["volume"]], s=50)
+    for i, s in enumerate(slopes):
+        ax.scatter([], [], marker=SLOPE_MARKERS[i % len(SLOPE_MARKERS)], color="grey", label=f"$\\theta$ = {s:g}$^\\circ$")
+    for v in vols:
+        ax.scatter([], [], marker="o", color=col[v], label=vol_label(v))
+    ax.set_xlabel("free surface / volume, SA/V (1/m)")
+    ax.set_ylabel("peak $F_{hydro}/F_G$ of the front")
+    ax.set_title("Peak hydrodynamic force against free surface")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    path = os.path.join(out, "fig9_hydro_force.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path, None
+
+
+# ---------------------------------------------------------------------------- findings
+def verdict(ok, total):
+    if total == 0:
+        return "cannot be checked here"
+    if ok == total:
+        return f"holds ({ok} of {total})"
+    if ok == 0:
+        return f"does not hold (0 of {total})"
+    return f"holds partly ({ok} of {total})"
+
+
+def monotone(pts):
+    ys = [y for _, y in sorted(pts)]
+    return all(b >= a for a, b in zip(ys, ys[1:]))
+
+
+def runout_at(c, t):
+    s = c["series"]
+    if not s or "t_over_tau_c" not in s:
+        return None
+    best = None
+    for ti, ri in zip(s["t_over_tau_c"], s["runout_normalized"]):
+        if ti <= t + 1e-9:
+            best = ri
+    return best
+
+
+def findings(cases, thresholds):
+    cs = [c for c in done(cases) if metric(c, "final_runout_normalized") is not None]
+    out = []
+    # runout grows with volume (per slope and state)
+    ok = tot = 0
+    for s in sorted_unique(c["slope"] for c in cs):
+        for f in (False, True):
+            pts = [(c["volume"], metric(c, "final_runout_normalized")) for c in cs if c["slope"] == s and c["fluid"] == f]
+            if len(set(p[0] for p in pts)) >= 2:
+                tot += 1
+                ok += monotone(pts)
+    out.append(("The final runout grows with volume (each slope, dry and submerged)", verdict(ok, tot)))
+    # runout grows with slope (per volume and state)
+    ok = tot = 0
+    for v in sorted_unique(c["volume"] for c in cs):
+        for f in (False, True):
+            pts = [(c["slope"], metric(c, "final_runout_normalized")) for c in cs if c["volume"] == v and c["fluid"] == f]
+            if len(set(p[0] for p in pts)) >= 2:
+                tot += 1
+                ok += monotone(pts)
+    out.append(("The final runout grows with slope angle (each volume, dry and submerged)", verdict(ok, tot)))
+    # submerged slower at first: less runout early on than dry
+    ok = tot = 0
+    detail = []
+    for (s, v, _), p in sorted(pairs(cases).items()):
+        te = min(c["metrics"].get("t_end_tau_c") or 0 for c in p.values())
+        t = min(2.0, 0.5 * te) if te else 1.0
+        rd, rw = runout_at(p["dry"], t), runout_at(p["wet"], t)
+        if rd is None or rw is None:
+            continue
+        tot += 1
+        ok += rw < rd
+        detail.append(f"{s:g} deg, {vol_label(v)}: dry {rd:.3f}, submerged {rw:.3f} at {t:.2g} tau_c")
+    out.append(("Submerged columns run out more slowly at first (less runout than dry early on)",
+                verdict(ok, tot) + ("; " + "; ".join(detail) if detail and len(detail) <= 8 else "")))
+    # threshold volume falls as slope grows
+    tp = sorted((t["slope_deg"], t["threshold_volume_m2"]) for t in thresholds if num(t.get("threshold_volume_m2")))
+    if len(tp) >= 2:
+        falls = all(b[1] <= a[1] for a, b in zip(tp, tp[1:]))
+        txt = ("holds" if falls else "does not hold") + ": " + ", ".join(f"{s:g} deg: {vol_label(v)}" for s, v in tp)
+    elif thresholds:
+        txt = "cannot be checked here (a threshold volume inside the range at fewer than two slopes)"
+    else:
+        txt = "cannot be checked here (the sweep does not vary fluid.enabled and the column size)"
+    out.append(("A threshold volume above which submerged runs further, falling as the slope grows", txt))
+    return out
+
+
+# ---------------------------------------------------------------------------- report
+def report(top, cases, figs, skipped, out):
+    lines = [f"# Sweep `{top.get('name')}`", ""]
+    lines.append(f"Base config `{os.path.basename(top.get('base', ''))}`; {top.get('total')} cases, "
+                 f"{top.get('done')} done, {top.get('failed')} failed. Varied: " +
+                 ", ".join(f"`{k}` = [{', '.join(map(str, v))}]" for k, v in top.get("vary", {}).items()) + ".")
+    if top.get("set"):
+        lines.append("Fixed: " + ", ".join(f"`{s}`" for s in top["set"]) + ".")
+    lines += ["", "Volumes are 2D areas in mm^2, the paper's \"cm^3\" (DESIGN.md).", ""]
+    lines += ["## Cases", "", "| case | slope (deg) | volume | state | status | final (L_f-L_i)/L_i | t_end (tau_c) | wall (s) |",
+              "|---|---|---|---|---|---|---|---|"]
+    for c in sorted(cases, key=lambda c: c["index"]):
+        w = c["wall"]
+        lines.append(f"| {c['name']} | {c['slope']:g} | {vol_label(c['volume'])} | "
+                     f"{'submerged' if c['fluid'] else 'dry'} | {c['status']} | "
+                     f"{fmt(metric(c, 'final_runout_normalized'), 4)} | {fmt(metric(c, 't_end_tau_c'), 3)} | "
+                     f"{'' if not num(w) else f'{w:.0f}'} |")
+    # final runout: volumes x slopes
+    cs = done(cases)
+    slopes = sorted_unique(c["slope"] for c in cs)
+    vols = sorted_unique(c["volume"] for c in cs)
+    if cs:
+        lines += ["", "## Final runout (L_f - L_i)/L_i, dry / submerged", "",
+                  "| volume | " + " | ".join(f"{s:g} deg" for s in slopes) + " |",
+                  "|---|" + "---|" * len(slopes)]
+        for v in vols:
+            cells = []
+            for s in slopes:
+                d = [metric(c, "final_runout_normalized") for c in cs if c["volume"] == v and c["slope"] == s and not c["fluid"]]
+                w = [metric(c, "final_runout_normalized") for c in cs if c["volume"] == v and c["slope"] == s and c["fluid"]]
+                cells.append(f"{fmt(d[0], 3) if d else '-'} / {fmt(w[0], 3) if w else '-'}")
+            lines.append(f"| {vol_label(v)} | " + " | ".join(cells) + " |")
+    th = top.get("thresholds", [])
+    if th:
+        lines += ["", "## Threshold volume (smallest volume where submerged runs further than dry)", "",
+                  "| slope (deg) | threshold volume | note |", "|---|---|---|"]
+        for t in sorted(th, key=lambda t: t["slope_deg"]):
+            v = t.get("threshold_volume_m2")
+            lines.append(f"| {t['slope_deg']:g} | {vol_label(v) if num(v) else '-'} | {t.get('note', '')} |")
+    lines += ["", "## The paper's findings in this sweep", ""]
+    for claim, v in findings(cases, th):
+        lines.append(f"- {claim}: **{v}**.")
+    lines += ["", "## Figures", ""]
+    for title, path in figs:
+        lines.append(f"- {title}: ![{title}]({os.path.basename(path)})")
+    for title, why in skipped:
+        lines.append(f"- {title}: skipped ({why}).")
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("sweep_out", help="a sweep's output folder (holds sweep.json)")
+    ap.add_argument("--out", help="where figures and report.md go (default: the sweep folder)")
+    a = ap.parse_args()
+    out = a.out or a.sweep_out
+    os.makedirs(out, exist_ok=True)
+    top, cases = load(a.sweep_out)
+    th = top.get("thresholds", [])
+    jobs = [
+        ("Figure 3, runout against t/tau_c", lambda: fig3_runout_time(cases, out)),
+        ("Figure 4, final runout against slope", lambda: fig4_final_runout(cases, out)),
+        ("Figure 5, submerged minus dry and the threshold volume", lambda: fig5_difference(cases, th, out)),
+        ("Figure 6, excess pore pressure on the failure plane at 1 tau_c", lambda: fig_metric_vs_volume(
+            cases, "excess_pore_pressure_shear_plane_1tc", "excess pore pressure $u/(\\gamma_w H_i)$",
+            "Pore pressure along the failure plane at $t = \\tau_c$ (submerged)", "fig6_pore_pressure.png", out)),
+        ("Figure 7, effective stress under the front at 4 tau_c", lambda: fig_metric_vs_volume(
+            cases, "front_effective_stress_4tc", "vertical effective (contact) stress at the front (Pa)",
+            "Front effective stress at $t = 4\\tau_c$", "fig7_front_stress.png", out, fluids=(False, True))),
+        ("Figure 8, Froude number against t/tau_c", lambda: fig8_froude(cases, out)),
+        ("Figure 9, peak hydrodynamic force against free surface", lambda: fig9_hydro_force(cases, out)),
+    ]
+    figs, skipped = [], []
+    for title, f in jobs:
+        path, why = f()
+        if path:
+            figs.append((title, path))
+            print(f"plot_sweep: wrote {path}")
+        else:
+            skipped.append((title, why))
+            print(f"plot_sweep: {title}: skipped ({why})")
+    report(top, cases, figs, skipped, out)
+    print(f"plot_sweep: wrote {os.path.join(out, 'report.md')}")
+
+
+if __name__ == "__main__":
+    main()
