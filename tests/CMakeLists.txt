@@ -103,11 +103,18 @@ set_tests_properties(smoke_tiny_frames PROPERTIES LABELS smoke TIMEOUT 600
 
 # every shipped config loads, passes its checks and has a plan (label `unit`)
 file(GLOB RUNOUT_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/configs/*.toml ${PROJECT_SOURCE_DIR}/configs/paper/*.toml
-     ${PROJECT_SOURCE_DIR}/configs/validation/*.toml)
+     ${PROJECT_SOURCE_DIR}/configs/validation/*.toml ${PROJECT_SOURCE_DIR}/configs/teaching/*.toml)
+# sweep files (sweep.toml) are checked by shipped_sweeps_check below
+list(FILTER RUNOUT_SHIPPED_CONFIGS EXCLUDE REGEX "/sweep\\.toml$")
 add_test(NAME shipped_configs_check
          COMMAND sh -c "for f in \"$@\"; do \"$0\" run \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# configs ok\""
                  $<TARGET_FILE:runout> ${RUNOUT_SHIPPED_CONFIGS})
 set_tests_properties(shipped_configs_check PROPERTIES LABELS unit)
+# every shipped sweep: each case loads and passes the run --check checks
+add_test(NAME shipped_sweeps_check
+         COMMAND sh -c "for f in \"$@\"; do \"$0\" sweep \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# sweeps ok\""
+                 $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}/configs/paper/sweep.toml ${PROJECT_SOURCE_DIR}/configs/teaching/sweep.toml)
+set_tests_properties(shipped_sweeps_check PROPERTIES LABELS unit)
 
 # --video without ffmpeg on PATH: exit 4 at start, nothing written
 add_test(NAME video_needs_ffmpeg

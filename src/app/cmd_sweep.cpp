@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
@@ -78,6 +79,18 @@ int usable_cores() {
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
   return std::max(1u, std::thread::hardware_concurrency());
 }
+
+// threads per case: the cores of this process over the cases it runs at once; a rank that
+// the launcher did not bind to its own cores shares the node's cores with the other ranks
+int default_threads(int jobs, const Ranks& r) {
+  const int cores = usable_cores();
+  const bool bound = cores < int(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(1, jobs * (bound ? 1 : r.local_size)));
+}
+
+// SIGINT/SIGTERM: stop the running cases, record them, end
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
 
 // the running executable (children and SLURM scripts call it)
 std::string self_exe() {
@@ -201,9 +214,23 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
   };
   std::map<pid_t, Running> running;
   auto last_beat = Clock::now();
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  bool stopping = false;
   while (!queue.empty() || !running.empty()) {
+    // interrupted: pass the signal on to the cases, start nothing more
+    if (g_signal && !stopping) {
+      stopping = true;
+      log::warn("sweep: interrupted (signal " + std::to_string(int(g_signal)) + "); stopping " +
+                std::to_string(running.size()) + " running case(s)");
+      for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
+      queue.clear();
+    }
     // start what may start
-    while (int(running.size()) < jobs && !queue.empty()) {
+    while (!stopping && int(running.size()) < jobs && !queue.empty()) {
       auto it = std::find_if(queue.begin(), queue.end(), [&](int i) {
         const SweepCase& c = sw.cases[i];
         if (c.deposit_key == 0 || fs::exists(setup::cache_path(c.config))) return true;
@@ -236,6 +263,7 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
     }
+    if (pid < 0 && errno == ECHILD) break;
     if (pid < 0) throw io_error("sweep: waiting for the cases failed");
     auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -248,6 +276,7 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     if (code != 0) ++failed;
     char b[64];
     std::snprintf(b, sizeof b, "%.1f s", wall);
+    // an interrupted case counts as failed; it is run (or resumed) at the next start
     (code == 0 ? log::info : log::warn)("sweep: case " + std::to_string(r.index) + " " + c.name + ": " +
                                        (code == 0 ? "done" : "FAILED with exit code " + std::to_string(code)) +
                                        " in " + b);
@@ -452,8 +481,7 @@ int cmd_sweep(const SweepArgs& a) {
     throw config_error("--case " + std::to_string(a.case_index) + ": the sweep " + a.sweep + " has " +
                        std::to_string(n) + " cases; allowed: 0.." + std::to_string(n - 1));
   const Ranks ranks = a.case_index >= 0 ? Ranks{} : ranks_from_env();
-  const int threads = a.threads > 0 ? a.threads
-                                    : std::max(1, usable_cores() / std::max(1, a.jobs * ranks.local_size));
+  const int threads = a.threads > 0 ? a.threads : default_threads(a.jobs, ranks);
 
   // --check: the cases and their expected cost, nothing run
   if (a.check) {
@@ -494,6 +522,7 @@ int cmd_sweep(const SweepArgs& a) {
   // --case K: one case (a SLURM array task); no tables
   if (a.case_index >= 0) {
     const int failed = run_cases(sw, {a.case_index}, out, 1, threads, ranks, [] {});
+    if (g_signal) return 128 + int(g_signal);
     return failed ? int(Exit::check_failed) : 0;
   }
 
@@ -527,6 +556,10 @@ int cmd_sweep(const SweepArgs& a) {
   log::info("sweep " + sw.name + ": " + std::to_string(mine.size()) + " cases, " + std::to_string(a.jobs) +
             " at a time, " + std::to_string(threads) + " threads each; output " + out.string());
   const int my_failed = run_cases(sw, mine, out, std::max(1, a.jobs), threads, ranks, beat);
+  if (g_signal) {
+    if (ranks.rank == 0) write_tables(sw, out);
+    return 128 + int(g_signal);
+  }
 
   if (ranks.size > 1) {
     touch(marker(ranks.rank, "done"), ranks.token + "\n");
