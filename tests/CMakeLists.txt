@@ -122,8 +122,8 @@ add_test(NAME video_needs_ffmpeg
                  $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/no_ffmpeg)
 set_tests_properties(video_needs_ffmpeg PROPERTIES LABELS unit)
 
-# sweeps: helpers (names, threshold volume), bad sweep files and path-escaping values
-# (label `unit`), and the 4-case tiny sweep under mpirun with its SLURM script and figures
+# sweeps: helpers (names, threshold volume), bad sweep files and path-escaping values,
+# tables and figures from constructed case folders (label `unit`), and the 4-case tiny sweep under mpirun with its SLURM script and figures
 # (label `smoke`)
 add_executable(sweep_tests unit/test_sweep.cpp)
 target_link_libraries(sweep_tests PRIVATE runout_app GTest::gtest_main)
@@ -134,6 +134,10 @@ add_test(NAME sweep_errors
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_errors)
 set_tests_properties(sweep_errors PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+add_test(NAME sweep_collect_threshold
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_collect.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_collect)
+set_tests_properties(sweep_collect_threshold PROPERTIES LABELS unit TIMEOUT 300)
 find_program(MPIRUN mpirun)
 if(MPIRUN)
   add_test(NAME sweep_tiny_mpi

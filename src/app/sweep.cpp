@@ -213,17 +213,23 @@ Sweep load_sweep(const std::string& path) {
                          " is not a non-empty list; allowed: a list of values, e.g. [0.0, 2.5]");
     VaryKey vk{key, {}};
     for (const auto& e : *arr) vk.values.push_back({toml_text(e), label_text(e)});
-    // each value alone must load (range, type, choices): the loader names what is allowed
-    for (const auto& val : vk.values) {
+    sw.vary.push_back(std::move(vk));
+  }
+  // each value must load (range, type, choices; the loader names what is allowed), next to
+  // the first value of every other varied key (keys that go together, like column.area and
+  // column.aspect_ratio, are then checked together)
+  for (std::size_t k = 0; k < sw.vary.size(); ++k) {
+    for (std::size_t i = 0; i < sw.vary[k].values.size(); ++i) {
       auto o = sw.sets;
-      o.push_back(key + "=" + val.toml);
+      for (std::size_t m = 0; m < sw.vary.size(); ++m)
+        o.push_back(sw.vary[m].key + "=" + sw.vary[m].values[m == k ? i : 0].toml);
       try {
         load_config(sw.base, o);
       } catch (const Error& e) {
-        throw Error(e.code(), at(path, *node) + "[vary] " + key + " = " + val.toml + ": " + e.what());
+        throw Error(e.code(), at(path, *flat[k].second) + "[vary] " + sw.vary[k].key + " = " +
+                                  sw.vary[k].values[i].toml + ": " + e.what());
       }
     }
-    sw.vary.push_back(std::move(vk));
   }
 
   // the Cartesian product, last key fastest; every case loads and passes run --check
