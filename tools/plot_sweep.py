@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Figures and a short report of a runout sweep: tools/plot_sweep.py SWEEP_OUT [--out DIR]
 
-Reads SWEEP_OUT/sweep.json (written by `runout sweep`) and each case's series.csv and
-summary.json, and writes PNG figures equivalent to Figures 3-9 of Wang, Hosseini & Kumar
+Reads SWEEP_OUT/sweep.json (written by `runout sweep`) and each case's series.csv (or the
+/series group of its run.h5, with h5py, when there is no series.csv) and summary.json, and writes PNG figures equivalent to Figures 3-9 of Wang, Hosseini & Kumar
 plus report.md (tables, figures, which of the paper's findings hold in this sweep) into
 SWEEP_OUT (or --out). A figure whose metric no case has is skipped with a note.
 
-Needs matplotlib (Debian: python3-matplotlib; scripts/deps installs it). The shebang names
+Needs matplotlib (Debian: python3-matplotlib; scripts/deps installs it, and python3-h5py). The shebang names
 Debian's interpreter, which is the one those packages install into.
 
 Volumes: the paper's "cm^3" are read as 2D areas in mm^2 (DESIGN.md), so a column of
@@ -47,6 +47,21 @@ def read_series(path):
     return cols
 
 
+def read_h5_series(path):
+    """/series/* of a run.h5 (DESIGN.md section 5) as a dict of column -> list, if readable."""
+    if not os.path.exists(path):
+        return None
+    try:
+        import h5py  # Debian: python3-h5py
+        with h5py.File(path, "r") as f:
+            if "series" not in f:
+                return None
+            return {k: [float(x) for x in f["series"][k][()]] for k in f["series"]}
+    except Exception as e:  # an unreadable or foreign file: fall back to nothing
+        print(f"plot_sweep: {path}: {e}", file=sys.stderr)
+        return None
+
+
 def read_json(path):
     try:
         with open(path) as f:
@@ -72,7 +87,7 @@ def load(sweep_dir):
     for c in top.get("cases", []):
         d = os.path.join(sweep_dir, c["dir"])
         summary = read_json(os.path.join(d, "summary.json")) or {}
-        series = read_series(os.path.join(d, "series.csv"))
+        series = read_series(os.path.join(d, "series.csv")) or read_h5_series(os.path.join(d, "run.h5"))
         metrics = dict(c.get("metrics", {}))
         for k, v in summary.items():
             if metrics.get(k) is None:
