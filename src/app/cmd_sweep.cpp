@@ -505,6 +505,7 @@ int cmd_sweep(const SweepArgs& a) {
     return 0;
   }
   if (!a.emit_slurm.empty()) {
+    io::make_dir(out.string());  // SLURM opens the tasks' --output files there before they start
     emit_slurm(sw, out, a.emit_slurm, a.threads > 0 ? a.threads : 2);
     std::printf("wrote %s: SLURM job array of %d tasks (one case each); submit with sbatch, then gather with "
                 "runout sweep %s --out %s --collect\n",

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -160,7 +161,9 @@ void write_deposit(const std::string& path, std::uint64_t key, const Deposit& d)
   Fnv f;
   f.bytes(buf.data(), buf.size());
   put(&f.h, 8);
-  const std::string tmp = path + ".tmp";
+  // a temporary name of this process: processes depositing the same column at once (a
+  // sweep's SLURM tasks) must not write or rename each other's file
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* fp = std::fopen(tmp.c_str(), "wb");
   if (!fp) throw io_error("cannot write the deposit cache '" + tmp + "': " + std::strerror(errno));
   const bool ok = std::fwrite(buf.data(), 1, buf.size(), fp) == buf.size() && std::fflush(fp) == 0;
