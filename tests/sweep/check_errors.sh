@@ -106,3 +106,24 @@ first=$(echo "$names" | head -1)
 [ -f "$out/san/$first/summary.json" ] || fail "sanitize: no $out/san/$first/summary.json"
 [ "$(find "$out/san" -mindepth 1 -maxdepth 1 -type d | wc -l)" -eq 1 ] || fail "sanitize: unexpected folders in $out/san"
 echo "sweep errors: 12 bad sweep files exit 2 naming the file; 4 path-escaping values sanitized"
+
+# a failing case (its deposit cache cannot be made: exit 4) is recorded, the others run, the
+# sweep exits 1
+fl="$out/failing.toml"
+cat > "$fl" <<EOF2
+base = "$base"
+[set]
+"run.t_end" = 0.05
+"fluid.enabled" = false
+[vary]
+"setup.cache_dir" = ["/dev/null/cache", "cache_ok"]
+EOF2
+rc=0
+(cd "$out/cwd" && "$runout" sweep "$fl" --out "$out/fail" > "$out/fail.log" 2>&1) || rc=$?
+[ $rc -eq 1 ] || { cat "$out/fail.log"; fail "a sweep with a failing case exited $rc, not 1"; }
+row0=$(sed -n 2p "$out/fail/sweep.csv" | cut -d, -f5-7)
+row1=$(sed -n 3p "$out/fail/sweep.csv" | cut -d, -f5-7)
+[ "$row0" = "failed,ran,4" ] || fail "failing case row: $row0"
+[ "${row1%,*}" = "done,ran" ] || fail "second case row: $row1"
+grep -q "cannot" "$out/fail/$(sed -n 2p "$out/fail/sweep.csv" | cut -d, -f2)/log.txt" || fail "no error in the failed case's log.txt"
+echo "sweep errors: a failing case is recorded with its exit code, the sweep goes on and exits 1"
