@@ -414,6 +414,16 @@ def findings(cases, thresholds):
 
 
 # ---------------------------------------------------------------------------- report
+def end_spread(c):
+    """max - min of the runout over the last tau_c: how settled the final value is."""
+    s = c["series"]
+    if not s or "t_over_tau_c" not in s or "runout_normalized" not in s or not s["t_over_tau_c"]:
+        return None
+    t_end = s["t_over_tau_c"][-1]
+    r = [ri for ti, ri in zip(s["t_over_tau_c"], s["runout_normalized"]) if ti >= t_end - 1.0 and math.isfinite(ri)]
+    return max(r) - min(r) if r else None
+
+
 def report(top, cases, figs, skipped, out):
     lines = [f"# Sweep `{top.get('name')}`", ""]
     lines.append(f"Base config `{os.path.basename(top.get('base', ''))}`; {top.get('total')} cases, "
@@ -422,13 +432,17 @@ def report(top, cases, figs, skipped, out):
     if top.get("set"):
         lines.append("Fixed: " + ", ".join(f"`{s}`" for s in top["set"]) + ".")
     lines += ["", "Volumes are 2D areas in mm^2, the paper's \"cm^3\" (DESIGN.md).", ""]
-    lines += ["## Cases", "", "| case | slope (deg) | volume | state | status | final (L_f-L_i)/L_i | t_end (tau_c) | wall (s) |",
-              "|---|---|---|---|---|---|---|---|"]
+    lines += ["## Cases", "",
+              "Spread: max - min of (L_f - L_i)/L_i over the last tau_c; large values mean the final value "
+              "is one sample of a front that is still moving or of a measure that jumps.", "",
+              "| case | slope (deg) | volume | state | status | final (L_f-L_i)/L_i | spread | t_end (tau_c) | wall (s) |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for c in sorted(cases, key=lambda c: c["index"]):
         w = c["wall"]
         lines.append(f"| {c['name']} | {c['slope']:g} | {vol_label(c['volume'])} | "
                      f"{'submerged' if c['fluid'] else 'dry'} | {c['status']} | "
-                     f"{fmt(metric(c, 'final_runout_normalized'), 4)} | {fmt(metric(c, 't_end_tau_c'), 3)} | "
+                     f"{fmt(metric(c, 'final_runout_normalized'), 4)} | {fmt(end_spread(c), 2)} | "
+                     f"{fmt(metric(c, 't_end_tau_c'), 3)} | "
                      f"{'' if not num(w) else f'{w:.0f}'} |")
     # final runout: volumes x slopes
     cs = done(cases)
