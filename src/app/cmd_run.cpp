@@ -39,7 +39,7 @@ namespace {
 // SIGINT/SIGTERM: the run saves a checkpoint at its next series row and stops; a second
 // signal ends the process at once
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) {
+extern "C" void run_on_signal(int sig) {
   g_signal.store(sig);
   std::signal(sig, SIG_DFL);
 }
@@ -177,8 +177,8 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
   };
   hooks.stop_requested = [] { return g_signal.load() != 0; };
   hooks.resume = resume;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, run_on_signal);
+  std::signal(SIGTERM, run_on_signal);
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, hooks);

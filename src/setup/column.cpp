@@ -12,6 +12,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -162,7 +163,8 @@ void write_deposit(const std::string& path, std::uint64_t key, const Deposit& d)
   Fnv f;
   f.bytes(buf.data(), buf.size());
   put(&f.h, 8);
-  // a name of this process's own: two runs making the same deposit at once do not mix
+  // a temporary name of this process: processes depositing the same column at once (a
+  // sweep's SLURM tasks) must not write or rename each other's file
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* fp = std::fopen(tmp.c_str(), "wb");
   if (!fp) throw io_error("cannot write the deposit cache '" + tmp + "': " + std::strerror(errno));
