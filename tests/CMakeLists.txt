@@ -157,7 +157,7 @@ set_tests_properties(analyze_tiny PROPERTIES LABELS validation TIMEOUT 600 ENVIR
 # configs/tiny.toml end to end with frames and video (label `smoke`)
 add_test(NAME smoke_tiny_frames
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/tiny_frames.sh $<TARGET_FILE:runout>
-                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_tiny)
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_tiny ${RUNOUT_PYTHON})
 set_tests_properties(smoke_tiny_frames PROPERTIES LABELS smoke TIMEOUT 600
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Load a runout run.h5 and plot the normalized runout against t/tau_c.
 
 Usage: tools/plot_run.py RUN_DIR_OR_H5 [--out FILE.png]

@@ -62,7 +62,7 @@ int main_cli(int argc, char** argv) {
   rd->add_flag("--frames", rend.frames, "with --video: PNG frames as well");
 
   auto* an_cmd = app.add_subcommand("analyze", "print the study's measurements of a finished run (docs/metrics.md)");
-  an_cmd->add_option("run_dir", an.run_dir, "run directory (holds summary.json and series.csv)")->required();
+  an_cmd->add_option("run", an.run_dir, "run directory (holds summary.json and series.csv), or its run.h5")->required();
   an_cmd->add_flag("--json", an.json, "print one JSON object (with runout_series and froude_series)");
 
   SweepArgs sweep;

@@ -130,8 +130,14 @@ nlohmann::json metrics_json(const scenario::CollapseResult& r) {
           {"free_surface_length", or_null(m.free_surface_length)}};
 }
 
-int cmd_analyze(const AnalyzeArgs& a) {
+int cmd_analyze(const AnalyzeArgs& args) {
   namespace fs = std::filesystem;
+  // a run's run.h5 stands for its run directory
+  AnalyzeArgs a = args;
+  if (fs::is_regular_file(a.run_dir) && fs::path(a.run_dir).extension() == ".h5") {
+    a.run_dir = fs::path(a.run_dir).parent_path().string();
+    if (a.run_dir.empty()) a.run_dir = ".";
+  }
   if (!fs::is_directory(a.run_dir)) throw io_error("'" + a.run_dir + "' is not a run directory (no such folder)");
   const std::string summary_path = a.run_dir + "/summary.json";
   if (!fs::exists(summary_path))

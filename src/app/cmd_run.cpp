@@ -72,6 +72,7 @@ class H5Writer {
 
  private:
   void run() {
+    snapshot::background_priority();
     while (auto s = queue_.pop()) {
       try {
         file_.write_frame(**s);

@@ -11,27 +11,6 @@
 #include "render/gl.hpp"
 
 namespace runout::app {
-namespace {
-
-GLuint compile(const render::Gl& gl, GLenum type, std::string_view path) {
-  const std::string_view src = render::asset(path);
-  const GLuint sh = gl.CreateShader(type);
-  const GLchar* p = src.data();
-  const GLint n = GLint(src.size());
-  gl.ShaderSource(sh, 1, &p, &n);
-  gl.CompileShader(sh);
-  GLint ok = 0;
-  gl.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    gl.GetShaderInfoLog(sh, sizeof log, nullptr, log);
-    gl.DeleteShader(sh);
-    throw io_error(std::string(path) + ": shader does not compile: " + log);
-  }
-  return sh;
-}
-
-}  // namespace
 
 struct UiBackend::Impl {
   render::Gl gl;
@@ -40,17 +19,7 @@ struct UiBackend::Impl {
 
   explicit Impl(render::GlProcLoader loader) : gl(render::load_gl(loader)) {
     // the overlay program of the frame renderer: pixel positions, atlas uv, colour
-    const GLuint vs = compile(gl, GL_VERTEX_SHADER, "shaders/overlay.vert");
-    const GLuint fs = compile(gl, GL_FRAGMENT_SHADER, "shaders/overlay.frag");
-    prog = gl.CreateProgram();
-    gl.AttachShader(prog, vs);
-    gl.AttachShader(prog, fs);
-    gl.LinkProgram(prog);
-    gl.DeleteShader(vs);
-    gl.DeleteShader(fs);
-    GLint ok = 0;
-    gl.GetProgramiv(prog, GL_LINK_STATUS, &ok);
-    if (!ok) throw io_error("the window's ImGui program does not link");
+    prog = render::shader_program(gl, "shaders/overlay.vert", "shaders/overlay.frag");
     loc_screen = gl.GetUniformLocation(prog, "u_screen");
     loc_atlas = gl.GetUniformLocation(prog, "u_atlas");
 

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
+#include <optional>
 
+#include "analysis/metrics.hpp"
 #include "render/style.hpp"
 
 namespace runout::app {
@@ -45,6 +48,23 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
     else
       ImGui::Text("%s", l.phase.c_str());
     if (!l.latest || l.phase == "failed") ImGui::TextWrapped("  %s", l.status.c_str());
+    if (l.latest && l.latest->submerged) {
+      // the live densimetric Froude number of the front (docs/metrics.md), once per snapshot
+      static std::map<std::string, std::pair<const snapshot::Snapshot*, std::optional<analysis::Froude>>> cache;
+      auto& [seen, fr] = cache[l.name];
+      if (seen != l.latest.get()) {
+        snapshot::Snapshot s = *l.latest;
+        if (s.front > 0) s.runout = s.front;  // the front region follows the front now
+        fr = analysis::froude(s, analysis::MetricsParams{});
+        seen = l.latest.get();
+      }
+      if (fr)
+        ImGui::Text("  front: Fr_d = %.2f%s (U = %.3f m/s, H = %.1f mm)", fr->densimetric,
+                    fr->densimetric > analysis::MetricsParams{}.froude_threshold ? ", hydroplaning" : "", fr->velocity,
+                    fr->thickness * 1e3);
+      else
+        ImGui::TextUnformatted("  front: Fr_d -");
+    }
   }
 }
 

@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 std::string series_units(const std::string& c) {
   static const std::map<std::string, std::string> known = {
       {"t", "s"}, {"t_over_tau_c", "1"}, {"runout", "m"}, {"runout_normalized", "1"},
-      {"kinetic_energy", "J/m"}, {"mass_corrected", "1"}};
+      {"kinetic_energy", "J/m"}, {"mass_corrected", "1"},
+      {"front_position", "m"}, {"front_velocity", "m/s"}, {"front_thickness", "m"}};
   const auto it = known.find(c);
   if (it != known.end()) return it->second;
   if (c.find("froude") != std::string::npos || c.find("normalized") != std::string::npos) return "1";
@@ -136,6 +137,7 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
   f_.set_attr(g, "tau_c", s.tau_c);
   f_.set_attr(g, "step", double(s.step));
   f_.set_attr(g, "runout", s.runout);
+  f_.set_attr(g, "front", s.front);
   f_.set_attr(g, "initial_length", s.length_initial);
   f_.set_attr(g, "initial_height", s.height_initial);
   f_.set_attr(g, "slope_deg", s.slope_deg);
@@ -246,6 +248,7 @@ snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
   s.tau_c = f.attr_double(g, "tau_c");
   s.step = long(f.attr_double(g, "step"));
   s.runout = f.attr_double(g, "runout");
+  if (f.has_attr(g, "front")) s.front = f.attr_double(g, "front");
   s.length_initial = f.attr_double(g, "initial_length");
   s.height_initial = f.attr_double(g, "initial_height");
   s.slope_deg = f.attr_double(g, "slope_deg");

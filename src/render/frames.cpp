@@ -84,6 +84,7 @@ void PngPool::submit(std::filesystem::path path, Image im) {
 }
 
 void PngPool::work() {
+  snapshot::background_priority();
   while (auto job = queue_.pop()) {
     try {
       write_png(job->path, job->image);

@@ -2,6 +2,7 @@
 // The context (OSMesa or GLFW) supplies the loader; the types and enums come from Khronos'
 // glcorearb.h, which declares no functions unless asked to.
 #pragma once
+#include <string_view>
 #include <GL/glcorearb.h>
 
 #include "render/context.hpp"  // GlProcLoader
@@ -85,5 +86,9 @@ struct Gl {
 
 // Fill every entry through `loader`; throws Error(io) naming the first missing function.
 Gl load_gl(GlProcLoader loader);
+
+// A linked program from two embedded shaders (render/assets.hpp paths, e.g.
+// "shaders/field.vert"); Error(io) with the compiler's or linker's log on failure.
+GLuint shader_program(const Gl& gl, std::string_view vert, std::string_view frag);
 
 }  // namespace runout::render

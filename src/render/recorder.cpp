@@ -33,6 +33,7 @@ void FrameRecorder::join() {
 }
 
 void FrameRecorder::run() {
+  snapshot::background_priority();
   try {
     auto ctx = opts_.make_context();
     ctx->make_current();

@@ -37,42 +37,6 @@ Layout make_layout(const snapshot::Extent& d, int width, int height, bool overla
 
 namespace {
 
-GLuint compile(const Gl& gl, GLenum type, std::string_view path) {
-  const std::string_view src = asset(path);
-  const GLuint sh = gl.CreateShader(type);
-  const GLchar* p = src.data();
-  const GLint n = GLint(src.size());
-  gl.ShaderSource(sh, 1, &p, &n);
-  gl.CompileShader(sh);
-  GLint ok = 0;
-  gl.GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    gl.GetShaderInfoLog(sh, sizeof log, nullptr, log);
-    gl.DeleteShader(sh);
-    throw io_error(std::string(path) + ": shader does not compile: " + log);
-  }
-  return sh;
-}
-
-GLuint program(const Gl& gl, std::string_view vert, std::string_view frag) {
-  const GLuint vs = compile(gl, GL_VERTEX_SHADER, vert), fs = compile(gl, GL_FRAGMENT_SHADER, frag);
-  const GLuint p = gl.CreateProgram();
-  gl.AttachShader(p, vs);
-  gl.AttachShader(p, fs);
-  gl.LinkProgram(p);
-  gl.DeleteShader(vs);
-  gl.DeleteShader(fs);
-  GLint ok = 0;
-  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
-    throw io_error(std::string(vert) + " + " + std::string(frag) + ": program does not link: " + log);
-  }
-  return p;
-}
-
 ImU32 rgba(int r, int g, int b, int a = 255) { return IM_COL32(r, g, b, a); }
 ImU32 rgba(const Rgb& c, int a = 255) { return IM_COL32(c[0], c[1], c[2], a); }
 
@@ -143,9 +107,9 @@ struct Renderer::Impl {
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw io_error("OpenGL: the offscreen framebuffer is incomplete");
 
-    field_prog = program(gl, "shaders/field.vert", "shaders/field.frag");
-    disc_prog = program(gl, "shaders/disc.vert", "shaders/disc.frag");
-    overlay_prog = program(gl, "shaders/overlay.vert", "shaders/overlay.frag");
+    field_prog = shader_program(gl, "shaders/field.vert", "shaders/field.frag");
+    disc_prog = shader_program(gl, "shaders/disc.vert", "shaders/disc.frag");
+    overlay_prog = shader_program(gl, "shaders/overlay.vert", "shaders/overlay.frag");
 
     gl.GenVertexArrays(1, &empty_vao);
 

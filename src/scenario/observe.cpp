@@ -39,7 +39,7 @@ Observer::Observer(const Config& c, const setup::Deposit& dep, const dem::Model&
   // flowing front touches intermittently)
   gap_ = std::min(c.run.contact_gap * c.grains.r_min, model.skin_si);
   res.series.file = "series.csv";
-  res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy"};
+  res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy", "front_position"};
   for (auto& e : extra_columns) res.series.columns.push_back(std::move(e));
   for (auto& e : tracker_.columns()) res.series.columns.push_back(std::move(e));
 }
@@ -54,13 +54,20 @@ void Observer::sample(dem::State& s, double t, const std::vector<double>& extra)
     if (label[i] == main)
       ke_main_ += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.5 * s.inertia[i] * s.omega[i] * s.omega[i];
   ke_main_ /= double(sizes_[main]);
-  const double lf = f.grain >= 0 ? f.position : 0.0;
+  // the front now, and the runout: the furthest the front has reached so far. A flowing
+  // front touches the main mass only intermittently, so the front now falls back and jumps
+  // ahead by several grain diameters between rows; the runout does not.
+  const double front = f.grain >= 0 ? f.position : 0.0;
+  runout_max_ = std::max(runout_max_, front);
+  front_now_ = front;
+  const double lf = runout_max_;
   res_.final_runout_si = lf;
   res_.final_runout_normalized = (lf - length_) / length_;
-  std::vector<double> row = {t, t / res_.tau_c, lf, (lf - length_) / length_, dem::kinetic_energy(s)};
+  std::vector<double> row = {t, t / res_.tau_c, lf, (lf - length_) / length_, dem::kinetic_energy(s), front};
   row.insert(row.end(), extra.begin(), extra.end());
   // the study's measurements on a snapshot of this sample (fluid fields only when wanted)
   auto snap = snapshot_at(s, t, 0);
+  snap->runout = front;  // the front region of the metrics follows the front now
   if (fields_ && tracker_.wants_fields(snap->t_tau)) fields_(snap->field);
   const std::vector<double> measured = tracker_.sample(*snap);
   row.insert(row.end(), measured.begin(), measured.end());
@@ -75,6 +82,7 @@ std::shared_ptr<snapshot::Snapshot> Observer::snapshot_at(const dem::State& s, d
   snap->t_tau = t / res_.tau_c;
   snap->tau_c = res_.tau_c;
   snap->runout = res_.final_runout_si;
+  snap->front = front_now_;
   snap->length_initial = length_;
   snap->height_initial = height_;
   snap->step = step;
@@ -161,6 +169,7 @@ void Observer::load(const Archive& a) {
   for (std::size_t k = 0; k < rows.size(); k += cols)
     res_.series.rows.emplace_back(rows.begin() + std::ptrdiff_t(k), rows.begin() + std::ptrdiff_t(k + cols));
   res_.final_runout_si = a.get_double("observer/final_runout");
+  runout_max_ = res_.final_runout_si;
   analysis::TrackerState& t = tracker_.state;
   for (auto [name, v] : {std::pair{"t_tc", &t.t_tc}, {"front_velocity", &t.front_velocity},
                          {"front_thickness", &t.front_thickness}, {"froude", &t.froude},

@@ -52,6 +52,8 @@ class Observer {
   bool submerged_;
   double length_, height_, gap_, ke_rest_;
   double ke_main_ = 0, next_frame_ = 0;
+  double runout_max_ = 0;  // the furthest front so far, m
+  double front_now_ = 0;   // the front at the last row, m
   long frames_done_ = 0;
   std::vector<std::uint16_t> layers_;
   std::vector<int> sizes_;

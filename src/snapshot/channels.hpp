@@ -15,6 +15,12 @@
 
 namespace runout::snapshot {
 
+// Lower the calling thread below the solver (nice +10; threads it starts afterwards, such as
+// llvmpipe's rasterizers, inherit it). Snapshot consumers call it so that rendering, encoding
+// and writing take the cores the solver leaves, rather than preempting one of its OpenMP
+// threads and stalling the whole team at the next barrier. Best effort: errors are ignored.
+void background_priority();
+
 template <class T>
 class LatestSlot {
  public:

@@ -5,8 +5,19 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "snapshot/channels.hpp"
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 namespace runout::snapshot {
+
+void background_priority() {
+  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+  const int now = ::getpriority(PRIO_PROCESS, tid);
+  (void)::setpriority(PRIO_PROCESS, tid, std::min(19, now + 10));
+}
 
 void Grains::resize(std::size_t n) {
   for (auto* v : {&x, &y, &r, &vx, &vy, &angle, &omega, &fx_hydro, &fy_hydro, &fy_bed}) v->resize(n);

@@ -68,7 +68,9 @@ struct Snapshot {
   double t = 0.0;           // time since the gate was removed, s
   double t_tau = 0.0;       // t / tau_c
   double tau_c = 0.0;       // sqrt(H_i / g), s
-  double runout = 0.0;      // front position L_f, m (from the back wall at x = domain.x0)
+  double runout = 0.0;      // runout L_f, m (from the back wall at x = domain.x0): the furthest
+                            // the front has reached so far
+  double front = 0.0;       // the front now, m (0: unknown; then runout stands for it)
   double length_initial = 0.0;  // initial column length L_i, m
   double height_initial = 0.0;  // initial column height H_i, m
   long step = 0;            // LBM step

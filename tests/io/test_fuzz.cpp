@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "core/config.hpp"
@@ -17,16 +18,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// splitmix64: the same mutations on every machine
+// the raw mt19937_64 sequence is fixed by the standard: the same mutations on every machine
 struct Rng {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  std::size_t below(std::size_t n) { return n ? std::size_t(next() % n) : 0; }
+  std::mt19937_64 gen;
+  std::size_t below(std::size_t n) { return n ? std::size_t(gen() % n) : 0; }
 };
 
 std::vector<std::string> lines_of(const std::string& t) {
@@ -89,7 +84,7 @@ TEST(ConfigFuzz, MutatedConfigsLoadOrFailWithAUsageError) {
     if (e.path().extension() == ".toml" && e.path().filename() != "sweep.toml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   ASSERT_GT(files.size(), 10u);
-  Rng rng{20261212};
+  Rng rng{std::mt19937_64(20261212)};
   int loaded = 0, refused = 0;
   for (const auto& f : files) {
     std::ifstream in(f);

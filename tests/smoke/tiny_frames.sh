@@ -2,7 +2,7 @@
 # configs/tiny.toml end to end: the submerged collapse with --frames --video, then checks
 # on what it wrote: summary keys, >= 10 frames per field, MP4s that ffprobe can read.
 set -euo pipefail
-runout="$1" config="$2" out="$3"
+runout="$1" config="$2" out="$3" py="${4:-python3}"
 rm -rf "$out"
 "$runout" run "$config" --out "$out" --frames --video --threads 1
 python3 - "$out" <<'PY'
@@ -34,3 +34,23 @@ rc=0; "$runout" render "$out/nothing_here" 2>/dev/null || rc=$?
 [ "$rc" = 4 ] || { echo "render of a missing run: exit $rc, want 4"; exit 1; }
 rc=0; "$runout" render "$out" --range 3 2>/dev/null || rc=$?
 [ "$rc" = 2 ] || { echo "render --range 3: exit $rc, want 2"; exit 1; }
+
+# run.xdmf is well-formed and points at datasets run.h5 has; tools/plot_run.py reads run.h5
+"$py" - "$out" <<'PY'
+import sys, xml.etree.ElementTree as ET
+import h5py
+out = sys.argv[1]
+root = ET.parse(out + "/run.xdmf").getroot()
+items = [d.text.strip() for d in root.iter("DataItem") if d.get("Format") == "HDF"]
+grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
+with h5py.File(out + "/run.h5", "r") as f:
+    for it in items:
+        name, path = it.split(":", 1)
+        assert name == "run.h5" and path in f, it
+    n = len(f["frames"])
+    assert len(f["series/t"]) == sum(1 for _ in open(out + "/series.csv")) - 1
+    assert f["config"].attrs["git_hash"]
+print(f"run.xdmf: {len(grids)} grids, {len(items)} HDF items, all in run.h5 ({n} frames)")
+PY
+"$py" "$(dirname "$0")/../../tools/plot_run.py" "$out" --out "$out/runout.png"
+[ -s "$out/runout.png" ] || { echo "plot_run.py wrote no PNG"; exit 1; }
