@@ -157,7 +157,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
       return !h5_writer || h5_writer->push(std::move(s));
     };
   auto last = std::chrono::steady_clock::now();
-  double last_tau = resume ? 0.0 : 0.0;
+  double last_tau = 0.0;
   bool first_due = true;
   hooks.checkpoint_due = [&](double t_tau) {
     if (first_due) {  // measure from the first row of this process
