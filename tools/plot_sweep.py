@@ -142,6 +142,15 @@ def fmt(x, digits=3):
 
 
 # ---------------------------------------------------------------------------- figures
+def save(fig, out, name):
+    """Lay out, write out/name as PNG, close; the path written."""
+    fig.tight_layout()
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def fig3_runout_time(cases, out):
     """Runout against t/tau_c per slope, dry and submerged, one colour per volume."""
     cs = [c for c in done(cases) if c["series"] and "runout_normalized" in c["series"]]
@@ -169,11 +178,7 @@ def fig3_runout_time(cases, out):
     for ax in list(axes.flat)[len(slopes):]:
         ax.set_visible(False)
     fig.suptitle("Runout evolution (solid: dry, dashed: submerged)")
-    fig.tight_layout()
-    path = os.path.join(out, "fig3_runout_time.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, "fig3_runout_time.png"), None
 
 
 def fig4_final_runout(cases, out):
@@ -198,11 +203,7 @@ def fig4_final_runout(cases, out):
     ax.set_title("Final runout against slope (solid: dry, dashed: submerged)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    path = os.path.join(out, "fig4_final_runout.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, "fig4_final_runout.png"), None
 
 
 def pairs(cases):
@@ -241,11 +242,7 @@ def fig5_difference(cases, thresholds, out):
     ax.set_title("Final runout, submerged minus dry (bubble size: |difference|)")
     ax.grid(alpha=0.3)
     ax.margins(0.15)
-    fig.tight_layout()
-    path = os.path.join(out, "fig5_difference.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, "fig5_difference.png"), None
 
 
 def fig_metric_vs_volume(cases, key, ylabel, title, fname, out, fluids=(True,)):
@@ -269,11 +266,7 @@ def fig_metric_vs_volume(cases, key, ylabel, title, fname, out, fluids=(True,)):
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    path = os.path.join(out, fname)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, fname), None
 
 
 def fig8_froude(cases, out):
@@ -301,11 +294,7 @@ def fig8_froude(cases, out):
     for ax in list(axes.flat)[len(slopes):]:
         ax.set_visible(False)
     fig.suptitle("Froude number of the front (submerged)")
-    fig.tight_layout()
-    path = os.path.join(out, "fig8_froude.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, "fig8_froude.png"), None
 
 
 def fig9_hydro_force(cases, out):
@@ -331,11 +320,7 @@ def fig9_hydro_force(cases, out):
     ax.set_title("Peak hydrodynamic force against free surface")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    path = os.path.join(out, "fig9_hydro_force.png")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path, None
+    return save(fig, out, "fig9_hydro_force.png"), None
 
 
 # ---------------------------------------------------------------------------- findings
