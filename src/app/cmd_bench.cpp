@@ -143,6 +143,7 @@ int bench_coupled(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2000x1000" : a.size);
   Config c = default_config({"fluid.enabled=true"});
   c.run.threads = a.threads;
+  if (a.single) c.fluid.precision = "float";
   const double mean_area = setup::mean_grain_area(c);
   // a column of aspect ratio 0.5 fits the lattice with room to collapse
   c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
@@ -172,11 +173,11 @@ int bench_coupled(const BenchArgs& a) {
   if (a.json) {
     nlohmann::json j = {{"bench", "coupled"}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
                         {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
-                        {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups}};
+                        {"precision", c.fluid.precision}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("coupled %dx%d, %ld grains, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
-                sys.domain.nx, sys.domain.ny, n, sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
+    std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
+                sys.domain.nx, sys.domain.ny, n, c.fluid.precision.c_str(), sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
     std::printf(")\n");
   }

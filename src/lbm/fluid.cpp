@@ -28,9 +28,100 @@ struct FreeDeleter {
 };
 
 // one sweep over the fluid segments; Odd selects the AA step
-template <class T, bool Odd, class C>
-void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vector<Segment>& segs, const C& col,
-           int threads) {
+// Work done right behind the sweep, row by row, while the rows it needs are still in cache.
+// An item (a disc, in the fluid) covers rows [lo, hi] and its row y reads what the sweep
+// wrote in rows y - 1 .. y + 1. Part t of the sweep (rows [row[t], row[t + 1])) does row y
+// of its own items once it has swept row y + 1; the items that need rows of two parts
+// (`shared`) are done whole once the whole sweep is.
+struct Behind {
+  struct Item {
+    int lo, hi;
+    std::int32_t id;
+    double cost;  // in node updates of the sweep
+    bool operator<(const Item& o) const { return lo != o.lo ? lo < o.lo : id < o.id; }
+  };
+  std::vector<std::size_t> seg;        // first segment of each part, and the end
+  std::vector<int> row;                // first row of each part, and ny
+  std::vector<std::vector<Item>> own;  // per part, by first row
+  std::vector<Item> shared;
+  // per part while sweeping: the next row to do, the next item to start, the items under way
+  std::vector<double> work;            // per row
+  std::vector<int> next_row;
+  std::vector<std::size_t> next_item;
+  std::vector<std::vector<Item>> active;
+
+  // Cut the rows into nt parts of about equal work: a row costs its fluid nodes, an item
+  // its cost spread over its rows (rows split by grains hold many short segments
+  // and most of the links, so equal row or segment counts would give one thread far more
+  // work than the other). Then give each item to the part that holds its rows.
+  void plan(const Geometry& geo, int nt, const std::vector<Item>& items) {
+    const std::size_t n = std::size_t(nt);
+    const int ny = geo.ny();
+    const auto& sg = geo.segments();
+    work.assign(std::size_t(ny), 0.0);
+    for (const Segment& s : sg) work[std::size_t(s.begin / geo.stride() - 1)] += double(s.end - s.begin);
+    for (const Item& it : items)
+      for (int y = it.lo; y <= it.hi; ++y) work[std::size_t(y)] += it.cost / double(it.hi - it.lo + 1);
+    double total = 0;
+    for (double v : work) total += v;
+    row.assign(n + 1, ny);
+    row[0] = 0;
+    double sum = 0;
+    std::size_t t = 1;
+    for (int y = 0; y < ny && t < n; ++y) {
+      while (t < n && sum >= total * double(t) / double(n)) row[t++] = y;
+      sum += work[std::size_t(y)];
+    }
+    seg.resize(n + 1);
+    for (std::size_t k = 0; k <= n; ++k) {
+      const std::int64_t first = geo.index(-1, row[k]);  // the row's ghost node: before its segments
+      seg[k] = k == n ? sg.size()
+                      : std::size_t(std::lower_bound(sg.begin(), sg.end(), first,
+                                                     [](const Segment& s, std::int64_t v) { return s.begin < v; }) - sg.begin());
+    }
+    own.resize(n);
+    active.resize(n);
+    next_row.assign(row.begin(), row.end() - 1);
+    next_item.assign(n, 0);
+    for (auto& o : own) o.clear();
+    for (auto& a : active) a.clear();
+    shared.clear();
+    for (const Item& it : items) add(it);
+    for (auto& o : own) std::sort(o.begin(), o.end());
+  }
+  // an item goes to the part whose rows hold rows lo - 1 .. hi + 1 (inside the domain)
+  void add(const Item& it) {
+    for (std::size_t t = 0; t < own.size(); ++t)
+      if (it.lo - 1 >= row[t] - (t == 0) && it.hi + 1 < row[t + 1] + (t + 1 == own.size())) {
+        own[t].push_back(it);
+        return;
+      }
+    shared.push_back(it);
+  }
+  // part t has swept every row below y: do rows up to y - 2 of its items
+  template <class Fn>
+  void reach(std::size_t t, int y, const Fn& fn) {
+    int& r = next_row[t];
+    if (r > y - 2) return;
+    const auto& o = own[t];
+    auto& a = active[t];
+    std::size_t& k = next_item[t];
+    for (; r <= y - 2; ++r) {
+      fn.prefetch(r + 3);
+      while (k < o.size() && o[k].lo <= r) a.push_back(o[k++]);
+      std::size_t keep = 0;
+      for (std::size_t m = 0; m < a.size(); ++m) {
+        fn(a[m].id, r);
+        if (a[m].hi > r) a[keep++] = a[m];
+      }
+      a.resize(keep);
+    }
+  }
+};
+
+template <class T, bool Odd, class C, class After>
+void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
+           Behind& behind, const After& after) {
   T* const f0 = f[0];
   T* const f1 = f[1];
   T* const f2 = f[2];
@@ -42,13 +133,20 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vecto
   T* const f8 = f[8];
   const std::int64_t o1 = off[1], o2 = off[2], o3 = off[3], o4 = off[4], o5 = off[5], o6 = off[6], o7 = off[7],
                      o8 = off[8];
-  const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
-  const Segment* sg = segs.data();
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t s = 0; s < nseg; ++s) {
+  const Segment* sg = geo.segments().data();
+  const std::int64_t stride = geo.stride();
+  const int parts = int(behind.own.size());
+#pragma omp parallel num_threads(threads)
+  {
+  // each part a contiguous run of rows holding its share of the nodes (one part a thread,
+  // unless the team is smaller than asked for)
+  for (int t = omp_get_thread_num(); t < parts; t += omp_get_num_threads()) {
+  const std::size_t s1 = behind.seg[std::size_t(t) + 1];
+  for (std::size_t s = behind.seg[std::size_t(t)]; s < s1; ++s) {
+    const std::int64_t b = sg[s].begin, e = sg[s].end;
+    behind.reach(std::size_t(t), int(b / stride - 1), after);
     // a private copy: its fields cannot alias the distributions, so they stay in registers
     const C c = col;
-    const std::int64_t b = sg[s].begin, e = sg[s].end;
 #pragma GCC ivdep
     for (std::int64_t i = b; i < e; ++i) {
       T g[Q];
@@ -100,6 +198,18 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const std::vecto
       }
     }
   }
+  behind.reach(std::size_t(t), behind.row[std::size_t(t) + 1] + 1, after);
+  }
+  if (!behind.shared.empty()) {
+#pragma omp barrier
+    const std::int64_t ns = std::int64_t(behind.shared.size());
+#pragma omp for schedule(dynamic, 8)
+    for (std::int64_t k = 0; k < ns; ++k) {
+      const Behind::Item& it = behind.shared[std::size_t(k)];
+      for (int y = it.lo; y <= it.hi; ++y) after(it.id, y);
+    }
+  }
+  }
 }
 
 // density and momentum of the nine (shifted) populations get(0..8)
@@ -138,6 +248,7 @@ class FluidT final : public Fluid {
   void step(long n) override {
     for (long s = 0; s < n; ++s) {
       const bool odd = (steps_ & 1) != 0;
+      plan_behind();
       dispatch(odd);
       if (!psm_.empty()) psm_sweep(odd);
       boundary_pass(odd);
@@ -293,7 +404,6 @@ class FluidT final : public Fluid {
       if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
-      build_disc_links();
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
     disc_forces_.resize(discs_.size());
@@ -340,7 +450,7 @@ class FluidT final : public Fluid {
       const std::int32_t id = std::int32_t(n);
       // near the edge only (|dist - r| < 1.5), unless the disc is new
       const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0, hi = d.r + 1.5;
-      for_box(d, 1, [&](std::int64_t p, double dist2) {
+      for_ring(d, lo, hi, [&](std::int64_t p, double dist2) {
         if (dist2 < lo * lo || dist2 > hi * hi) return;
         const bool inside = dist2 < d.r * d.r;
         if (owner_[p] == id && !inside) {
@@ -356,7 +466,7 @@ class FluidT final : public Fluid {
     geo_.refresh();
     discs_ = discs;
     refill(uncovered);
-    build_disc_links();
+    disc_forces_.assign(discs_.size(), DiscForce{});
   }
 
   const std::vector<DiscForce>& disc_forces() const override { return disc_forces_; }
@@ -461,54 +571,140 @@ class FluidT final : public Fluid {
     }
   }
 
-  // links from fluid nodes into the discs, with the wall distance q along the link; each
-  // thread builds (and the pass later walks) the links of a contiguous range of discs
-  void build_disc_links() {
-    const std::int64_t nd = static_cast<std::int64_t>(discs_.size());
-    const int nt = std::max(1, std::min<int>(p_.threads, int(nd / 64) + 1));
-    parts_.resize(std::size_t(nt));
-#pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num();
-      LinkPart& part = parts_[std::size_t(t)];
-      part.disc0 = nd * t / nt;
-      const std::int64_t n1 = nd * (t + 1) / nt;
-      part.links.clear();  // keeps its capacity: no allocation once the run has settled
-      part.begin.clear();
-      const std::int64_t stride = geo_.stride();
-      for (std::int64_t n = part.disc0; n < n1; ++n) {
-        part.begin.push_back(std::int64_t(part.links.size()));
-        const Disc& d = discs_[n];
-        const std::int32_t id = std::int32_t(n);
-        const double hi = d.r + 1.5;
-        for_box(d, 1, [&](std::int64_t p, double dist2) {
-          if (dist2 > hi * hi || !geo_.is_fluid(p)) return;
-          const double ddx = double(p % stride - 1) - d.x, ddy = double(p / stride - 1) - d.y;
-          for (int i = 1; i < Q; ++i) {
-            if (owner_[p + off_[i]] != id) continue;
-            // first crossing of x + t c_i with the circle, t in (0, 1]
-            const double a = cx[i] * cx[i] + cy[i] * cy[i], b = 2 * (ddx * cx[i] + ddy * cy[i]);
-            const double c = ddx * ddx + ddy * ddy - d.r * d.r;
-            const double disc = std::max(0.0, b * b - 4 * a * c);
-            const double q = std::clamp((-b - std::sqrt(disc)) / (2 * a), 1e-6, 1.0);
-            const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
-            DiscLink l;
-            l.node = p;
-            l.dir = std::uint8_t(i);
-            l.has_second = geo_.is_fluid(p - off_[i]);
-            l.q = float(q);
-            l.uwx = float(d.ux - d.omega * by);
-            l.uwy = float(d.uy + d.omega * bx);
-            l.bx = float(bx);
-            l.by = float(by);
-            part.links.push_back(l);
-          }
-        });
-      }
-      part.begin.push_back(std::int64_t(part.links.size()));
-    }
-    disc_forces_.assign(discs_.size(), DiscForce{});
+  // call fn(padded index, squared distance to the centre) for the domain nodes whose distance
+  // to the disc's centre may lie in [lo, hi] (a few outside it too: fn filters exactly); rows
+  // beyond hi and the part of a row inside lo are skipped without a test
+  std::pair<int, int> ring_rows(const Disc& d, double hi) const {
+    return {std::max(0, int(std::floor(d.y - hi))), std::min(geo_.ny() - 1, int(std::ceil(d.y + hi)))};
   }
+  template <class Fn>
+  void for_ring(const Disc& d, double lo, double hi, Fn&& fn) const {
+    const auto [y0, y1] = ring_rows(d, hi);
+    for (int y = y0; y <= y1; ++y) ring_row(d, lo, hi, y, fn);
+  }
+  // the part of for_ring in row y
+  template <class Fn>
+  void ring_row(const Disc& d, double lo, double hi, int y, Fn&& fn) const {
+    const double ddy = y - d.y, rest = hi * hi - ddy * ddy;
+    if (rest < 0) return;
+    const double wo = std::sqrt(rest) + 1e-9;
+    const int x0 = std::max(0, int(std::floor(d.x - wo))), x1 = std::min(geo_.nx() - 1, int(std::ceil(d.x + wo)));
+    // skipped: |x - d.x| < wi, strictly inside lo (the 1e-9 keeps rounding on the safe side)
+    int s0 = x1 + 1, s1 = x1;
+    const double lo2 = lo > 0 ? lo * lo : 0.0;
+    if (lo2 - ddy * ddy > 0) {
+      const double wi = std::sqrt(lo2 - ddy * ddy) - 1e-9;
+      s0 = int(std::floor(d.x - wi)) + 1;
+      s1 = int(std::ceil(d.x + wi)) - 1;
+    }
+    const std::int64_t row = geo_.index(0, y);
+    for (int x = x0; x <= x1; ++x) {
+      if (x == s0 && s1 >= s0) {
+        x = s1;
+        continue;
+      }
+      const double ddx = x - d.x;
+      fn(row + x, ddx * ddx + ddy * ddy);
+    }
+  }
+
+  // The interpolated bounce-back of disc n in row y after the sweep of parity Odd, link by
+  // link as they are found: each fluid node of the row within r + 1.5 of the centre, each
+  // direction into a node the disc owns; the momentum exchanged is added to the disc's force
+  // (zeroed by plan_behind; a disc's rows are done in order, so its sum is the same whatever
+  // thread does it). The wall distance q and the wall velocity come from the disc as set_discs
+  // left it. No fluid node lies deeper than r - 1.5 inside a disc (set_discs covers that ring;
+  // another grain's circle cannot reach deeper before the overlap check stops the run), so
+  // the ring is enough.
+  template <bool Odd>
+  void disc_row(std::size_t n, int y) {
+    const Disc d = discs_[n];
+    const std::int32_t id = std::int32_t(n);
+    const double hi = d.r + 1.5, r2 = d.r * d.r, ddy = y - d.y;
+    const std::int64_t row = geo_.index(0, y);
+    const Node* type = geo_.types().data();
+    const std::int32_t* owner = owner_.data();
+    // 1. the row's links, found without branching on the data: a node's direction is kept
+    //    when the node is fluid and its neighbour that way belongs to this disc
+    constexpr int kMax = 256;
+    std::int32_t lx[kMax];
+    std::uint8_t ldir[kMax];
+    int nl = 0;
+    DiscForce sum = disc_forces_[n];
+    const auto flush = [&] {
+      // 2. the bounce-back of each link, with the branches of Bouzidi's rule as selects
+      for (int k = 0; k < nl; ++k) {
+        const int i = ldir[k], j = opp[i];
+        const std::int64_t p = row + lx[k];
+        const double ddx = lx[k] - d.x;
+        // first crossing of x + t c_i with the circle, t in (0, 1]
+        const double b = 2 * (ddx * cx[i] + ddy * cy[i]), c = ddx * ddx + ddy * ddy - r2;
+        const double disc = std::max(0.0, b * b - 4 * len2[i] * c);
+        const double q = std::clamp((-b - std::sqrt(disc)) * half_len2_inv[i], 1e-6, 1.0);
+        const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
+        const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
+        const double fi = post<Odd>(i, p), fj = post<Odd>(j, p), fb = post<Odd>(i, p - off_[i]);
+        const bool second = type[p - off_[i]] == Node::fluid;
+        // moving-wall term with the reference density (Ladd 1994)
+        const double cu6 = 6.0 * w[i] * (cx[i] * uwx + cy[i] * uwy);
+        // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
+        const double q2 = 2 * q;
+        const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
+        const double g_near = second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
+        const double g = q >= 0.5 ? g_far : g_near;
+        const T value = T(g);
+        if (Odd) f_[j][p] = value;
+        else f_[i][p + off_[i]] = value;
+        // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
+        // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
+        // disc or a wall (where its surface has no links) feels the excess pressure only, not
+        // the lattice's reference pressure rho_0 c_s^2 on its open side
+        const double fo = fi, fin = double(value);
+        const double fx = (fo + fin) * cx[i] - (fo - fin) * uwx;
+        const double fy = (fo + fin) * cy[i] - (fo - fin) * uwy;
+        sum.fx += fx;
+        sum.fy += fy;
+        sum.torque += bx * fy - by * fx;
+      }
+      nl = 0;
+    };
+    ring_row(d, d.r - 1.5, hi, y, [&](std::int64_t p, double dist2) {
+      if (nl > kMax - Q) flush();
+      const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
+      const std::int32_t x = std::int32_t(p - row);
+      for (int i = 1; i < Q; ++i) {
+        lx[nl] = x;
+        ldir[nl] = std::uint8_t(i);
+        nl += int(near & (owner[p + off_[i]] == id));
+      }
+    });
+    flush();
+    disc_forces_[n] = sum;
+  }
+
+  // post-collision population k of node i after the sweep of parity Odd
+  template <bool Odd>
+  T post(int k, std::int64_t i) const {
+    return Odd ? f_[k][i + off_[k]] : f_[opp[k]][i];
+  }
+  static constexpr double len2[Q] = {0, 1, 1, 1, 1, 2, 2, 2, 2};         // |c_i|^2
+  static constexpr double half_len2_inv[Q] = {0, 0.5, 0.5, 0.5, 0.5, 0.25, 0.25, 0.25, 0.25};  // 1 / (2 |c_i|^2)
+
+  // what the sweep does behind itself: a row of a disc's links, and a look ahead at the rows
+  // of the solid map those will read (not touched by the sweep, so not in cache)
+  template <bool Odd>
+  struct DiscRows {
+    FluidT* f;
+    void operator()(std::int32_t n, int y) const { f->template disc_row<Odd>(std::size_t(n), y); }
+    void prefetch(int y) const {
+      if (y < 0 || y >= f->geo_.ny()) return;
+      const std::int64_t row = f->geo_.index(0, y), n = f->geo_.nx();
+      const std::int32_t* o = f->owner_.data() + row;
+      for (std::int64_t x = 0; x < n; x += 16) __builtin_prefetch(o + x);
+      const Node* ty = f->geo_.types().data() + row;
+      for (std::int64_t x = 0; x < n; x += 64) __builtin_prefetch(ty + x);
+    }
+  };
 
   // nodes a disc has left: equilibrium at the disc's wall velocity plus the non-equilibrium
   // part of the fluid neighbour furthest from the disc
@@ -563,8 +759,8 @@ class FluidT final : public Fluid {
     c.s_eps = T(p_.mrt_s_eps);
     c.fx = T(p_.force_x);
     c.fy = T(p_.force_y);
-    if (odd) sweep<T, true>(f_.data(), off_, geo_.segments(), c, p_.threads);
-    else sweep<T, false>(f_.data(), off_, geo_.segments(), c, p_.threads);
+    if (odd) sweep<T, true>(f_.data(), off_, geo_, c, p_.threads, behind_, DiscRows<true>{this});
+    else sweep<T, false>(f_.data(), off_, geo_, c, p_.threads, behind_, DiscRows<false>{this});
   }
 
   template <Op O>
@@ -627,63 +823,30 @@ class FluidT final : public Fluid {
       if (odd) f_[j][x] = value;
       else f_[i][x + off_[i]] = value;
     }
-    if (discs_.empty()) return;
-    // disc by disc: its links in order, its force summed as it goes (the same whatever the
-    // thread count, since a disc's links do not depend on how the discs are shared out)
-    const int np = int(parts_.size());
-#pragma omp parallel for schedule(static) num_threads(np)
-    for (int t = 0; t < np; ++t) {
-    const LinkPart& part = parts_[std::size_t(t)];
-    const std::int64_t nd = static_cast<std::int64_t>(part.begin.size()) - 1;
-    for (std::int64_t k = 0; k < nd; ++k) {
-      double fx_sum = 0, fy_sum = 0, t_sum = 0;
-      for (std::int64_t l = part.begin[k]; l < part.begin[k + 1]; ++l) {
-        const DiscLink& L = part.links[l];
-        const int i = L.dir, j = opp[i];
-        const std::int64_t x = L.node;
-        const double fi = post(i, x), q = L.q;
-        // moving-wall term with the reference density (Ladd 1994)
-        const double cu3 = 3.0 * w[i] * (cx[i] * L.uwx + cy[i] * L.uwy);
-        // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
-        double g;
-        if (q >= 0.5) g = fi / (2 * q) + (2 * q - 1) / (2 * q) * double(post(j, x)) - cu3 / q;
-        else if (L.has_second) g = 2 * q * fi + (1 - 2 * q) * double(post(i, x - off_[i])) - 2 * cu3;
-        else g = fi - 2 * cu3;
-        const T value = T(g);
-        if (odd) f_[j][x] = value;
-        else f_[i][x + off_[i]] = value;
-        // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
-        // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
-        // disc or a wall (where its surface has no links) feels the excess pressure only, not
-        // the lattice's reference pressure rho_0 c_s^2 on its open side
-        const double fo = fi, fin = double(value);
-        const double fx = (fo + fin) * cx[i] - (fo - fin) * L.uwx;
-        const double fy = (fo + fin) * cy[i] - (fo - fin) * L.uwy;
-        fx_sum += fx;
-        fy_sum += fy;
-        t_sum += L.bx * fy - L.by * fx;
-      }
-      disc_forces_[part.disc0 + k] = {fx_sum, fy_sum, t_sum};
-    }
-    }
   }
 
-  struct DiscLink {
-    std::int64_t node;    // fluid node
-    std::uint8_t dir;     // from the fluid node into the disc
-    bool has_second;      // the node behind it (x - c_i) is fluid
-    float q;              // wall distance along the link, in (0, 1]
-    float uwx, uwy;       // wall velocity at the crossing point
-    float bx, by;         // crossing point relative to the disc centre
-  };
+  // The discs' links are done by the sweep, right behind it (disc_links, Behind): disc by
+  // disc, each disc's links in a fixed order by one thread, so the forces are the same
+  // whatever the thread count. No two links write the same value, and none writes one that
+  // the sweep or another link reads: each writes the slot its node reads from the disc next
+  // step, a slot only the covered node would touch.
+  void plan_behind() {
+    items_.clear();
+    if (!p_.psm) {  // PSM has no links; its sweep gives the forces
+      disc_forces_.assign(discs_.size(), DiscForce{});
+      for (std::size_t n = 0; n < discs_.size(); ++n) {
+        const auto [y0, y1] = ring_rows(discs_[n], discs_[n].r + 1.5);
+        // a disc of radius r has about 18 r links, each costing about as much as 2.5 node
+        // updates of the sweep (both measured on 2000 x 1000 with 5,000 grains)
+        items_.push_back({y0, y1, std::int32_t(n), 45.0 * discs_[n].r});
+      }
+    }
+    behind_.plan(geo_, std::max(1, p_.threads), items_);
+  }
+  std::vector<Behind::Item> items_;
+
   std::vector<Disc> discs_;
-  // the links of a contiguous range of discs, from disc0 on
-  struct LinkPart {
-    std::int64_t disc0 = 0;
-    std::vector<DiscLink> links;      // grouped by disc
-    std::vector<std::int64_t> begin;  // first link of each disc, and the end
-  };
-  std::vector<LinkPart> parts_;
+  Behind behind_;
   struct PsmNode {
     std::int64_t node;
     std::int32_t disc;
