@@ -1,6 +1,7 @@
 #include "lbm/fluid.hpp"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -429,45 +430,131 @@ class FluidT final : public Fluid {
       return;
     }
     if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
-    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
-    // incremental when every disc is still there and moved less than a cell: only the nodes
-    // near its edge can change; otherwise uncover everything and start over
+    // incremental when every disc is still there and moved less than a cell along each axis:
+    // only the nodes within 1.5 cells of its edge can change; otherwise start over
     bool incremental = discs.size() == discs_.size();
     for (std::size_t n = 0; incremental && n < discs.size(); ++n)
       incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
                     std::abs(discs[n].r - discs_[n].r) < 0.5;
-    if (!incremental) {
-      for (std::size_t n = 0; n < discs_.size(); ++n)
-        for_box(discs_[n], 1, [&](std::int64_t p, double) {
-          if (owner_[p] != std::int32_t(n)) return;
-          owner_[p] = -1;
-          geo_.set_covered(p, false);
-          uncovered.emplace_back(p, std::int32_t(n));
+    // Three phases, the first two in parallel over the discs. The result does not depend on
+    // the thread count: a disc writes only the nodes it owns in phase 1, and a node two discs
+    // claim in phase 2 goes to the lower index.
+    const int nt = std::max(1, p_.threads);
+    if (!incremental) edge_.assign(discs.size(), Edge{});
+    scan_.resize(discs.size());
+    gone_.resize(std::size_t(nt));
+    claimed_.resize(std::size_t(nt));
+    const auto owner = [this](std::int64_t p) { return std::atomic_ref<std::int32_t>(owner_[std::size_t(p)]); };
+    const std::int64_t n_old = std::int64_t(discs_.size()), n_new = std::int64_t(discs.size());
+#pragma omp parallel num_threads(nt)
+    {
+      auto& gone = gone_[std::size_t(omp_get_thread_num())];
+      auto& claimed = claimed_[std::size_t(omp_get_thread_num())];
+      gone.clear();
+      claimed.clear();
+      // 1. each disc gives up the nodes it owns and no longer covers (all of them when
+      //    starting over)
+#pragma omp for schedule(static, 32)
+      for (std::int64_t n = 0; n < n_old; ++n) {
+        const std::int32_t id = std::int32_t(n);
+        // the solid map is large and was last touched a step ago: fetch the next discs' rings
+        if (incremental && n + 2 < n_new) prefetch_ring(discs[std::size_t(n + 2)]);
+        const auto give_up = [&](std::int64_t p) {
+          if (owner(p).load(std::memory_order_relaxed) != id) return;
+          owner(p).store(-1, std::memory_order_relaxed);
+          gone.emplace_back(p, id);
+        };
+        if (!incremental) {
+          for_box(discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p); });
+          continue;
+        }
+        const Disc& d = discs[std::size_t(n)];
+        scan_[std::size_t(n)] = !unchanged(edge_[std::size_t(n)], d);
+        if (!scan_[std::size_t(n)]) continue;
+        const double hi = d.r + 1.5;
+        double margin = 1.0;
+        for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
+          if (dist2 < d.r * d.r || dist2 > hi * hi) return;
+          give_up(p);
+          margin = std::min(margin, std::sqrt(dist2) - d.r);
         });
+        edge_[std::size_t(n)] = {d.x, d.y, d.r, margin};
+      }
+      // 2. each disc claims the free nodes it now covers (all of them when new); a claim is
+      //    marked -2 - id until phase 3, and a lower index takes over a higher one's claim
+#pragma omp for schedule(static, 32)  // as phase 1: a thread finds its discs' rings in its cache
+      for (std::int64_t n = 0; n < n_new; ++n) {
+        const Disc& d = discs[std::size_t(n)];
+        const std::int32_t id = std::int32_t(n), mark = -2 - id;
+        if (incremental && !scan_[std::size_t(n)]) continue;  // skipped in phase 1 too
+        const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0;
+        double margin = incremental ? edge_[std::size_t(n)].margin : 0.0;
+        for_ring(d, lo, d.r, [&](std::int64_t p, double dist2) {
+          if (dist2 < lo * lo || dist2 >= d.r * d.r) return;
+          margin = std::min(margin, d.r - std::sqrt(dist2));
+          const Node type = geo_.type_at(p);
+          if (type != Node::fluid && type != Node::object) return;  // walls stay walls
+          std::int32_t cur = owner(p).load(std::memory_order_relaxed);
+          while ((cur == -1 || cur < mark) && !owner(p).compare_exchange_weak(cur, mark, std::memory_order_relaxed)) {
+          }
+          if (cur == -1 || cur < mark) claimed.push_back(p);
+        });
+        edge_[std::size_t(n)] = {d.x, d.y, d.r, margin};
+      }
     }
-    for (std::size_t n = 0; n < discs.size(); ++n) {
-      const Disc& d = discs[n];
-      const std::int32_t id = std::int32_t(n);
-      // near the edge only (|dist - r| < 1.5), unless the disc is new
-      const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0, hi = d.r + 1.5;
-      for_ring(d, lo, hi, [&](std::int64_t p, double dist2) {
-        if (dist2 < lo * lo || dist2 > hi * hi) return;
-        const bool inside = dist2 < d.r * d.r;
-        if (owner_[p] == id && !inside) {
-          owner_[p] = -1;
+    // 3. the node types follow the owners; nodes given up and not claimed again are refilled
+    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
+    for (const auto& gone : gone_)
+      for (const auto& [p, id] : gone)
+        if (owner_[std::size_t(p)] == -1) {
           geo_.set_covered(p, false);
           uncovered.emplace_back(p, id);
-        } else if (inside && owner_[p] < 0 && geo_.type_at(p) == Node::fluid) {
-          owner_[p] = id;
-          geo_.set_covered(p, true);
         }
-      });
-    }
-    geo_.refresh();
+    for (const auto& claimed : claimed_)
+      for (const std::int64_t p : claimed) {
+        std::int32_t& o = owner_[std::size_t(p)];
+        if (o > -2) continue;  // done already (two claims of the same node)
+        o = -2 - o;
+        if (geo_.type_at(p) != Node::object) geo_.set_covered(p, true);
+      }
+    geo_.refresh(nt);
     discs_ = discs;
     refill(uncovered);
     disc_forces_.assign(discs_.size(), DiscForce{});
   }
+  // Where each disc was when its edge was last scanned, and the distance from that edge to
+  // the nearest node within 1.5 cells of it (at most 1): while the disc stays closer than
+  // that to where it was (and keeps its radius), no node can have crossed its edge, so
+  // phases 1 and 2 of set_discs skip it. Most grains barely move from one step to the next.
+  struct Edge {
+    double x = 0, y = 0, r = -1, margin = 0;
+  };
+  std::vector<Edge> edge_;
+  std::vector<char> scan_;  // per disc: set_discs scans it this time
+  // true when a disc at d covers the nodes it covered at the scan that left e
+  static bool unchanged(const Edge& e, const Disc& d) {
+    const double move2 = (d.x - e.x) * (d.x - e.x) + (d.y - e.y) * (d.y - e.y), m = e.margin - 1e-9;
+    return d.r == e.r && m > 0 && move2 < m * m;
+  }
+  // ask for the cache lines of the solid map and the node types along the disc's edge
+  void prefetch_ring(const Disc& d) const {
+    const double hi = d.r + 1.5;
+    const auto [y0, y1] = ring_rows(d, hi);
+    const int nx = geo_.nx();
+    for (int y = y0; y <= y1; ++y) {
+      const double rest = hi * hi - (y - d.y) * (y - d.y);
+      if (rest < 0) continue;
+      const double wo = std::sqrt(rest);
+      const std::int64_t row = geo_.index(0, y);
+      for (const int x : {std::max(0, int(d.x - wo)), std::min(nx - 1, int(d.x + wo))}) {
+        __builtin_prefetch(owner_.data() + row + x);
+        __builtin_prefetch(geo_.types().data() + row + x);
+      }
+    }
+  }
+  // per thread: nodes given up (node, disc) and nodes claimed in set_discs
+  std::vector<std::vector<std::pair<std::int64_t, std::int32_t>>> gone_;
+  std::vector<std::vector<std::int64_t>> claimed_;
 
   const std::vector<DiscForce>& disc_forces() const override { return disc_forces_; }
 

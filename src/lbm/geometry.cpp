@@ -101,8 +101,10 @@ bool Geometry::restore_covered(const std::vector<Node>& types) {
   return true;
 }
 
-void Geometry::refresh() {
+void Geometry::refresh(int threads) {
   if (!dirty_) return;
+  // rows are segmented independently of each other
+#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads))
   for (int y = 0; y < ny_; ++y)
     if (dirty_rows_[y]) {
       segment_row(y);

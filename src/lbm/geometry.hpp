@@ -70,8 +70,8 @@ class Geometry {
   void set_covered(std::int64_t padded, bool covered);
   // the same for a partially covered node (Node::partial) and back to fluid
   void set_partial(std::int64_t padded, bool partial);
-  // re-segment the rows touched by set_covered
-  void refresh();
+  // re-segment the rows touched by set_covered (on up to `threads` OpenMP threads)
+  void refresh(int threads = 1);
   // every node type, padded (a checkpoint saves it)
   const std::vector<Node>& types() const { return types_; }
   // put back node types saved from a geometry built the same way; only what set_covered and
