@@ -28,7 +28,6 @@ struct FreeDeleter {
   void operator()(void* p) const { std::free(p); }
 };
 
-// one sweep over the fluid segments; Odd selects the AA step
 // Work done right behind the sweep, row by row, while the rows it needs are still in cache.
 // An item (a disc, in the fluid) covers rows [lo, hi] and its row y reads what the sweep
 // wrote in rows y - 1 .. y + 1. Part t of the sweep (rows [row[t], row[t + 1])) does row y
@@ -38,40 +37,51 @@ struct Behind {
   struct Item {
     int lo, hi;
     std::int32_t id;
-    double cost;  // in node updates of the sweep
+    double work;  // in units of its own kind (a disc: its expected number of links)
     bool operator<(const Item& o) const { return lo != o.lo ? lo < o.lo : id < o.id; }
   };
   std::vector<std::size_t> seg;        // first segment of each part, and the end
   std::vector<int> row;                // first row of each part, and ny
   std::vector<std::vector<Item>> own;  // per part, by first row
   std::vector<Item> shared;
+  std::vector<double> nodes, items;    // per row: fluid nodes, item work
   // per part while sweeping: the next row to do, the next item to start, the items under way
-  std::vector<double> work;            // per row
   std::vector<int> next_row;
   std::vector<std::size_t> next_item;
   std::vector<std::vector<Item>> active;
+  // per part: its fluid nodes, its item work, and the seconds the last sweep spent on it
+  std::vector<double> part_nodes, part_items, seconds;
+  // the cost of a unit of item work in node updates, learnt from the measured times
+  double item_cost = 2.5;
 
-  // Cut the rows into nt parts of about equal work: a row costs its fluid nodes, an item
-  // its cost spread over its rows (rows split by grains hold many short segments
-  // and most of the links, so equal row or segment counts would give one thread far more
-  // work than the other). Then give each item to the part that holds its rows.
-  void plan(const Geometry& geo, int nt, const std::vector<Item>& items) {
+  // Cut the rows into nt parts of about equal cost: a row costs its fluid nodes plus
+  // item_cost times the work of the items over it (rows through the column hold many short
+  // segments and most of the links, so equal row or segment counts would give one thread far
+  // more to do than the other). Then give each item to the part that holds its rows. The
+  // cut only decides which thread does what: the results do not depend on it.
+  void plan(const Geometry& geo, int nt, const std::vector<Item>& list) {
+    learn();
     const std::size_t n = std::size_t(nt);
     const int ny = geo.ny();
     const auto& sg = geo.segments();
-    work.assign(std::size_t(ny), 0.0);
-    for (const Segment& s : sg) work[std::size_t(s.begin / geo.stride() - 1)] += double(s.end - s.begin);
-    for (const Item& it : items)
-      for (int y = it.lo; y <= it.hi; ++y) work[std::size_t(y)] += it.cost / double(it.hi - it.lo + 1);
+    nodes.assign(std::size_t(ny), 0.0);
+    items.assign(std::size_t(ny), 0.0);
+    for (const Segment& s : sg) nodes[std::size_t(s.begin / geo.stride() - 1)] += double(s.end - s.begin);
+    for (const Item& it : list)
+      for (int y = it.lo; y <= it.hi; ++y) items[std::size_t(y)] += it.work / double(it.hi - it.lo + 1);
     double total = 0;
-    for (double v : work) total += v;
+    for (int y = 0; y < ny; ++y) total += nodes[std::size_t(y)] + item_cost * items[std::size_t(y)];
     row.assign(n + 1, ny);
     row[0] = 0;
+    part_nodes.assign(n, 0.0);
+    part_items.assign(n, 0.0);
     double sum = 0;
     std::size_t t = 1;
-    for (int y = 0; y < ny && t < n; ++y) {
+    for (int y = 0; y < ny; ++y) {
       while (t < n && sum >= total * double(t) / double(n)) row[t++] = y;
-      sum += work[std::size_t(y)];
+      sum += nodes[std::size_t(y)] + item_cost * items[std::size_t(y)];
+      part_nodes[t - 1] += nodes[std::size_t(y)];
+      part_items[t - 1] += items[std::size_t(y)];
     }
     seg.resize(n + 1);
     for (std::size_t k = 0; k <= n; ++k) {
@@ -84,11 +94,32 @@ struct Behind {
     active.resize(n);
     next_row.assign(row.begin(), row.end() - 1);
     next_item.assign(n, 0);
+    seconds.assign(n, 0.0);
     for (auto& o : own) o.clear();
     for (auto& a : active) a.clear();
     shared.clear();
-    for (const Item& it : items) add(it);
+    for (const Item& it : list) add(it);
     for (auto& o : own) std::sort(o.begin(), o.end());
+  }
+  // Fit seconds = a nodes + b items over the parts of the last sweep (least squares) and
+  // move item_cost a fifth of the way to b / a; nothing when the fit is ill-posed (one part,
+  // no items, a thread preempted into a negative cost).
+  void learn() {
+    const std::size_t n = seconds.size();
+    if (n < 2 || part_nodes.size() != n) return;
+    double nn = 0, ni = 0, ii = 0, nt = 0, it = 0;
+    for (std::size_t p = 0; p < n; ++p) {
+      nn += part_nodes[p] * part_nodes[p];
+      ni += part_nodes[p] * part_items[p];
+      ii += part_items[p] * part_items[p];
+      nt += part_nodes[p] * seconds[p];
+      it += part_items[p] * seconds[p];
+    }
+    const double det = nn * ii - ni * ni;
+    if (!(det > 1e-6 * nn * ii)) return;
+    const double a = (nt * ii - it * ni) / det, b = (nn * it - ni * nt) / det;
+    if (!(a > 0 && b > 0)) return;
+    item_cost = std::clamp(0.8 * item_cost + 0.2 * (b / a), 0.25, 100.0);
   }
   // an item goes to the part whose rows hold rows lo - 1 .. hi + 1 (inside the domain)
   void add(const Item& it) {
@@ -120,6 +151,8 @@ struct Behind {
   }
 };
 
+// one sweep over the fluid segments (Odd selects the AA step), each part of `behind` by one
+// thread, with the part's items done row by row behind it (after(id, row))
 template <class T, bool Odd, class C, class After>
 void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
            Behind& behind, const After& after) {
@@ -142,6 +175,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
   // each part a contiguous run of rows holding its share of the nodes (one part a thread,
   // unless the team is smaller than asked for)
   for (int t = omp_get_thread_num(); t < parts; t += omp_get_num_threads()) {
+  const double start = omp_get_wtime();
   const std::size_t s1 = behind.seg[std::size_t(t) + 1];
   for (std::size_t s = behind.seg[std::size_t(t)]; s < s1; ++s) {
     const std::int64_t b = sg[s].begin, e = sg[s].end;
@@ -200,6 +234,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     }
   }
   behind.reach(std::size_t(t), behind.row[std::size_t(t) + 1] + 1, after);
+  behind.seconds[std::size_t(t)] = omp_get_wtime() - start;
   }
   if (!behind.shared.empty()) {
 #pragma omp barrier
@@ -923,9 +958,8 @@ class FluidT final : public Fluid {
       disc_forces_.assign(discs_.size(), DiscForce{});
       for (std::size_t n = 0; n < discs_.size(); ++n) {
         const auto [y0, y1] = ring_rows(discs_[n], discs_[n].r + 1.5);
-        // a disc of radius r has about 18 r links, each costing about as much as 2.5 node
-        // updates of the sweep (both measured on 2000 x 1000 with 5,000 grains)
-        items_.push_back({y0, y1, std::int32_t(n), 45.0 * discs_[n].r});
+        // a disc of radius r has about 18 r links (measured)
+        items_.push_back({y0, y1, std::int32_t(n), 18.0 * discs_[n].r});
       }
     }
     behind_.plan(geo_, std::max(1, p_.threads), items_);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "lbm/fluid.hpp"
 
@@ -85,6 +86,51 @@ TEST(Discs, FixedDiscForceIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.fx, b.fx);
   EXPECT_EQ(a.fy, b.fy);
   EXPECT_EQ(a.torque, b.torque);
+}
+
+// Many moving discs, some touching, some straddling the cut between two threads' rows, some
+// pressed against the walls: the distributions, the solid map and every disc's force must
+// not depend on the thread count (each thread does the links of the discs in its rows right
+// behind its sweep; the discs across a cut are done after it).
+TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
+  auto run = [](int threads) {
+    FluidParams p;
+    p.tau = 0.6;
+    p.threads = threads;
+    auto fl = make_fluid(Geometry(160, 120, true, false), p);
+    fl->init_equilibrium([](int, int y, double&, double& ux, double&) { ux = 0.02 * std::sin(0.05 * y); });
+    std::vector<Disc> discs;
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 7; ++j)
+        discs.push_back({8.0 + 17.3 * i + 0.7 * (j % 2), 5.4 + 16.1 * j, 5.0 + 0.4 * ((i + 2 * j) % 5),
+                         0.01 * std::cos(i + j), 0.008 * std::sin(2.0 * i - j), 0.001 * ((i * j) % 3 - 1)});
+    std::vector<DiscForce> forces;
+    for (int s = 0; s < 150; ++s) {
+      for (auto& d : discs) {
+        d.x += d.ux;
+        d.y += d.uy;
+      }
+      fl->set_discs(discs);
+      fl->step(1);
+      forces.insert(forces.end(), fl->disc_forces().begin(), fl->disc_forces().end());
+    }
+    EXPECT_TRUE(fl->finite());
+    return std::pair{fl->hash(), forces};
+  };
+  const auto one = run(1);
+  for (int threads : {2, 3}) {
+    const auto other = run(threads);
+    EXPECT_EQ(one.first, other.first) << threads << " threads";
+    ASSERT_EQ(one.second.size(), other.second.size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < one.second.size(); ++k)
+      differ += one.second[k].fx != other.second[k].fx || one.second[k].fy != other.second[k].fy ||
+                one.second[k].torque != other.second[k].torque;
+    EXPECT_EQ(differ, 0u) << threads << " threads";
+  }
+  double sum = 0;
+  for (const auto& f : one.second) sum += std::abs(f.fx) + std::abs(f.fy);
+  EXPECT_GT(sum, 0.0);  // the discs do feel the flow
 }
 
 TEST(Discs, MovingDiscKeepsMassWithinABound) {
