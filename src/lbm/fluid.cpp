@@ -440,6 +440,7 @@ class FluidT final : public Fluid {
       if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
+      stale_.assign(discs_.size(), 1);  // the links are found again from the restored map
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
     disc_forces_.resize(discs_.size());
@@ -537,20 +538,37 @@ class FluidT final : public Fluid {
         edge_[std::size_t(n)] = {d.x, d.y, d.r, margin};
       }
     }
-    // 3. the node types follow the owners; nodes given up and not claimed again are refilled
+    // 3. the node types follow the owners; nodes given up and not claimed again are refilled.
+    //    The links of a disc that gave up or claimed a node, or that owns a neighbour of a
+    //    node that changed type, are found again by the next sweep.
+    if (incremental) stale_.resize(discs.size(), 1);
+    else stale_.assign(discs.size(), 1);
+    const auto retyped = [&](std::int64_t p) {
+      for (int i = 1; i < Q; ++i) {
+        const std::int32_t o = owner_[std::size_t(p + off_[i])];
+        if (o >= 0 && std::size_t(o) < stale_.size()) stale_[std::size_t(o)] = 1;
+      }
+    };
     std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
     for (const auto& gone : gone_)
-      for (const auto& [p, id] : gone)
+      for (const auto& [p, id] : gone) {
+        if (std::size_t(id) < stale_.size()) stale_[std::size_t(id)] = 1;
         if (owner_[std::size_t(p)] == -1) {
           geo_.set_covered(p, false);
           uncovered.emplace_back(p, id);
+          retyped(p);
         }
+      }
     for (const auto& claimed : claimed_)
       for (const std::int64_t p : claimed) {
         std::int32_t& o = owner_[std::size_t(p)];
         if (o > -2) continue;  // done already (two claims of the same node)
         o = -2 - o;
-        if (geo_.type_at(p) != Node::object) geo_.set_covered(p, true);
+        stale_[std::size_t(o)] = 1;
+        if (geo_.type_at(p) != Node::object) {
+          geo_.set_covered(p, true);
+          retyped(p);
+        }
       }
     geo_.refresh(nt);
     discs_ = discs;
@@ -730,78 +748,106 @@ class FluidT final : public Fluid {
     }
   }
 
-  // The interpolated bounce-back of disc n in row y after the sweep of parity Odd, link by
-  // link as they are found: each fluid node of the row within r + 1.5 of the centre, each
-  // direction into a node the disc owns; the momentum exchanged is added to the disc's force
-  // (zeroed by plan_behind; a disc's rows are done in order, so its sum is the same whatever
-  // thread does it). The wall distance q and the wall velocity come from the disc as set_discs
-  // left it. No fluid node lies deeper than r - 1.5 inside a disc (set_discs covers that ring;
-  // another grain's circle cannot reach deeper before the overlap check stops the run), so
-  // the ring is enough.
+  // A link of a disc: fluid node (x, y), direction `dir` from it into a node the disc owns.
+  struct LinkRef {
+    std::int32_t x;
+    std::int16_t y;
+    std::uint8_t dir;
+  };
+
+  // The interpolated bounce-back of disc n in row y after the sweep of parity Odd; the
+  // momentum exchanged is added to the disc's force (zeroed by plan_behind; a disc's rows are
+  // done in order, so its sum is the same whatever thread does it). The wall distance q and
+  // the wall velocity come from the disc as set_discs left it.
+  // The links themselves (which node, which direction) change only when a node near the disc
+  // changes type, so they are kept from step to step (links_) and found again only when
+  // set_discs has marked them stale: then, each fluid node of the row within r + sqrt 2 of
+  // the centre, each direction into a node the disc owns. No fluid node lies inside a disc's
+  // edge (set_discs claims the nodes up to 1.5 cells inside it, and another grain's circle
+  // cannot reach deeper before the overlap check stops the run), so the ring outside the
+  // edge is enough.
   template <bool Odd>
   void disc_row(std::size_t n, int y) {
+    DiscForce sum = disc_forces_[n];
+    auto& links = links_[n];
+    if (!find_[n]) {
+      std::size_t& k = cursor_[n];
+      const std::size_t k0 = k;
+      while (k < links.size() && links[k].y == y) ++k;
+      apply_links<Odd>(n, y, links.data() + k0, int(k - k0), sum);
+      disc_forces_[n] = sum;
+      return;
+    }
     const Disc d = discs_[n];
     const std::int32_t id = std::int32_t(n);
-    const double hi = d.r + 1.5, r2 = d.r * d.r, ddy = y - d.y;
+    const double hi = d.r + 1.42;
     const std::int64_t row = geo_.index(0, y);
     const Node* type = geo_.types().data();
     const std::int32_t* owner = owner_.data();
-    // 1. the row's links, found without branching on the data: a node's direction is kept
-    //    when the node is fluid and its neighbour that way belongs to this disc
+    // found without branching on the data: a node's direction is kept when the node is fluid
+    // and its neighbour that way belongs to this disc
     constexpr int kMax = 256;
-    std::int32_t lx[kMax];
-    std::uint8_t ldir[kMax];
+    LinkRef found[kMax];
     int nl = 0;
-    DiscForce sum = disc_forces_[n];
     const auto flush = [&] {
-      // 2. the bounce-back of each link, with the branches of Bouzidi's rule as selects
-      for (int k = 0; k < nl; ++k) {
-        const int i = ldir[k], j = opp[i];
-        const std::int64_t p = row + lx[k];
-        const double ddx = lx[k] - d.x;
-        // first crossing of x + t c_i with the circle, t in (0, 1]
-        const double b = 2 * (ddx * cx[i] + ddy * cy[i]), c = ddx * ddx + ddy * ddy - r2;
-        const double disc = std::max(0.0, b * b - 4 * len2[i] * c);
-        const double q = std::clamp((-b - std::sqrt(disc)) * half_len2_inv[i], 1e-6, 1.0);
-        const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
-        const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
-        const double fi = post<Odd>(i, p), fj = post<Odd>(j, p), fb = post<Odd>(i, p - off_[i]);
-        const bool second = type[p - off_[i]] == Node::fluid;
-        // moving-wall term with the reference density (Ladd 1994)
-        const double cu6 = 6.0 * w[i] * (cx[i] * uwx + cy[i] * uwy);
-        // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
-        const double q2 = 2 * q;
-        const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
-        const double g_near = second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
-        const double g = q >= 0.5 ? g_far : g_near;
-        const T value = T(g);
-        if (Odd) f_[j][p] = value;
-        else f_[i][p + off_[i]] = value;
-        // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
-        // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
-        // disc or a wall (where its surface has no links) feels the excess pressure only, not
-        // the lattice's reference pressure rho_0 c_s^2 on its open side
-        const double fo = fi, fin = double(value);
-        const double fx = (fo + fin) * cx[i] - (fo - fin) * uwx;
-        const double fy = (fo + fin) * cy[i] - (fo - fin) * uwy;
-        sum.fx += fx;
-        sum.fy += fy;
-        sum.torque += bx * fy - by * fx;
-      }
+      links.insert(links.end(), found, found + nl);
+      apply_links<Odd>(n, y, found, nl, sum);
       nl = 0;
     };
-    ring_row(d, d.r - 1.5, hi, y, [&](std::int64_t p, double dist2) {
+    ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
       if (nl > kMax - Q) flush();
       const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
       const std::int32_t x = std::int32_t(p - row);
       for (int i = 1; i < Q; ++i) {
-        lx[nl] = x;
-        ldir[nl] = std::uint8_t(i);
+        found[nl] = {x, std::int16_t(y), std::uint8_t(i)};
         nl += int(near & (owner[p + off_[i]] == id));
       }
     });
     flush();
     disc_forces_[n] = sum;
+  }
+
+  // the bounce-back of `count` links of disc n in row y, with the branches of Bouzidi's rule
+  // as selects; their momentum is added to `sum`
+  template <bool Odd>
+  void apply_links(std::size_t n, int y, const LinkRef* L, int count, DiscForce& sum) {
+    const Disc d = discs_[n];
+    const double r2 = d.r * d.r, ddy = y - d.y;
+    const std::int64_t row = geo_.index(0, y);
+    const Node* type = geo_.types().data();
+    for (int k = 0; k < count; ++k) {
+      const int i = L[k].dir, j = opp[i];
+      const std::int64_t p = row + L[k].x;
+      const double ddx = L[k].x - d.x;
+      // first crossing of x + t c_i with the circle, t in (0, 1]
+      const double b = 2 * (ddx * cx[i] + ddy * cy[i]), c = ddx * ddx + ddy * ddy - r2;
+      const double disc = std::max(0.0, b * b - 4 * len2[i] * c);
+      const double q = std::clamp((-b - std::sqrt(disc)) * half_len2_inv[i], 1e-6, 1.0);
+      const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
+      const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
+      const double fi = post<Odd>(i, p), fj = post<Odd>(j, p), fb = post<Odd>(i, p - off_[i]);
+      const bool second = type[p - off_[i]] == Node::fluid;
+      // moving-wall term with the reference density (Ladd 1994)
+      const double cu6 = 6.0 * w[i] * (cx[i] * uwx + cy[i] * uwy);
+      // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
+      const double q2 = 2 * q;
+      const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
+      const double g_near = second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
+      const double g = q >= 0.5 ? g_far : g_near;
+      const T value = T(g);
+      if (Odd) f_[j][p] = value;
+      else f_[i][p + off_[i]] = value;
+      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
+      // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
+      // disc or a wall (where its surface has no links) feels the excess pressure only, not
+      // the lattice's reference pressure rho_0 c_s^2 on its open side
+      const double fo = fi, fin = double(value);
+      const double fx = (fo + fin) * cx[i] - (fo - fin) * uwx;
+      const double fy = (fo + fin) * cy[i] - (fo - fin) * uwy;
+      sum.fx += fx;
+      sum.fy += fy;
+      sum.torque += bx * fy - by * fx;
+    }
   }
 
   // post-collision population k of node i after the sweep of parity Odd
@@ -956,7 +1002,17 @@ class FluidT final : public Fluid {
     items_.clear();
     if (!p_.psm) {  // PSM has no links; its sweep gives the forces
       disc_forces_.assign(discs_.size(), DiscForce{});
+      links_.resize(discs_.size());
+      stale_.resize(discs_.size(), 1);
+      if (!p_.keep_links) stale_.assign(discs_.size(), 1);
+      find_.assign(discs_.size(), 0);
+      cursor_.assign(discs_.size(), 0);
       for (std::size_t n = 0; n < discs_.size(); ++n) {
+        if (stale_[n]) {  // found again by this sweep
+          links_[n].clear();
+          find_[n] = 1;
+          stale_[n] = 0;
+        }
         const auto [y0, y1] = ring_rows(discs_[n], discs_[n].r + 1.5);
         // a disc of radius r has about 18 r links (measured)
         items_.push_back({y0, y1, std::int32_t(n), 18.0 * discs_[n].r});
@@ -965,6 +1021,10 @@ class FluidT final : public Fluid {
     behind_.plan(geo_, std::max(1, p_.threads), items_);
   }
   std::vector<Behind::Item> items_;
+  std::vector<std::vector<LinkRef>> links_;  // per disc, in row order
+  std::vector<char> stale_;                   // per disc: links_ must be found again
+  std::vector<char> find_;                    // per disc: this sweep finds them
+  std::vector<std::size_t> cursor_;           // per disc: first link of the next row
 
   std::vector<Disc> discs_;
   Behind behind_;

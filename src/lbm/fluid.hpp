@@ -37,6 +37,9 @@ struct FluidParams {
   // discs as partially saturated cells (Noble & Torczynski, Int. J. Mod. Phys. C 9 (1998)
   // 1189) instead of interpolated bounce-back links
   bool psm = false;
+  // keep each disc's links from step to step, finding them again only where the solid map
+  // changed near the disc (false: find them all at every step; the results are the same)
+  bool keep_links = true;
 };
 
 Collision parse_collision(const std::string& name);  // "bgk", "trt", "mrt"

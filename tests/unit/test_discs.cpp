@@ -88,21 +88,23 @@ TEST(Discs, FixedDiscForceIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.torque, b.torque);
 }
 
-// Many moving discs, some touching, some straddling the cut between two threads' rows, some
-// pressed against the walls: the distributions, the solid map and every disc's force must
-// not depend on the thread count (each thread does the links of the discs in its rows right
-// behind its sweep; the discs across a cut are done after it).
+// Many moving discs, some overlapping, some straddling the cut between two threads' rows,
+// some pressed against the walls: the distributions, the solid map and every disc's force
+// must not depend on the thread count (each thread does the links of the discs in its rows
+// right behind its sweep; the discs across a cut are done after it), nor on whether the
+// links are kept from step to step or found again at every step.
 TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
-  auto run = [](int threads) {
+  auto run = [](int threads, bool keep_links) {
     FluidParams p;
     p.tau = 0.6;
     p.threads = threads;
+    p.keep_links = keep_links;
     auto fl = make_fluid(Geometry(160, 120, true, false), p);
     fl->init_equilibrium([](int, int y, double&, double& ux, double&) { ux = 0.02 * std::sin(0.05 * y); });
     std::vector<Disc> discs;
     for (int i = 0; i < 9; ++i)
       for (int j = 0; j < 7; ++j)
-        discs.push_back({8.0 + 17.3 * i + 0.7 * (j % 2), 5.4 + 16.1 * j, 5.0 + 0.4 * ((i + 2 * j) % 5),
+        discs.push_back({8.0 + 13.0 * i + 0.7 * (j % 2), 5.4 + 16.1 * j, 5.0 + 0.4 * ((i + 2 * j) % 5),
                          0.01 * std::cos(i + j), 0.008 * std::sin(2.0 * i - j), 0.001 * ((i * j) % 3 - 1)});
     std::vector<DiscForce> forces;
     for (int s = 0; s < 150; ++s) {
@@ -117,9 +119,9 @@ TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
     EXPECT_TRUE(fl->finite());
     return std::pair{fl->hash(), forces};
   };
-  const auto one = run(1);
-  for (int threads : {2, 3}) {
-    const auto other = run(threads);
+  const auto one = run(1, false);
+  for (int threads : {1, 2, 3}) {
+    const auto other = run(threads, true);
     EXPECT_EQ(one.first, other.first) << threads << " threads";
     ASSERT_EQ(one.second.size(), other.second.size());
     std::size_t differ = 0;
