@@ -274,6 +274,7 @@ class FluidT final : public Fluid {
     mem_.reset(mem);
     for (int k = 0; k < Q; ++k) f_[k] = static_cast<T*>(mem) + k * stride_;
     for (int k = 0; k < Q; ++k) off_[k] = cx[k] + std::int64_t(cy[k]) * geo_.stride();
+    make_slots();
     // first touch with the sweep's thread layout, then the rest state (g = 0)
     const std::int64_t total = Q * stride_;
     T* base = static_cast<T*>(mem);
@@ -543,11 +544,18 @@ class FluidT final : public Fluid {
     //    node that changed type, are found again by the next sweep.
     if (incremental) stale_.resize(discs.size(), 1);
     else stale_.assign(discs.size(), 1);
+    // (a node's type also decides whether the links of the node in front of it, two cells
+    // from the disc, have a second node)
+    const std::int64_t stride = geo_.stride();
     const auto retyped = [&](std::int64_t p) {
-      for (int i = 1; i < Q; ++i) {
-        const std::int32_t o = owner_[std::size_t(p + off_[i])];
-        if (o >= 0 && std::size_t(o) < stale_.size()) stale_[std::size_t(o)] = 1;
-      }
+      const int x = int(p % stride) - 1, y = int(p / stride) - 1;
+      for (int i = 1; i < Q; ++i)
+        for (int hop = 1; hop <= 2; ++hop) {
+          const int xn = x + hop * cx[i], yn = y + hop * cy[i];
+          if (xn < -1 || yn < -1 || xn > geo_.nx() || yn > geo_.ny()) continue;
+          const std::int32_t o = owner_[std::size_t(geo_.index(xn, yn))];
+          if (o >= 0 && std::size_t(o) < stale_.size()) stale_[std::size_t(o)] = 1;
+        }
     };
     std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
     for (const auto& gone : gone_)
@@ -753,6 +761,7 @@ class FluidT final : public Fluid {
     std::int32_t x;
     std::int16_t y;
     std::uint8_t dir;
+    std::uint8_t second;  // the node behind it (x - c_dir) is fluid
   };
 
   // The interpolated bounce-back of disc n in row y after the sweep of parity Odd; the
@@ -799,7 +808,7 @@ class FluidT final : public Fluid {
       const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
       const std::int32_t x = std::int32_t(p - row);
       for (int i = 1; i < Q; ++i) {
-        found[nl] = {x, std::int16_t(y), std::uint8_t(i)};
+        found[nl] = {x, std::int16_t(y), std::uint8_t(i), std::uint8_t(type[p - off_[i]] == Node::fluid)};
         nl += int(near & (owner[p + off_[i]] == id));
       }
     });
@@ -808,45 +817,83 @@ class FluidT final : public Fluid {
   }
 
   // the bounce-back of `count` links of disc n in row y, with the branches of Bouzidi's rule
-  // as selects; their momentum is added to `sum`
+  // as selects; their momentum is added to `sum`. Written for the vectorizer: every
+  // population is addressed from the start of the one array that holds all nine (gathers and
+  // scatters), the directions' constants come from small tables, and no two links write the
+  // same value or one that another link reads.
   template <bool Odd>
   void apply_links(std::size_t n, int y, const LinkRef* L, int count, DiscForce& sum) {
     const Disc d = discs_[n];
     const double r2 = d.r * d.r, ddy = y - d.y;
     const std::int64_t row = geo_.index(0, y);
-    const Node* type = geo_.types().data();
+    T* const base = f_[0];
+    const Slots& sl = Odd ? odd_slots_ : even_slots_;
+    double fx_sum = 0, fy_sum = 0, t_sum = 0;
+#pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
     for (int k = 0; k < count; ++k) {
-      const int i = L[k].dir, j = opp[i];
+      const int i = L[k].dir;
       const std::int64_t p = row + L[k].x;
+      const double ex = sl.cx[i], ey = sl.cy[i];
       const double ddx = L[k].x - d.x;
       // first crossing of x + t c_i with the circle, t in (0, 1]
-      const double b = 2 * (ddx * cx[i] + ddy * cy[i]), c = ddx * ddx + ddy * ddy - r2;
-      const double disc = std::max(0.0, b * b - 4 * len2[i] * c);
-      const double q = std::clamp((-b - std::sqrt(disc)) * half_len2_inv[i], 1e-6, 1.0);
-      const double bx = ddx + q * cx[i], by = ddy + q * cy[i];
+      const double b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
+      const double disc = std::max(0.0, b * b - 4 * sl.len2[i] * c);
+      const double q = std::clamp((-b - std::sqrt(disc)) * sl.half_inv_len2[i], 1e-6, 1.0);
+      const double bx = ddx + q * ex, by = ddy + q * ey;
       const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
-      const double fi = post<Odd>(i, p), fj = post<Odd>(j, p), fb = post<Odd>(i, p - off_[i]);
-      const bool second = type[p - off_[i]] == Node::fluid;
+      // post-collision f_i and f_j at the node, f_i at the node behind it
+      const double fi = base[p + sl.out[i]], fj = base[p + sl.out[sl.opp[i]]], fb = base[p + sl.behind[i]];
       // moving-wall term with the reference density (Ladd 1994)
-      const double cu6 = 6.0 * w[i] * (cx[i] * uwx + cy[i] * uwy);
+      const double cu6 = sl.w6[i] * (ex * uwx + ey * uwy);
       // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
       const double q2 = 2 * q;
       const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
-      const double g_near = second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
-      const double g = q >= 0.5 ? g_far : g_near;
-      const T value = T(g);
-      if (Odd) f_[j][p] = value;
-      else f_[i][p + off_[i]] = value;
+      const double g_near = L[k].second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
+      const T value = T(q >= 0.5 ? g_far : g_near);
+      base[p + sl.in[i]] = value;
       // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
       // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
       // disc or a wall (where its surface has no links) feels the excess pressure only, not
       // the lattice's reference pressure rho_0 c_s^2 on its open side
       const double fo = fi, fin = double(value);
-      const double fx = (fo + fin) * cx[i] - (fo - fin) * uwx;
-      const double fy = (fo + fin) * cy[i] - (fo - fin) * uwy;
-      sum.fx += fx;
-      sum.fy += fy;
-      sum.torque += bx * fy - by * fx;
+      const double fx = (fo + fin) * ex - (fo - fin) * uwx;
+      const double fy = (fo + fin) * ey - (fo - fin) * uwy;
+      fx_sum += fx;
+      fy_sum += fy;
+      t_sum += bx * fy - by * fx;
+    }
+    sum.fx += fx_sum;
+    sum.fy += fy_sum;
+    sum.torque += t_sum;
+  }
+  // Per direction i, for the links after a sweep of one parity, relative to the node's index
+  // in the array of all nine populations: where the post-collision f_i of the node is (out),
+  // where that of the node behind it is (behind), and where the next sweep reads f_opp(i) of
+  // the node (in, what the link writes); and the direction's constants.
+  struct Slots {
+    std::int64_t out[Q], behind[Q], in[Q];
+    int opp[Q];
+    double cx[Q], cy[Q], len2[Q], half_inv_len2[Q], w6[Q];
+  };
+  Slots odd_slots_, even_slots_;
+  void make_slots() {
+    for (int odd = 0; odd < 2; ++odd) {
+      Slots& s = odd ? odd_slots_ : even_slots_;
+      // slot of population k of node i: odd f_k[i + c_k] (post), even f_opp(k)[i]
+      const auto post = [&](int k) { return odd ? k * stride_ + off_[k] : opp[k] * stride_; };
+      for (int i = 0; i < Q; ++i) {
+        s.out[i] = post(i);
+        s.behind[i] = post(i) - off_[i];
+        // the next sweep reads f_opp(i) of the node from f_opp(i)[node] (after odd) or from
+        // f_i[node + c_i] (after even)
+        s.in[i] = odd ? opp[i] * stride_ : i * stride_ + off_[i];
+        s.opp[i] = opp[i];
+        s.cx[i] = cx[i];
+        s.cy[i] = cy[i];
+        s.len2[i] = cx[i] * cx[i] + cy[i] * cy[i];
+        s.half_inv_len2[i] = i ? 0.5 / s.len2[i] : 0.0;
+        s.w6[i] = 6.0 * w[i];
+      }
     }
   }
 
@@ -855,8 +902,6 @@ class FluidT final : public Fluid {
   T post(int k, std::int64_t i) const {
     return Odd ? f_[k][i + off_[k]] : f_[opp[k]][i];
   }
-  static constexpr double len2[Q] = {0, 1, 1, 1, 1, 2, 2, 2, 2};         // |c_i|^2
-  static constexpr double half_len2_inv[Q] = {0, 0.5, 0.5, 0.5, 0.5, 0.25, 0.25, 0.25, 0.25};  // 1 / (2 |c_i|^2)
 
   // what the sweep does behind itself: a row of a disc's links, and a look ahead at the rows
   // of the solid map those will read (not touched by the sweep, so not in cache)
