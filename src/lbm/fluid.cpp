@@ -442,6 +442,7 @@ class FluidT final : public Fluid {
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
       stale_.assign(discs_.size(), 1);  // the links are found again from the restored map
+      edge_.clear();                    // and the edges scanned again
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
     disc_forces_.resize(discs_.size());
@@ -477,7 +478,8 @@ class FluidT final : public Fluid {
     // the thread count: a disc writes only the nodes it owns in phase 1, and a node two discs
     // claim in phase 2 goes to the lower index.
     const int nt = std::max(1, p_.threads);
-    if (!incremental) edge_.assign(discs.size(), Edge{});
+    // (no edges known after a restore: every disc is scanned once)
+    if (!incremental || edge_.size() != discs.size()) edge_.assign(discs.size(), Edge{});
     scan_.resize(discs.size());
     gone_.resize(std::size_t(nt));
     claimed_.resize(std::size_t(nt));
