@@ -132,7 +132,7 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
     }
 }
 
-void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau) {
+void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau, const FluidExpect& expect) {
   const bool finite = fluid.finite();
   lbm::Moments m;
   fluid.moments(m);
@@ -152,19 +152,37 @@ void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau) {
     }
   }
   fastest = std::sqrt(fastest);
+  if (finite && !nan && fastest <= kMaxLatticeVelocity) return;
   const std::string node = "node (" + std::to_string(where % std::size_t(m.nx)) + ", " +
                            std::to_string(where / std::size_t(m.nx)) + ") at (" +
                            fmt((double(where % std::size_t(m.nx)) + 0.5) * dx) + ", " +
                            fmt((double(where / std::size_t(m.nx)) + 0.5) * dx) + ") m";
   const std::string when = " at LBM step " + std::to_string(step) + ", t = " + fmt(std::round(t_tau * 1000) / 1000) + " tau_c";
+  // a blow-up of a flow the run expected to be slow, near tau = 1/2: lowering dt (tau or dx
+  // at the same viscosity) moves tau closer to 1/2 and makes it worse
+  const double ue = expect.u_expected, margin = expect.tau - 0.5;
+  const bool unresolved = ue > 0 && 2 * ue < kMaxLatticeVelocity && expect.tau > 0 && margin < kUnderResolvedTau &&
+                          (nan || !finite || fastest > 2 * ue);
+  std::string advice;
+  if (unresolved) {
+    advice = "; the collapse's velocity scale sqrt(g H_i) is " + fmt(std::round(ue * 1000) / 1000) +
+             " lattice units (Mach " + fmt(std::round(ue * std::sqrt(3.0) * 100) / 100) +
+             "), so this is not a fast collapse but an instability of the flow around the grains, which the lattice " +
+             "does not resolve at tau - 1/2 = " + fmt(std::round(margin * 1e5) / 1e5) + " (fluid.tau = " + fmt(expect.tau) +
+             "): raise fluid.smagorinsky (now " + fmt(expect.smagorinsky) +
+             "; 0.1-0.2 is the usual range), or raise fluid.tau together with fluid.viscosity (same dt), or use a "
+             "finer fluid.dx; a smaller fluid.tau makes it worse";
+  } else if (!finite || nan) {
+    advice = " (a smaller fluid.dx or larger fluid.tau keeps the lattice Mach number down)";
+  } else {
+    advice = "; lower fluid.tau or fluid.dx (and fluid.max_mach) so the flow stays below Mach 0.3";
+  }
   if (!finite || nan)
     throw unstable_error("submerged collapse: the fluid is not finite" + (nan ? " at " + node : std::string()) + when +
-                         " (a smaller fluid.dx or larger fluid.tau keeps the lattice Mach number down)");
-  if (fastest > kMaxLatticeVelocity)
-    throw unstable_error("submerged collapse: the fluid moves at " + fmt(std::round(fastest * 1000) / 1000) +
-                         " lattice units (Mach " + fmt(std::round(fastest * std::sqrt(3.0) * 100) / 100) + ", bound " +
-                         fmt(kMaxLatticeVelocity) + ") at " + node + when +
-                         "; lower fluid.tau or fluid.dx (and fluid.max_mach) so the flow stays below Mach 0.3");
+                         advice);
+  throw unstable_error("submerged collapse: the fluid moves at " + fmt(std::round(fastest * 1000) / 1000) +
+                       " lattice units (Mach " + fmt(std::round(fastest * std::sqrt(3.0) * 100) / 100) + ", bound " +
+                       fmt(kMaxLatticeVelocity) + ") at " + node + when + advice);
 }
 
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
@@ -234,7 +252,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
     const double t = s.t_si - t0;
     obs.sample(s, t, {fluid->mass_corrected() / mass0});
     obs.frame(s, t, done, window, fields);
-    check_fluid(*fluid, fd.units.dx, done, t / tau_c);
+    check_fluid(*fluid, fd.units.dx, done, t / tau_c, {fd.units.u_expected, c.fluid.tau, c.fluid.smagorinsky});
     check_grains(s, done, t / tau_c);
     if (progress && t / tau_c >= next_report) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

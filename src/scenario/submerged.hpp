@@ -44,9 +44,24 @@ struct SubmergedSystem {
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const RunHooks& hooks);
 
+// What the run expected of its fluid, so that check_fluid can tell a flow too fast for the
+// lattice (lower dt) from an instability of a flow the lattice does not resolve near
+// tau = 1/2, where a lower dt or tau makes it worse.
+struct FluidExpect {
+  double u_expected = 0;    // the collapse's velocity scale sqrt(g H_i), lattice units (0: unknown)
+  double tau = 0;           // fluid.tau (0: unknown)
+  double smagorinsky = 0;   // fluid.smagorinsky
+};
+
 // Exit 3 (runout::unstable_error) naming the step, the time and the node (lattice and SI,
-// spacing dx) when the fluid is not finite or faster than kMaxLatticeVelocity (observe.hpp).
-void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau);
+// spacing dx) when the fluid is not finite or faster than kMaxLatticeVelocity (observe.hpp),
+// with what to change: a fluid far (2x) faster than an expected velocity well inside the
+// lattice's range, at tau - 1/2 below kUnderResolvedTau, is an instability (more Smagorinsky, a larger tau at a larger viscosity,
+// or a finer lattice), otherwise the Mach number is too high (a smaller tau or dx).
+void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau, const FluidExpect& expect = {});
+// tau - 1/2 below this: the flow around grains of a few cells is under-resolved and needs
+// Smagorinsky LES to stay stable (configs/teaching/hydroplaning.toml)
+inline constexpr double kUnderResolvedTau = 0.02;
 
 // Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
 inline constexpr double kExpectedCoupledMlups = 40.0;     // coupled LBM-DEM lattice updates

@@ -109,6 +109,45 @@ TEST(Instability, FastOrNonFiniteFluidIsExit3NamingTheNode) {
   EXPECT_NO_THROW(scenario::check_fluid(*fluid, 1e-4, 1, 0.1));
 }
 
+// Near tau = 1/2 a fluid far faster than the collapse's velocity scale is an instability of
+// the under-resolved flow, not a high Mach number: the message must not advise a smaller tau
+// (which makes it worse) but more Smagorinsky LES (water at tau 0.502 on the teaching lattice).
+TEST(Instability, UnderResolvedBlowUpNearHalfTauAdvisesLesNotASmallerTau) {
+  for (double u : {0.5, std::nan("")}) {
+    lbm::FluidParams p;
+    p.tau = 0.504;
+    auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
+    fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
+      rho = 1.0;
+      ux = (x == 7 && y == 3) ? u : 0.0;
+    });
+    const auto message = [&](const scenario::FluidExpect& e) {
+      try {
+        scenario::check_fluid(*fluid, 1e-4, 42, 1.5, e);
+      } catch (const Error& err) {
+        EXPECT_EQ(err.code(), Exit::unstable);
+        return std::string(err.what());
+      }
+      ADD_FAILURE() << "no error for u = " << u;
+      return std::string();
+    };
+    // the collapse expected 0.125 lattice units (Mach 0.22) at tau 0.504
+    const std::string m = message({0.125, 0.504, 0.1});
+    EXPECT_NE(m.find("node (7, 3)"), std::string::npos) << m;
+    EXPECT_NE(m.find("not a fast collapse"), std::string::npos) << m;
+    EXPECT_NE(m.find("fluid.smagorinsky (now 0.1"), std::string::npos) << m;
+    EXPECT_NE(m.find("tau - 1/2 = 0.004"), std::string::npos) << m;
+    EXPECT_EQ(m.find("lower fluid.tau"), std::string::npos) << m;
+    // far from 1/2, or when the expected flow is itself fast: the Mach number advice
+    for (const scenario::FluidExpect& e : {scenario::FluidExpect{0.125, 0.6, 0.0}, scenario::FluidExpect{0.3, 0.504, 0.1},
+                                           scenario::FluidExpect{}}) {
+      const std::string n = message(e);
+      EXPECT_EQ(n.find("not a fast collapse"), std::string::npos) << n;
+      EXPECT_NE(n.find(std::isnan(u) ? "larger fluid.tau" : "lower fluid.tau"), std::string::npos) << n;
+    }
+  }
+}
+
 TEST(Instability, DeepOverlapOrNonFiniteGrainIsExit3NamingTheGrains) {
   dem::Model model = dem::make_model(dem::Material{}, {}, 0.0, -9.81, 1e-6, 1e-4, 1);
   dem::State s = dem::make_state(model, {0.0, 1.5e-3, 5e-3}, {0.0, 0.0, 0.0}, {1e-3, 1e-3, 1e-3});
