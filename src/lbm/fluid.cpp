@@ -683,12 +683,6 @@ class FluidT final : public Fluid {
     }
   }
 
-  // post-collision population k of node i after the sweep of parity Odd
-  template <bool Odd>
-  T post(int k, std::int64_t i) const {
-    return Odd ? f_[k][i + off_[k]] : f_[opp[k]][i];
-  }
-
   // what the sweep does behind itself: a row of a disc's links, and a look ahead at the rows
   // of the solid map those will read (not touched by the sweep, so not in cache)
   template <bool Odd>

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 
 #include "core/config.hpp"
 #include "io/h5.hpp"
@@ -77,16 +78,24 @@ TEST(Resume, ACheckpointOfTheOtherKindIsRefused) {
   fs::remove(file);
 }
 
+namespace {
+// a fluid at rest at tau but for node (7, 3), which moves at u along x
+std::unique_ptr<lbm::Fluid> fluid_with_one_node_at(double u, double tau) {
+  lbm::FluidParams p;
+  p.tau = tau;
+  auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
+  fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
+    rho = 1.0;
+    ux = (x == 7 && y == 3) ? u : 0.0;
+  });
+  return fluid;
+}
+}  // namespace
+
 // the instability checks name what blew up and where
 TEST(Instability, FastOrNonFiniteFluidIsExit3NamingTheNode) {
   for (double u : {0.5, std::nan("")}) {
-    lbm::FluidParams p;
-    p.tau = 0.6;
-    auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
-    fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
-      rho = 1.0;
-      ux = (x == 7 && y == 3) ? u : 0.0;
-    });
+    auto fluid = fluid_with_one_node_at(u, 0.6);
     try {
       scenario::check_fluid(*fluid, 1e-4, 42, 1.5);
       FAIL() << "no error for u = " << u;
@@ -114,13 +123,7 @@ TEST(Instability, FastOrNonFiniteFluidIsExit3NamingTheNode) {
 // (which makes it worse) but more Smagorinsky LES (water at tau 0.502 on the teaching lattice).
 TEST(Instability, UnderResolvedBlowUpNearHalfTauAdvisesLesNotASmallerTau) {
   for (double u : {0.5, std::nan("")}) {
-    lbm::FluidParams p;
-    p.tau = 0.504;
-    auto fluid = lbm::make_fluid(lbm::Geometry(20, 10), p);
-    fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
-      rho = 1.0;
-      ux = (x == 7 && y == 3) ? u : 0.0;
-    });
+    auto fluid = fluid_with_one_node_at(u, 0.504);
     const auto message = [&](const scenario::FluidExpect& e) {
       try {
         scenario::check_fluid(*fluid, 1e-4, 42, 1.5, e);
