@@ -550,92 +550,92 @@ class FluidT final : public Fluid {
     std::uint8_t second;  // the node behind it (x - c_dir) is fluid
   };
 
-  // The interpolated bounce-back of disc n in row y after the sweep of parity Odd; the
-  // momentum exchanged is added to the disc's force (zeroed by plan_behind; a disc's rows are
-  // done in order, so its sum is the same whatever thread does it). The wall distance q and
+  // The interpolated bounce-back of disc n after the sweep of parity Odd; the momentum
+  // exchanged is the disc's force (zeroed by plan_behind; a disc's links are done in order by
+  // one thread, so its sum is the same whatever thread does it). The wall distance q and
   // the wall velocity come from the disc as set_discs left it.
   // The links themselves (which node, which direction) change only when a node near the disc
   // changes type, so they are kept from step to step (links_) and found again only when
-  // set_discs has marked them stale: then, each fluid node of the row within r + sqrt 2 of
-  // the centre, each direction into a node the disc owns. No fluid node lies inside a disc's
+  // set_discs has marked them stale: then, each fluid node within r + sqrt 2 of the centre,
+  // each direction into a node the disc owns, row by row. No fluid node lies inside a disc's
   // edge (set_discs claims the nodes up to 1.5 cells inside it, and another grain's circle
   // cannot reach deeper before the overlap check stops the run), so the ring outside the
   // edge is enough.
   template <bool Odd>
-  void disc_row(std::size_t n, int y) {
-    DiscForce sum = disc_forces_[n];
+  void disc_links(std::size_t n) {
     auto& links = links_[n];
-    if (!find_[n]) {
-      std::size_t& k = cursor_[n];
-      const std::size_t k0 = k;
-      while (k < links.size() && links[k].y == y) ++k;
-      apply_links<Odd>(n, y, links.data() + k0, int(k - k0), sum);
-      disc_forces_[n] = sum;
-      return;
-    }
-    const Disc d = discs_[n];
-    const std::int32_t id = std::int32_t(n);
-    const double hi = d.r + 1.42;
-    const std::int64_t row = geo_.index(0, y);
-    const Node* type = geo_.types().data();
-    const std::int32_t* owner = owner_.data();
-    // found without branching on the data: a node's direction is kept when the node is fluid
-    // and its neighbour that way belongs to this disc
-    constexpr int kMax = 256;
-    LinkRef found[kMax];
-    int nl = 0;
-    const auto flush = [&] {
-      links.insert(links.end(), found, found + nl);
-      apply_links<Odd>(n, y, found, nl, sum);
-      nl = 0;
-    };
-    ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
-      if (nl > kMax - Q) flush();
-      const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
-      const std::int32_t x = std::int32_t(p - row);
-      for (int i = 1; i < Q; ++i) {
-        found[nl] = {x, std::int16_t(y), std::uint8_t(i), std::uint8_t(type[p - off_[i]] == Node::fluid)};
-        nl += int(near & (owner[p + off_[i]] == id));
+    if (find_[n]) {
+      const Disc d = discs_[n];
+      const std::int32_t id = std::int32_t(n);
+      const double hi = d.r + 1.42;
+      const Node* type = geo_.types().data();
+      const std::int32_t* owner = owner_.data();
+      const auto [y0, y1] = ring_rows(d, hi);
+      for (int y = y0; y <= y1; ++y) {
+        const std::int64_t row = geo_.index(0, y);
+        // found without branching on the data: a node's direction is kept when the node is
+        // fluid and its neighbour that way belongs to this disc
+        constexpr int kMax = 256;
+        LinkRef found[kMax];
+        int nl = 0;
+        ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
+          if (nl > kMax - Q) {
+            links.insert(links.end(), found, found + nl);
+            nl = 0;
+          }
+          const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
+          const std::int32_t x = std::int32_t(p - row);
+          for (int i = 1; i < Q; ++i) {
+            found[nl] = {x, std::int16_t(y), std::uint8_t(i), std::uint8_t(type[p - off_[i]] == Node::fluid)};
+            nl += int(near & (owner[p + off_[i]] == id));
+          }
+        });
+        links.insert(links.end(), found, found + nl);
       }
-    });
-    flush();
-    disc_forces_[n] = sum;
+    }
+    apply_links<Odd>(n, links.data(), int(links.size()), disc_forces_[n]);
   }
 
-  // the bounce-back of `count` links of disc n in row y, with the branches of Bouzidi's rule
-  // as selects; their momentum is added to `sum`. Written for the vectorizer: every
-  // population is addressed from the start of the one array that holds all nine (gathers and
+  // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule as
+  // selects; their momentum is added to `sum`. Written for the vectorizer: every population
+  // is addressed from the start of the one array that holds all nine (gathers and
   // scatters), the directions' constants come from small tables, and no two links write the
   // same value or one that another link reads.
   template <bool Odd>
-  void apply_links(std::size_t n, int y, const LinkRef* L, int count, DiscForce& sum) {
+  void apply_links(std::size_t n, const LinkRef* L, int count, DiscForce& sum) {
     const Disc d = discs_[n];
-    const double r2 = d.r * d.r, ddy = y - d.y;
-    const std::int64_t row = geo_.index(0, y);
+    const double r2 = d.r * d.r;
+    const std::int64_t stride = geo_.stride();
     T* const base = f_[0];
     const Slots& sl = Odd ? odd_slots_ : even_slots_;
     double fx_sum = 0, fy_sum = 0, t_sum = 0;
 #pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
     for (int k = 0; k < count; ++k) {
-      const int i = L[k].dir;
-      const std::int64_t p = row + L[k].x;
+      const int i = L[k].dir, y = L[k].y;
+      const std::int64_t p = std::int64_t(y + 1) * stride + (L[k].x + 1);  // geo_.index(x, y)
       const double ex = sl.cx[i], ey = sl.cy[i];
-      const double ddx = L[k].x - d.x;
+      const double ddx = L[k].x - d.x, ddy = y - d.y;
       // first crossing of x + t c_i with the circle, t in (0, 1]
       const double b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
-      const double disc = std::max(0.0, b * b - 4 * sl.len2[i] * c);
-      const double q = std::clamp((-b - std::sqrt(disc)) * sl.half_inv_len2[i], 1e-6, 1.0);
+      const double b2 = b * b - 4 * sl.len2[i] * c, disc = b2 > 0 ? b2 : 0.0;
+      const double t = (-b - std::sqrt(disc)) * sl.half_inv_len2[i], q = t < 1e-6 ? 1e-6 : t < 1.0 ? t : 1.0;
       const double bx = ddx + q * ex, by = ddy + q * ey;
       const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
-      // post-collision f_i and f_j at the node, f_i at the node behind it
-      const double fi = base[p + sl.out[i]], fj = base[p + sl.out[sl.opp[i]]], fb = base[p + sl.behind[i]];
+      // post-collision f_i and f_j at the node, f_i at the node behind it when that is fluid
+      // (else f_i at the node: simple bounce-back); the slot is chosen by arithmetic on the
+      // offsets, not by a select that GCC would turn into a branch around the load
+      const std::int64_t out = sl.out[i], behind = out + std::int64_t(L[k].second) * (sl.behind[i] - out);
+      const double fi = base[p + out], fj = base[p + sl.out[sl.opp[i]]], fb = base[p + behind];
       // moving-wall term with the reference density (Ladd 1994)
       const double cu6 = sl.w6[i] * (ex * uwx + ey * uwy);
       // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
-      const double q2 = 2 * q;
+      // (the two branches of the rule are blended with weights 0 and 1, not selected: GCC
+      // would move the load only one side uses into a branch, and a loop with a branch in it
+      // is not vectorized; the blend is exact since both sides are finite)
+      const double q2 = 2 * q, far = q >= 0.5;
       const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
-      const double g_near = L[k].second ? q2 * fi + (1 - q2) * fb - cu6 : fi - cu6;
-      const T value = T(q >= 0.5 ? g_far : g_near);
+      const double g_near = q2 * fi + (1 - q2) * fb - cu6;
+      const T value = T(far * g_far + (1 - far) * g_near);
       base[p + sl.in[i]] = value;
       // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
       // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
@@ -683,12 +683,12 @@ class FluidT final : public Fluid {
     }
   }
 
-  // what the sweep does behind itself: a row of a disc's links, and a look ahead at the rows
-  // of the solid map those will read (not touched by the sweep, so not in cache)
+  // what the sweep does behind itself: a disc's links, and a look ahead at the rows of the
+  // solid map those will read when they are found again (not touched by the sweep)
   template <bool Odd>
   struct DiscRows {
     FluidT* f;
-    void operator()(std::int32_t n, int y) const { f->template disc_row<Odd>(std::size_t(n), y); }
+    void operator()(std::int32_t n) const { f->template disc_links<Odd>(std::size_t(n)); }
     void prefetch(int y) const {
       if (y < 0 || y >= f->geo_.ny()) return;
       const std::int64_t row = f->geo_.index(0, y), n = f->geo_.nx();
@@ -831,7 +831,6 @@ class FluidT final : public Fluid {
       stale_.resize(discs_.size(), 1);
       if (!p_.keep_links) stale_.assign(discs_.size(), 1);
       find_.assign(discs_.size(), 0);
-      cursor_.assign(discs_.size(), 0);
       for (std::size_t n = 0; n < discs_.size(); ++n) {
         if (stale_[n]) {  // found again by this sweep
           links_[n].clear();
@@ -849,7 +848,6 @@ class FluidT final : public Fluid {
   std::vector<std::vector<LinkRef>> links_;  // per disc, in row order
   std::vector<char> stale_;                   // per disc: links_ must be found again
   std::vector<char> find_;                    // per disc: this sweep finds them
-  std::vector<std::size_t> cursor_;           // per disc: first link of the next row
 
   std::vector<Disc> discs_;
   Behind behind_;

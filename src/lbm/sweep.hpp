@@ -12,27 +12,27 @@
 
 namespace runout::lbm::detail {
 
-// Work done right behind the sweep, row by row, while the rows it needs are still in cache.
-// An item (a disc, in the fluid) covers rows [lo, hi] and its row y reads what the sweep
-// wrote in rows y - 1 .. y + 1. Part t of the sweep (rows [row[t], row[t + 1])) does row y
-// of its own items once it has swept row y + 1; the items that need rows of two parts
-// (`shared`) are done whole once the whole sweep is.
+// Work done right behind the sweep while the rows it needs are still in cache. An item (a
+// disc, in the fluid) covers rows [lo, hi] and reads what the sweep wrote in rows lo - 1 ..
+// hi + 1. Part t of the sweep (rows [row[t], row[t + 1])) does each of its own items whole
+// once it has swept the item's row hi + 1 (a disc's rows, a few tens of kilobytes each, are
+// still in L2 then, and its ~100 links go through one vectorized loop, not ~7 a row); the
+// items that need rows of two parts (`shared`) are done once the whole sweep is.
 struct Behind {
   struct Item {
     int lo, hi;
     std::int32_t id;
     double work;  // in units of its own kind (a disc: its expected number of links)
-    bool operator<(const Item& o) const { return lo != o.lo ? lo < o.lo : id < o.id; }
+    bool operator<(const Item& o) const { return hi != o.hi ? hi < o.hi : id < o.id; }  // by last row
   };
   std::vector<std::size_t> seg;        // first segment of each part, and the end
   std::vector<int> row;                // first row of each part, and ny
-  std::vector<std::vector<Item>> own;  // per part, by first row
+  std::vector<std::vector<Item>> own;  // per part, by last row
   std::vector<Item> shared;
   std::vector<double> nodes, items;    // per row: fluid nodes, item work
-  // per part while sweeping: the next row to do, the next item to start, the items under way
+  // per part while sweeping: the next row to look at, the next item to do
   std::vector<int> next_row;
   std::vector<std::size_t> next_item;
-  std::vector<std::vector<Item>> active;
   // per part: its fluid nodes, its item work, and the seconds the last sweep spent on it
   std::vector<double> part_nodes, part_items, seconds;
   // the cost of a unit of item work in node updates, learnt from the measured times
@@ -75,12 +75,10 @@ struct Behind {
                                                      [](const Segment& s, std::int64_t v) { return s.begin < v; }) - sg.begin());
     }
     own.resize(n);
-    active.resize(n);
     next_row.assign(row.begin(), row.end() - 1);
     next_item.assign(n, 0);
     seconds.assign(n, 0.0);
     for (auto& o : own) o.clear();
-    for (auto& a : active) a.clear();
     shared.clear();
     for (const Item& it : list) add(it);
     for (auto& o : own) std::sort(o.begin(), o.end());
@@ -114,29 +112,22 @@ struct Behind {
       }
     shared.push_back(it);
   }
-  // part t has swept every row below y: do rows up to y - 2 of its items
+  // part t has swept every row below y: do its items that end at row y - 2 or before
   template <class Fn>
   void reach(std::size_t t, int y, const Fn& fn) {
     int& r = next_row[t];
     if (r > y - 2) return;
     const auto& o = own[t];
-    auto& a = active[t];
     std::size_t& k = next_item[t];
     for (; r <= y - 2; ++r) {
       fn.prefetch(r + 3);
-      while (k < o.size() && o[k].lo <= r) a.push_back(o[k++]);
-      std::size_t keep = 0;
-      for (std::size_t m = 0; m < a.size(); ++m) {
-        fn(a[m].id, r);
-        if (a[m].hi > r) a[keep++] = a[m];
-      }
-      a.resize(keep);
+      for (; k < o.size() && o[k].hi <= r; ++k) fn(o[k].id);
     }
   }
 };
 
 // one sweep over the fluid segments (Odd selects the AA step), each part of `behind` by one
-// thread, with the part's items done row by row behind it (after(id, row))
+// thread, with the part's items done behind it (after(id))
 template <class T, bool Odd, class C, class After>
 void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
            Behind& behind, const After& after) {
@@ -225,8 +216,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     const std::int64_t ns = std::int64_t(behind.shared.size());
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t k = 0; k < ns; ++k) {
-      const Behind::Item& it = behind.shared[std::size_t(k)];
-      for (int y = it.lo; y <= it.hi; ++y) after(it.id, y);
+      after(behind.shared[std::size_t(k)].id);
     }
   }
   }
