@@ -54,37 +54,47 @@ const BoundaryValue* Geometry::value(int x, int y) const {
   return it == values_.end() ? nullptr : &it->second;
 }
 
-void Geometry::segment_row(int y) {
-  auto& segs = row_segments_[y];
-  segs.clear();
-  std::int64_t run_begin = -1;
-  for (int x = 0; x <= nx_; ++x) {
-    const bool fluid = x < nx_ && types_[index(x, y)] == Node::fluid;
-    if (fluid && run_begin < 0) run_begin = index(x, y);
-    if (!fluid && run_begin >= 0) {
-      segs.push_back({run_begin, index(x, y)});
-      run_begin = -1;
+namespace {
+bool swept(Node n) { return n == Node::fluid || n == Node::object; }
+}  // namespace
+
+void Geometry::segment_row(int y, char which) {
+  // the runs of nodes in row y for which `in` holds
+  const auto runs = [&](std::vector<Segment>& segs, auto in) {
+    segs.clear();
+    std::int64_t run_begin = -1;
+    for (int x = 0; x <= nx_; ++x) {
+      const bool inside = x < nx_ && in(types_[index(x, y)]);
+      if (inside && run_begin < 0) run_begin = index(x, y);
+      if (!inside && run_begin >= 0) {
+        segs.push_back({run_begin, index(x, y)});
+        run_begin = -1;
+      }
     }
-  }
+  };
+  if (which & kFluidRuns) runs(row_segments_[y], [](Node n) { return n == Node::fluid; });
+  if (which & kSweepRuns) runs(row_sweep_segments_[y], swept);
 }
 
 void Geometry::flatten() {
   segments_.clear();
+  sweep_segments_.clear();
   fluid_count_ = 0;
   for (const auto& row : row_segments_)
     for (const auto& s : row) {
       segments_.push_back(s);
       fluid_count_ += s.end - s.begin;
     }
+  for (const auto& row : row_sweep_segments_) sweep_segments_.insert(sweep_segments_.end(), row.begin(), row.end());
 }
 
 void Geometry::retype(std::int64_t p, Node kind) {
+  const bool sweep_changes = swept(types_[p]) != swept(kind);
   types_[p] = kind;
   const auto y = p / stride() - 1;
-  if (!dirty_rows_[y]) {
-    dirty_rows_[y] = 1;
-    dirty_ = true;
-  }
+  // a disc covering or uncovering a node changes the row's fluid runs, not its sweep runs
+  dirty_rows_[y] |= sweep_changes ? kFluidRuns | kSweepRuns : kFluidRuns;
+  dirty_ = true;
 }
 
 void Geometry::set_covered(std::int64_t p, bool covered) { retype(p, covered ? Node::object : Node::fluid); }
@@ -107,7 +117,7 @@ void Geometry::refresh(int threads) {
 #pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads))
   for (int y = 0; y < ny_; ++y)
     if (dirty_rows_[y]) {
-      segment_row(y);
+      segment_row(y, dirty_rows_[y]);
       dirty_rows_[y] = 0;
     }
   dirty_ = false;
@@ -117,6 +127,7 @@ void Geometry::refresh(int threads) {
 void Geometry::finalize() {
   links_.clear();
   row_segments_.assign(ny_, {});
+  row_sweep_segments_.assign(ny_, {});
   dirty_rows_.assign(ny_, 0);
   dirty_ = false;
   const BoundaryValue none{};

@@ -80,6 +80,11 @@ class Geometry {
   Node type_at(std::int64_t padded) const { return types_[padded]; }
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Segment>& segments() const { return segments_; }
+  // runs of consecutive fluid or covered (object) nodes in one row, all rows in order: what
+  // the collide-stream sweep runs over. Sweeping a disc's covered nodes with the fluid keeps
+  // the rows through a packed column a few long runs instead of hundreds of short ones
+  // (the sweep writes the rest state there, see lbm/sweep.hpp).
+  const std::vector<Segment>& sweep_segments() const { return sweep_segments_; }
   std::int64_t fluid_count() const { return fluid_count_; }
   // ghost nodes are never fluid (set() refuses it), so the type alone tells
   bool is_fluid(std::int64_t padded) const { return types_[padded] == Node::fluid; }
@@ -96,10 +101,13 @@ class Geometry {
   std::vector<Link> links_;
   std::vector<Segment> segments_;              // all rows, in order (what the sweep runs over)
   std::vector<std::vector<Segment>> row_segments_;  // per row
-  std::vector<char> dirty_rows_;
+  std::vector<Segment> sweep_segments_;
+  std::vector<std::vector<Segment>> row_sweep_segments_;
+  std::vector<char> dirty_rows_;  // per row: which runs refresh() must find again
+  static constexpr char kFluidRuns = 1, kSweepRuns = 2;
   bool dirty_ = false;
   std::int64_t fluid_count_ = 0;
-  void segment_row(int y);
+  void segment_row(int y, char which = kFluidRuns | kSweepRuns);
   void retype(std::int64_t padded, Node kind);  // and mark its row for refresh()
   void flatten();
 };

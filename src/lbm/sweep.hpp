@@ -29,16 +29,16 @@ struct Behind {
   std::vector<int> row;                // first row of each part, and ny
   std::vector<std::vector<Item>> own;  // per part, by last row
   std::vector<Item> shared;
-  std::vector<double> nodes, items;    // per row: fluid nodes, item work
+  std::vector<double> nodes, items;    // per row: swept nodes, item work
   // per part while sweeping: the next row to look at, the next item to do
   std::vector<int> next_row;
   std::vector<std::size_t> next_item;
-  // per part: its fluid nodes, its item work, and the seconds the last sweep spent on it
+  // per part: its swept nodes, its item work, and the seconds the last sweep spent on it
   std::vector<double> part_nodes, part_items, seconds;
   // the cost of a unit of item work in node updates, learnt from the measured times
   double item_cost = 2.5;
 
-  // Cut the rows into nt parts of about equal cost: a row costs its fluid nodes plus
+  // Cut the rows into nt parts of about equal cost: a row costs its swept nodes plus
   // item_cost times the work of the items over it (rows through the column hold many short
   // segments and most of the links, so equal row or segment counts would give one thread far
   // more to do than the other). Then give each item to the part that holds its rows. The
@@ -47,7 +47,7 @@ struct Behind {
     learn();
     const std::size_t n = std::size_t(nt);
     const int ny = geo.ny();
-    const auto& sg = geo.segments();
+    const auto& sg = geo.sweep_segments();
     nodes.assign(std::size_t(ny), 0.0);
     items.assign(std::size_t(ny), 0.0);
     for (const Segment& s : sg) nodes[std::size_t(s.begin / geo.stride() - 1)] += double(s.end - s.begin);
@@ -126,7 +126,7 @@ struct Behind {
   }
 };
 
-// one sweep over the fluid segments (Odd selects the AA step), each part of `behind` by one
+// one sweep over the sweep segments (Odd selects the AA step), each part of `behind` by one
 // thread, with the part's items done behind it (after(id))
 template <class T, bool Odd, class C, class After>
 void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
@@ -142,7 +142,8 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
   T* const f8 = f[8];
   const std::int64_t o1 = off[1], o2 = off[2], o3 = off[3], o4 = off[4], o5 = off[5], o6 = off[6], o7 = off[7],
                      o8 = off[8];
-  const Segment* sg = geo.segments().data();
+  const Segment* sg = geo.sweep_segments().data();
+  const Node* type = geo.types().data();
   const std::int64_t stride = geo.stride();
   const int parts = int(behind.own.size());
 #pragma omp parallel num_threads(threads)
@@ -183,6 +184,13 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
         g[8] = f8[i];
       }
       c(g);
+      // a node a disc covers is swept with the fluid around it (one long run instead of many
+      // short ones) and writes the rest state whatever it read, into slots that only covered
+      // nodes read or that the disc's links overwrite (behind the sweep) before a fluid node
+      // reads them: the fluid never sees it
+      const bool covered = type[i] == Node::object;
+#pragma GCC unroll 9
+      for (int k = 0; k < Q; ++k) g[k] = covered ? T(0) : g[k];
       if constexpr (Odd) {
         // push into the neighbours' slots of the same direction
         f0[i] = g[0];

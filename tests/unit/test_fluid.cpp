@@ -123,6 +123,45 @@ Geometry mixed_geometry() {
 
 }  // namespace
 
+// The fluid runs hold fluid nodes only; the sweep runs also hold the nodes a disc covers
+// (one run across a covered stretch), and stop at walls and PSM's partial nodes.
+TEST(Geometry, SweepRunsHoldCoveredNodesButNotWallsOrPartialNodes) {
+  Geometry g(10, 3);
+  g.set(6, 1, Node::wall);
+  g.finalize();
+  const auto runs = [](const std::vector<Segment>& segs) {
+    std::vector<std::pair<std::int64_t, std::int64_t>> v;
+    for (const Segment& s : segs) v.emplace_back(s.begin, s.end);
+    return v;
+  };
+  const std::int64_t row1 = g.index(0, 1);
+  using Runs = std::vector<std::pair<std::int64_t, std::int64_t>>;
+  const Runs whole0 = {{g.index(0, 0), g.index(0, 0) + 10}}, whole2 = {{g.index(0, 2), g.index(0, 2) + 10}};
+  const auto expect = [&](const Runs& fluid_row1, const Runs& sweep_row1) {
+    Runs fluid = whole0, sweep = whole0;
+    fluid.insert(fluid.end(), fluid_row1.begin(), fluid_row1.end());
+    sweep.insert(sweep.end(), sweep_row1.begin(), sweep_row1.end());
+    fluid.insert(fluid.end(), whole2.begin(), whole2.end());
+    sweep.insert(sweep.end(), whole2.begin(), whole2.end());
+    EXPECT_EQ(runs(g.segments()), fluid);
+    EXPECT_EQ(runs(g.sweep_segments()), sweep);
+  };
+  expect({{row1, row1 + 6}, {row1 + 7, row1 + 10}}, {{row1, row1 + 6}, {row1 + 7, row1 + 10}});
+  // a disc covers x = 2, 3: the fluid run splits, the sweep run does not
+  g.set_covered(row1 + 2, true);
+  g.set_covered(row1 + 3, true);
+  g.refresh();
+  expect({{row1, row1 + 2}, {row1 + 4, row1 + 6}, {row1 + 7, row1 + 10}}, {{row1, row1 + 6}, {row1 + 7, row1 + 10}});
+  EXPECT_EQ(g.fluid_count(), 27);
+  // a partial node splits both; uncovering joins the fluid runs again
+  g.set_covered(row1 + 2, false);
+  g.set_covered(row1 + 3, false);
+  g.set_partial(row1 + 8, true);
+  g.refresh(2);
+  expect({{row1, row1 + 6}, {row1 + 7, row1 + 8}, {row1 + 9, row1 + 10}},
+         {{row1, row1 + 6}, {row1 + 7, row1 + 8}, {row1 + 9, row1 + 10}});
+}
+
 class AaMatchesReference : public ::testing::TestWithParam<int> {};
 
 TEST_P(AaMatchesReference, TrtWithForceWallsLidAndObstacle) {
