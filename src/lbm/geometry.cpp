@@ -1,5 +1,6 @@
 #include "lbm/geometry.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -58,34 +59,53 @@ namespace {
 bool swept(Node n) { return n == Node::fluid || n == Node::object; }
 }  // namespace
 
-void Geometry::segment_row(int y, char which) {
-  // the runs of nodes in row y for which `in` holds
-  const auto runs = [&](std::vector<Segment>& segs, auto in) {
-    segs.clear();
-    std::int64_t run_begin = -1;
-    for (int x = 0; x <= nx_; ++x) {
-      const bool inside = x < nx_ && in(types_[index(x, y)]);
-      if (inside && run_begin < 0) run_begin = index(x, y);
-      if (!inside && run_begin >= 0) {
-        segs.push_back({run_begin, index(x, y)});
-        run_begin = -1;
-      }
+namespace {
+// the runs of nodes in row y of `types` (padded, rows of `stride`) for which `in` holds
+template <class In>
+void runs(std::vector<Segment>& segs, const std::vector<Node>& types, std::int64_t first, int nx, In in) {
+  segs.clear();
+  std::int64_t run_begin = -1;
+  for (int x = 0; x <= nx; ++x) {
+    const bool inside = x < nx && in(types[std::size_t(first + x)]);
+    if (inside && run_begin < 0) run_begin = first + x;
+    if (!inside && run_begin >= 0) {
+      segs.push_back({run_begin, first + x});
+      run_begin = -1;
     }
-  };
-  if (which & kFluidRuns) runs(row_segments_[y], [](Node n) { return n == Node::fluid; });
-  if (which & kSweepRuns) runs(row_sweep_segments_[y], swept);
+  }
 }
+}  // namespace
 
-void Geometry::flatten() {
+void Geometry::fluid_runs() const {
+  if (!fluid_dirty_) return;
+  // rows are segmented independently of each other
+#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads_))
+  for (int y = 0; y < ny_; ++y)
+    if (dirty_rows_[std::size_t(y)] & kFluidRuns) {
+      runs(row_segments_[std::size_t(y)], types_, index(0, y), nx_, [](Node n) { return n == Node::fluid; });
+      dirty_rows_[std::size_t(y)] &= char(~kFluidRuns);
+    }
   segments_.clear();
-  sweep_segments_.clear();
   fluid_count_ = 0;
   for (const auto& row : row_segments_)
-    for (const auto& s : row) {
-      segments_.push_back(s);
-      fluid_count_ += s.end - s.begin;
+    for (const auto& seg : row) {
+      segments_.push_back(seg);
+      fluid_count_ += seg.end - seg.begin;
     }
+  fluid_dirty_ = false;
+}
+
+void Geometry::sweep_runs(int threads) {
+  if (!sweep_dirty_) return;
+#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads))
+  for (int y = 0; y < ny_; ++y)
+    if (dirty_rows_[std::size_t(y)] & kSweepRuns) {
+      runs(row_sweep_segments_[std::size_t(y)], types_, index(0, y), nx_, swept);
+      dirty_rows_[std::size_t(y)] &= char(~kSweepRuns);
+    }
+  sweep_segments_.clear();
   for (const auto& row : row_sweep_segments_) sweep_segments_.insert(sweep_segments_.end(), row.begin(), row.end());
+  sweep_dirty_ = false;
 }
 
 void Geometry::retype(std::int64_t p, Node kind) {
@@ -93,8 +113,9 @@ void Geometry::retype(std::int64_t p, Node kind) {
   types_[p] = kind;
   const auto y = p / stride() - 1;
   // a disc covering or uncovering a node changes the row's fluid runs, not its sweep runs
-  dirty_rows_[y] |= sweep_changes ? kFluidRuns | kSweepRuns : kFluidRuns;
-  dirty_ = true;
+  dirty_rows_[std::size_t(y)] |= sweep_changes ? kFluidRuns | kSweepRuns : kFluidRuns;
+  fluid_dirty_ = true;
+  sweep_dirty_ = sweep_dirty_ || sweep_changes;
 }
 
 void Geometry::set_covered(std::int64_t p, bool covered) { retype(p, covered ? Node::object : Node::fluid); }
@@ -112,27 +133,18 @@ bool Geometry::restore_covered(const std::vector<Node>& types) {
 }
 
 void Geometry::refresh(int threads) {
-  if (!dirty_) return;
-  // rows are segmented independently of each other
-#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads))
-  for (int y = 0; y < ny_; ++y)
-    if (dirty_rows_[y]) {
-      segment_row(y, dirty_rows_[y]);
-      dirty_rows_[y] = 0;
-    }
-  dirty_ = false;
-  flatten();
+  threads_ = std::max(1, threads);
+  sweep_runs(threads_);
 }
 
 void Geometry::finalize() {
   links_.clear();
   row_segments_.assign(ny_, {});
   row_sweep_segments_.assign(ny_, {});
-  dirty_rows_.assign(ny_, 0);
-  dirty_ = false;
+  dirty_rows_.assign(ny_, kFluidRuns | kSweepRuns);
+  fluid_dirty_ = sweep_dirty_ = true;
   const BoundaryValue none{};
   for (int y = 0; y < ny_; ++y) {
-    segment_row(y);
     for (int x = 0; x < nx_; ++x) {
       // covered nodes get their links too: they are used again once the node is uncovered
       const Node self = types_[index(x, y)];
@@ -175,7 +187,8 @@ void Geometry::finalize() {
       }
     }
   }
-  flatten();
+  fluid_runs();
+  sweep_runs(threads_);
 }
 
 }  // namespace runout::lbm

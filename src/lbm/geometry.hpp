@@ -70,7 +70,9 @@ class Geometry {
   void set_covered(std::int64_t padded, bool covered);
   // the same for a partially covered node (Node::partial) and back to fluid
   void set_partial(std::int64_t padded, bool partial);
-  // re-segment the rows touched by set_covered (on up to `threads` OpenMP threads)
+  // re-segment the rows touched by set_covered (on up to `threads` OpenMP threads): the
+  // sweep runs now, the fluid runs when next asked for (segments(), fluid_count()), which
+  // the solver does only to sum or check the fluid, not every step
   void refresh(int threads = 1);
   // every node type, padded (a checkpoint saves it)
   const std::vector<Node>& types() const { return types_; }
@@ -79,13 +81,19 @@ class Geometry {
   bool restore_covered(const std::vector<Node>& types);
   Node type_at(std::int64_t padded) const { return types_[padded]; }
   const std::vector<Link>& links() const { return links_; }
-  const std::vector<Segment>& segments() const { return segments_; }
+  const std::vector<Segment>& segments() const {
+    fluid_runs();
+    return segments_;
+  }
   // runs of consecutive fluid or covered (object) nodes in one row, all rows in order: what
   // the collide-stream sweep runs over. Sweeping a disc's covered nodes with the fluid keeps
   // the rows through a packed column a few long runs instead of hundreds of short ones
   // (the sweep writes the rest state there, see lbm/sweep.hpp).
   const std::vector<Segment>& sweep_segments() const { return sweep_segments_; }
-  std::int64_t fluid_count() const { return fluid_count_; }
+  std::int64_t fluid_count() const {
+    fluid_runs();
+    return fluid_count_;
+  }
   // ghost nodes are never fluid (set() refuses it), so the type alone tells
   bool is_fluid(std::int64_t padded) const { return types_[padded] == Node::fluid; }
 
@@ -99,17 +107,21 @@ class Geometry {
   std::vector<Node> types_;  // padded
   std::unordered_map<std::int64_t, BoundaryValue> values_;
   std::vector<Link> links_;
-  std::vector<Segment> segments_;              // all rows, in order (what the sweep runs over)
-  std::vector<std::vector<Segment>> row_segments_;  // per row
+  // the fluid runs are found when asked for (const accessors, hence mutable; the solver asks
+  // outside its parallel regions)
+  mutable std::vector<Segment> segments_;                   // all rows, in order
+  mutable std::vector<std::vector<Segment>> row_segments_;  // per row
+  mutable std::int64_t fluid_count_ = 0;
+  mutable bool fluid_dirty_ = false;
   std::vector<Segment> sweep_segments_;
   std::vector<std::vector<Segment>> row_sweep_segments_;
-  std::vector<char> dirty_rows_;  // per row: which runs refresh() must find again
+  mutable std::vector<char> dirty_rows_;  // per row: which runs must be found again
   static constexpr char kFluidRuns = 1, kSweepRuns = 2;
-  bool dirty_ = false;
-  std::int64_t fluid_count_ = 0;
-  void segment_row(int y, char which = kFluidRuns | kSweepRuns);
-  void retype(std::int64_t padded, Node kind);  // and mark its row for refresh()
-  void flatten();
+  bool sweep_dirty_ = false;
+  int threads_ = 1;  // as the last refresh()
+  void fluid_runs() const;
+  void sweep_runs(int threads);
+  void retype(std::int64_t padded, Node kind);  // and mark its row
 };
 
 }  // namespace runout::lbm
