@@ -74,6 +74,7 @@ class FluidT final : public Fluid {
       if (!psm_.empty()) psm_sweep(odd);
       boundary_pass(odd);
       ++steps_;
+      if (steps_ % kResetCovered == 0) reset_covered();
       if (hold_every_ > 0 && steps_ % hold_every_ == 0) correct_mass();
     }
   }
@@ -233,6 +234,27 @@ class FluidT final : public Fluid {
     for (std::size_t n = 0; n < discs_.size(); ++n) disc_forces_[n] = {fv[3 * n], fv[3 * n + 1], fv[3 * n + 2]};
   }
 
+  // The nodes a disc covers are swept with the fluid (one run per row through a packed
+  // column, see Geometry::sweep_segments) and keep whatever the collision makes of what they
+  // read; no fluid node reads it: a covered node writes only slots that covered nodes read or
+  // that the disc's links overwrite behind the sweep. Every kResetCovered steps they are put
+  // back at rest, so that nothing there grows without bound or decays into subnormal
+  // numbers (slow arithmetic). (Masking them in the sweep's loop instead put a byte load in
+  // it, and GCC sized its vectors by that byte: 32 doubles a vector, spilled registers and a
+  // ~40 % slower sweep in double.)
+  static constexpr long kResetCovered = 16;
+  void reset_covered() { fill_covered(0.0); }
+  void fill_covered(double value) override {
+    const T v = T(value);
+    const auto& segs = geo_.sweep_segments();
+    const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
+#pragma omp parallel for schedule(static) num_threads(p_.threads)
+    for (std::int64_t s = 0; s < nseg; ++s)
+      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i)
+        if (geo_.type_at(i) == Node::object)
+          for (int k = 0; k < Q; ++k) in_slot(k, i) = v;
+  }
+
   // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum
   void correct_mass() {
     const double deficit = mass_target_ - total_mass();
@@ -252,6 +274,9 @@ class FluidT final : public Fluid {
       return;
     }
     if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
+    if (geo_.ny() > 0xffff)  // a link keeps its row in 16 bits (LinkRef)
+      throw std::invalid_argument("lbm: moving discs need a lattice of at most 65535 rows (ny = " +
+                                  std::to_string(geo_.ny()) + ")");
     // incremental when every disc is still there and moved less than a cell along each axis:
     // only the nodes within 1.5 cells of its edge can change; otherwise start over
     bool incremental = discs.size() == discs_.size();
@@ -543,16 +568,22 @@ class FluidT final : public Fluid {
   }
 
   // A link of a disc: fluid node (x, y), direction `dir` from it into a node the disc owns.
+  // Two 32-bit words, so that the vectorized loop over links reads no type narrower than 32
+  // bits (GCC sizes its vectors by the narrowest type in the loop: byte fields made it 32
+  // links a vector, and a disc's ~100 links went mostly through the scalar remainder).
   struct LinkRef {
     std::int32_t x;
-    std::int16_t y;
-    std::uint8_t dir;
-    std::uint8_t second;  // the node behind it (x - c_dir) is fluid
+    std::int32_t packed;  // y | dir << 16 | second << 20; second: the node behind it (x - c_dir) is fluid
+    static LinkRef make(std::int32_t x, int y, int dir, bool second) { return {x, y | dir << 16 | int(second) << 20}; }
+    int y() const { return packed & 0xffff; }
+    int dir() const { return (packed >> 16) & 0xf; }
+    int second() const { return (packed >> 20) & 1; }
   };
 
-  // The interpolated bounce-back of disc n after the sweep of parity Odd; the momentum
-  // exchanged is the disc's force (zeroed by plan_behind; a disc's links are done in order by
-  // one thread, so its sum is the same whatever thread does it). The wall distance q and
+  // The interpolated bounce-back of disc n's rows up to `upto` after the sweep of parity Odd
+  // (Behind calls it band by band); the momentum exchanged is added to the disc's force
+  // (zeroed by plan_behind; a disc's links are done in order by one thread, so its sum is the
+  // same whatever thread does it). The wall distance q and
   // the wall velocity come from the disc as set_discs left it.
   // The links themselves (which node, which direction) change only when a node near the disc
   // changes type, so they are kept from step to step (links_) and found again only when
@@ -562,7 +593,7 @@ class FluidT final : public Fluid {
   // cannot reach deeper before the overlap check stops the run), so the ring outside the
   // edge is enough.
   template <bool Odd>
-  void disc_links(std::size_t n) {
+  void disc_links(std::size_t n, int upto) {
     auto& links = links_[n];
     if (find_[n]) {
       const Disc d = discs_[n];
@@ -571,7 +602,7 @@ class FluidT final : public Fluid {
       const Node* type = geo_.types().data();
       const std::int32_t* owner = owner_.data();
       const auto [y0, y1] = ring_rows(d, hi);
-      for (int y = y0; y <= y1; ++y) {
+      for (int y = std::max(y0, find_row_[n]); y <= std::min(y1, upto); ++y) {
         const std::int64_t row = geo_.index(0, y);
         // found without branching on the data: a node's direction is kept when the node is
         // fluid and its neighbour that way belongs to this disc
@@ -586,14 +617,19 @@ class FluidT final : public Fluid {
           const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
           const std::int32_t x = std::int32_t(p - row);
           for (int i = 1; i < Q; ++i) {
-            found[nl] = {x, std::int16_t(y), std::uint8_t(i), std::uint8_t(type[p - off_[i]] == Node::fluid)};
+            found[nl] = LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
             nl += int(near & (owner[p + off_[i]] == id));
           }
         });
         links.insert(links.end(), found, found + nl);
       }
+      find_row_[n] = upto + 1;
     }
-    apply_links<Odd>(n, links.data(), int(links.size()), disc_forces_[n]);
+    // the links of the rows up to `upto` not done yet (kept in row order)
+    std::size_t& k = cursor_[n];
+    const std::size_t k0 = k;
+    while (k < links.size() && links[k].y() <= upto) ++k;
+    apply_links<Odd>(n, links.data() + k0, int(k - k0), disc_forces_[n]);
   }
 
   // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule as
@@ -611,7 +647,7 @@ class FluidT final : public Fluid {
     double fx_sum = 0, fy_sum = 0, t_sum = 0;
 #pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
     for (int k = 0; k < count; ++k) {
-      const int i = L[k].dir, y = L[k].y;
+      const int i = L[k].dir(), y = L[k].y();
       const std::int64_t p = std::int64_t(y + 1) * stride + (L[k].x + 1);  // geo_.index(x, y)
       const double ex = sl.cx[i], ey = sl.cy[i];
       const double ddx = L[k].x - d.x, ddy = y - d.y;
@@ -624,7 +660,7 @@ class FluidT final : public Fluid {
       // post-collision f_i and f_j at the node, f_i at the node behind it when that is fluid
       // (else f_i at the node: simple bounce-back); the slot is chosen by arithmetic on the
       // offsets, not by a select that GCC would turn into a branch around the load
-      const std::int64_t out = sl.out[i], behind = out + std::int64_t(L[k].second) * (sl.behind[i] - out);
+      const std::int64_t out = sl.out[i], behind = out + std::int64_t(L[k].second()) * (sl.behind[i] - out);
       const double fi = base[p + out], fj = base[p + sl.out[sl.opp[i]]], fb = base[p + behind];
       // moving-wall term with the reference density (Ladd 1994)
       const double cu6 = sl.w6[i] * (ex * uwx + ey * uwy);
@@ -688,7 +724,7 @@ class FluidT final : public Fluid {
   template <bool Odd>
   struct DiscRows {
     FluidT* f;
-    void operator()(std::int32_t n) const { f->template disc_links<Odd>(std::size_t(n)); }
+    void operator()(std::int32_t n, int upto) const { f->template disc_links<Odd>(std::size_t(n), upto); }
     void prefetch(int y) const {
       if (y < 0 || y >= f->geo_.ny()) return;
       const std::int64_t row = f->geo_.index(0, y), n = f->geo_.nx();
@@ -809,7 +845,9 @@ class FluidT final : public Fluid {
         }
         case Node::free_slip:
         case Node::fluid:  // periodic image
-          value = post(L.src_dir, L.src);
+          // (a disc covering the node the population comes from stands there like a wall:
+          // what a covered node holds is no population, see reset_covered)
+          value = geo_.type_at(L.src) == Node::object ? post(i, x) : post(L.src_dir, L.src);
           break;
       }
       // where the next sweep reads population j of node x
@@ -831,6 +869,8 @@ class FluidT final : public Fluid {
       stale_.resize(discs_.size(), 1);
       if (!p_.keep_links) stale_.assign(discs_.size(), 1);
       find_.assign(discs_.size(), 0);
+      cursor_.assign(discs_.size(), 0);
+      find_row_.assign(discs_.size(), 0);
       for (std::size_t n = 0; n < discs_.size(); ++n) {
         if (stale_[n]) {  // found again by this sweep
           links_[n].clear();
@@ -848,6 +888,8 @@ class FluidT final : public Fluid {
   std::vector<std::vector<LinkRef>> links_;  // per disc, in row order
   std::vector<char> stale_;                   // per disc: links_ must be found again
   std::vector<char> find_;                    // per disc: this sweep finds them
+  std::vector<std::size_t> cursor_;           // per disc: first link not done yet
+  std::vector<int> find_row_;                 // per disc finding them: the next row to look at
 
   std::vector<Disc> discs_;
   Behind behind_;

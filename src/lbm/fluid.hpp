@@ -98,6 +98,10 @@ class Fluid {
   // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303), from the
   // excess pressure: no force at rest even where a disc touches a wall or another disc)
   virtual const std::vector<DiscForce>& disc_forces() const = 0;
+  // set every population the nodes covered by a disc will read to `value` (the solver puts
+  // them back at rest every few steps; no fluid node reads them, which a test checks by
+  // filling them with NaN)
+  virtual void fill_covered(double value) = 0;
   // Hold the total mass at its present value: every `every` steps the deficit is spread
   // uniformly over the fluid nodes (rho changes, momentum does not). Moving walls (covering,
   // refilling, interpolated links against a compressible pressure field) otherwise let the

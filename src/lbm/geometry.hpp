@@ -88,7 +88,7 @@ class Geometry {
   // runs of consecutive fluid or covered (object) nodes in one row, all rows in order: what
   // the collide-stream sweep runs over. Sweeping a disc's covered nodes with the fluid keeps
   // the rows through a packed column a few long runs instead of hundreds of short ones
-  // (the sweep writes the rest state there, see lbm/sweep.hpp).
+  // (what the sweep leaves there no fluid node reads: FluidT::reset_covered in fluid.cpp).
   const std::vector<Segment>& sweep_segments() const { return sweep_segments_; }
   std::int64_t fluid_count() const {
     fluid_runs();

@@ -13,26 +13,31 @@
 namespace runout::lbm::detail {
 
 // Work done right behind the sweep while the rows it needs are still in cache. An item (a
-// disc, in the fluid) covers rows [lo, hi] and reads what the sweep wrote in rows lo - 1 ..
-// hi + 1. Part t of the sweep (rows [row[t], row[t + 1])) does each of its own items whole
-// once it has swept the item's row hi + 1 (a disc's rows, a few tens of kilobytes each, are
-// still in L2 then, and its ~100 links go through one vectorized loop, not ~7 a row); the
-// items that need rows of two parts (`shared`) are done once the whole sweep is.
+// disc, in the fluid) covers rows [lo, hi], and its rows up to y read what the sweep wrote in
+// rows lo - 1 .. y + 1. Part t of the sweep (rows [row[t], row[t + 1])) does its own items in
+// bands of `band` rows: rows up to y once it has swept row y + 1 and y ends a band or the
+// item (a disc's ~100 links then go through a vectorized loop ~25 at a time, not ~7, while
+// the rows they read are a few rows old, in L2 even in double precision; a whole disc at
+// once reads rows ~17 rows old, 2.4 MB in double, and was slower). The items that need rows
+// of two parts (`shared`) are done once the whole sweep is, in the same bands (a disc's
+// force is summed in the same order whichever part does it).
 struct Behind {
+  static constexpr int band = 4;
   struct Item {
     int lo, hi;
     std::int32_t id;
     double work;  // in units of its own kind (a disc: its expected number of links)
-    bool operator<(const Item& o) const { return hi != o.hi ? hi < o.hi : id < o.id; }  // by last row
+    bool operator<(const Item& o) const { return lo != o.lo ? lo < o.lo : id < o.id; }
   };
   std::vector<std::size_t> seg;        // first segment of each part, and the end
   std::vector<int> row;                // first row of each part, and ny
-  std::vector<std::vector<Item>> own;  // per part, by last row
+  std::vector<std::vector<Item>> own;  // per part, by first row
   std::vector<Item> shared;
   std::vector<double> nodes, items;    // per row: swept nodes, item work
-  // per part while sweeping: the next row to look at, the next item to do
+  // per part while sweeping: the next row to do, the next item to start, the items under way
   std::vector<int> next_row;
   std::vector<std::size_t> next_item;
+  std::vector<std::vector<Item>> active;
   // per part: its swept nodes, its item work, and the seconds the last sweep spent on it
   std::vector<double> part_nodes, part_items, seconds;
   // the cost of a unit of item work in node updates, learnt from the measured times
@@ -75,10 +80,12 @@ struct Behind {
                                                      [](const Segment& s, std::int64_t v) { return s.begin < v; }) - sg.begin());
     }
     own.resize(n);
+    active.resize(n);
     next_row.assign(row.begin(), row.end() - 1);
     next_item.assign(n, 0);
     seconds.assign(n, 0.0);
     for (auto& o : own) o.clear();
+    for (auto& a : active) a.clear();
     shared.clear();
     for (const Item& it : list) add(it);
     for (auto& o : own) std::sort(o.begin(), o.end());
@@ -112,22 +119,31 @@ struct Behind {
       }
     shared.push_back(it);
   }
-  // part t has swept every row below y: do its items that end at row y - 2 or before
+  // part t has swept every row below y: do its items' rows up to y - 2 that end a band
+  // (after(id, last row))
   template <class Fn>
   void reach(std::size_t t, int y, const Fn& fn) {
     int& r = next_row[t];
     if (r > y - 2) return;
     const auto& o = own[t];
+    auto& a = active[t];
     std::size_t& k = next_item[t];
     for (; r <= y - 2; ++r) {
       fn.prefetch(r + 3);
-      for (; k < o.size() && o[k].hi <= r; ++k) fn(o[k].id);
+      while (k < o.size() && o[k].lo <= r) a.push_back(o[k++]);
+      std::size_t keep = 0;
+      for (std::size_t m = 0; m < a.size(); ++m) {
+        const bool last = a[m].hi <= r;
+        if (last || (r - a[m].lo + 1) % band == 0) fn(a[m].id, r);
+        if (!last) a[keep++] = a[m];
+      }
+      a.resize(keep);
     }
   }
 };
 
 // one sweep over the sweep segments (Odd selects the AA step), each part of `behind` by one
-// thread, with the part's items done behind it (after(id))
+// thread, with the part's items done behind it (after(id, up to row))
 template <class T, bool Odd, class C, class After>
 void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
            Behind& behind, const After& after) {
@@ -143,7 +159,6 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
   const std::int64_t o1 = off[1], o2 = off[2], o3 = off[3], o4 = off[4], o5 = off[5], o6 = off[6], o7 = off[7],
                      o8 = off[8];
   const Segment* sg = geo.sweep_segments().data();
-  const Node* type = geo.types().data();
   const std::int64_t stride = geo.stride();
   const int parts = int(behind.own.size());
 #pragma omp parallel num_threads(threads)
@@ -184,13 +199,6 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
         g[8] = f8[i];
       }
       c(g);
-      // a node a disc covers is swept with the fluid around it (one long run instead of many
-      // short ones) and writes the rest state whatever it read, into slots that only covered
-      // nodes read or that the disc's links overwrite (behind the sweep) before a fluid node
-      // reads them: the fluid never sees it
-      const bool covered = type[i] == Node::object;
-#pragma GCC unroll 9
-      for (int k = 0; k < Q; ++k) g[k] = covered ? T(0) : g[k];
       if constexpr (Odd) {
         // push into the neighbours' slots of the same direction
         f0[i] = g[0];
@@ -224,7 +232,9 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     const std::int64_t ns = std::int64_t(behind.shared.size());
 #pragma omp for schedule(dynamic, 8)
     for (std::int64_t k = 0; k < ns; ++k) {
-      after(behind.shared[std::size_t(k)].id);
+      const Behind::Item& it = behind.shared[std::size_t(k)];
+      for (int r = it.lo; r <= it.hi; ++r)
+        if (r == it.hi || (r - it.lo + 1) % behind.band == 0) after(it.id, r);
     }
   }
   }

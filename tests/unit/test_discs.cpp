@@ -135,6 +135,44 @@ TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
   EXPECT_GT(sum, 0.0);  // the discs do feel the flow
 }
 
+// The nodes a disc covers are swept with the fluid, and what they hold must never reach it:
+// filled with NaN at every step, they leave the distributions and the forces as they were.
+TEST(Discs, WhatCoveredNodesHoldNeverReachesTheFluid) {
+  auto run = [](bool poison) {
+    FluidParams p;
+    p.tau = 0.52;
+    p.threads = 2;
+    auto fl = make_fluid(Geometry(120, 90, true, false), p);
+    fl->init_equilibrium([](int, int y, double&, double& ux, double&) { ux = 0.03 * std::sin(0.07 * y); });
+    std::vector<Disc> discs;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 5; ++j)  // packed: neighbours 0.6-1.5 cells apart, some overlapping
+        discs.push_back({7.0 + 11.3 * i + 0.5 * (j % 2), 6.2 + 11.1 * j, 5.0 + 0.3 * ((i + j) % 3),
+                         0.02 * std::cos(i + 2.0 * j), 0.015 * std::sin(i - j), 0.002 * ((i + j) % 3 - 1)});
+    std::vector<DiscForce> forces;
+    for (int s = 0; s < 120; ++s) {
+      for (auto& d : discs) {
+        d.x += d.ux;
+        d.y += d.uy;
+      }
+      fl->set_discs(discs);
+      if (poison) fl->fill_covered(std::nan(""));
+      fl->step(1);
+      forces.insert(forces.end(), fl->disc_forces().begin(), fl->disc_forces().end());
+    }
+    EXPECT_TRUE(fl->finite());
+    return std::pair{fl->hash(), forces};
+  };
+  const auto clean = run(false), poisoned = run(true);
+  EXPECT_EQ(clean.first, poisoned.first);
+  ASSERT_EQ(clean.second.size(), poisoned.second.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < clean.second.size(); ++k)
+    differ += !(clean.second[k].fx == poisoned.second[k].fx && clean.second[k].fy == poisoned.second[k].fy &&
+                clean.second[k].torque == poisoned.second[k].torque);
+  EXPECT_EQ(differ, 0u);
+}
+
 TEST(Discs, MovingDiscKeepsMassWithinABound) {
   // covering and refilling nodes changes the mass; a disc crossing the box loses little
   FluidParams p;
