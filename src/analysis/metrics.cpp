@@ -113,6 +113,47 @@ std::optional<Froude> froude(const snapshot::Snapshot& s, const MetricsParams& p
   return fr;
 }
 
+std::optional<FrontLift> front_lift(const snapshot::Snapshot& s, const MetricsParams& p) {
+  const FrontRegion f = front_region(s, p);
+  const auto& g = s.grains;
+  const double d = mean_diameter(g);
+  if (f.grains.empty() || !(d > 0.0) || !(p.lift_diameters > 0.0)) return std::nullopt;
+  // bins of one diameter counted back from L_f over the head, the last one clipped
+  const double head0 = std::max(f.x0, f.x1 - p.lift_diameters * d);
+  const std::size_t nb = std::max<std::size_t>(1, std::size_t(std::ceil((f.x1 - head0) / d - 1e-9)));
+  std::vector<double> low(nb, std::numeric_limits<double>::infinity());
+  for (int i : f.grains) {
+    const double x = g.x[i], y = g.y[i], r = g.r[i];
+    if (x + r <= head0 || x - r >= f.x1) continue;
+    // the bins the disc reaches into: [x - r, x + r] against bin k = [x1 - (k+1) d, x1 - k d]
+    const auto k_of = [&](double xx) { return std::floor((f.x1 - xx) / d); };
+    const std::size_t k_lo = std::size_t(std::clamp(k_of(x + r), 0.0, double(nb - 1)));
+    const std::size_t k_hi = std::size_t(std::clamp(k_of(x - r), 0.0, double(nb - 1)));
+    for (std::size_t k = k_lo; k <= k_hi; ++k) {
+      const double b = f.x1 - double(k) * d, a = std::max(head0, b - d);
+      if (!(x + r > a && x - r < b)) continue;
+      // the disc's lowest point over [a, b]: its bottom when the centre is inside, else at
+      // the nearer edge
+      const double dx = x < a ? a - x : x > b ? x - b : 0.0;
+      low[k] = std::min(low[k], y - std::sqrt(std::max(0.0, r * r - dx * dx)));
+    }
+  }
+  FrontLift fl;
+  double sum = 0.0;
+  int off = 0;
+  for (double h : low) {
+    if (!std::isfinite(h)) continue;
+    const double gap = std::max(0.0, h) / d;
+    sum += gap;
+    off += gap > p.lift_contact;
+    ++fl.bins;
+  }
+  if (fl.bins == 0) return std::nullopt;
+  fl.gap = sum / fl.bins;
+  fl.off_bed = double(off) / fl.bins;
+  return fl;
+}
+
 std::optional<double> front_effective_stress(const snapshot::Snapshot& s, const MetricsParams& p) {
   if (s.grains.fy_bed.size() != s.grains.size() || s.grains.size() == 0) return std::nullopt;
   const FrontRegion f = front_region(s, p);
@@ -265,7 +306,7 @@ double time_above(const std::vector<double>& t, const std::vector<double>& v, do
 Tracker::Tracker(const MetricsParams& p, bool submerged) : p_(p), submerged_(submerged) {}
 
 std::vector<std::string> Tracker::columns() const {
-  std::vector<std::string> c = {"front_velocity", "front_thickness"};
+  std::vector<std::string> c = {"front_velocity", "front_thickness", "front_lift", "front_lift_off"};
   if (submerged_) c.insert(c.end(), {"froude", "froude_printed", "hydro_force_ratio"});
   return c;
 }
@@ -283,7 +324,11 @@ std::vector<double> Tracker::sample(const snapshot::Snapshot& s) {
   st.t_tc.push_back(t);
   st.front_velocity.push_back(u);
   st.front_thickness.push_back(h);
-  std::vector<double> row = {u, h};
+  // the basal gap of the head, dry and submerged
+  const auto lift = front_lift(s, p_);
+  st.front_lift.push_back(lift ? lift->gap : kNaN);
+  st.front_lift_off.push_back(lift ? lift->off_bed : kNaN);
+  std::vector<double> row = {u, h, st.front_lift.back(), st.front_lift_off.back()};
   if (submerged_) {
     const auto fr = froude(s, p_);
     st.froude.push_back(fr ? fr->densimetric : kNaN);
@@ -318,6 +363,13 @@ Metrics Tracker::metrics(bool at_rest) const {
   Metrics m;
   const bool reached = !st.t_tc.empty() && st.t_tc.back() >= p_.stress_time_tc - 1e-9;
   m.front_effective_stress_4tc = finite_or_null(reached ? st.stress_4tc : at_rest ? st.stress : kNaN);
+  m.front_lift_peak = finite_or_null(finite_max(st.front_lift));
+  if (m.front_lift_peak) {
+    const std::size_t k = std::size_t(std::find(st.front_lift.begin(), st.front_lift.end(), *m.front_lift_peak) -
+                                      st.front_lift.begin());
+    m.front_lift_peak_t_tc = st.t_tc[k];
+  }
+  if (!st.front_lift.empty()) m.lift_off_duration_tc = time_above(st.t_tc, st.front_lift, p_.lift_threshold);
   if (!submerged_) return m;
   m.excess_pore_pressure_shear_plane_1tc = finite_or_null(st.pore_pressure);
   m.failure_plane_angle_deg = finite_or_null(st.plane_angle_deg);

@@ -25,6 +25,9 @@ struct MetricsParams {
   double mobilized_speed = 0.05;   // mobilized grain: speed above this fraction of sqrt(g H_i)
   double failure_angle_deg = 47.5;  // failure plane angle when it cannot be found from velocities, deg
   double froude_threshold = 0.4;   // hydroplaning: densimetric Froude number above this (Harbitz et al. 2003)
+  double lift_diameters = 5.0;     // head of the front for the basal gap: this many mean diameters behind L_f
+  double lift_contact = 0.1;       // a head bin is off the bed when its basal gap exceeds this, mean diameters
+  double lift_threshold = 0.25;    // lift-off: the head's mean basal gap above this, mean diameters
   double pore_time_tc = 1.0;       // when the failure-plane pore pressure is measured, tau_c
   double stress_time_tc = 4.0;     // when the front stress is measured, tau_c
 };
@@ -66,6 +69,19 @@ struct Froude {
   double velocity = 0, thickness = 0;  // U (m/s) and H (m) they were computed from
 };
 std::optional<Froude> froude(const snapshot::Snapshot& s, const MetricsParams& p);
+
+// The basal gap of the head of the front (the lift-off criterion): the leading lift_diameters
+// d of the front region (clipped at its start) in bins of one mean diameter d counted back from
+// L_f (the last bin may be shorter). A bin's gap is the height above the bed of the lowest
+// point of the front region's grains over the bin's stretch of bed, max(0, min over x in the
+// bin of the grains' lower surface); bins no grain reaches do not count. Dry and submerged
+// alike (it is geometric). Null when the front is empty or no bin is reached.
+struct FrontLift {
+  double gap = 0;      // mean basal gap over the reached bins, mean diameters d
+  double off_bed = 0;  // fraction of those bins whose gap exceeds lift_contact d
+  int bins = 0;        // bins reached
+};
+std::optional<FrontLift> front_lift(const snapshot::Snapshot& s, const MetricsParams& p);
 
 // Vertical effective (contact) stress at the base under the front (the paper, Figure 7): the
 // bed's normal contact force on the front region's grains divided by the window length, Pa.
@@ -122,6 +138,9 @@ struct Metrics {
   std::optional<double> hydro_force_peak_t_tc;                 // when, tau_c
   std::optional<double> free_surface_normalized;               // 1/m, at the peak
   std::optional<double> free_surface_length;                   // m, at the peak
+  std::optional<double> front_lift_peak;                       // largest basal gap of the head, d
+  std::optional<double> front_lift_peak_t_tc;                  // when, tau_c
+  std::optional<double> lift_off_duration_tc;                  // basal gap above lift_threshold, tau_c
 };
 
 // Everything a Tracker accumulates: plain vectors (one entry per sample) and scalars, so a
@@ -130,6 +149,8 @@ struct TrackerState {
   std::vector<double> t_tc;             // sample time, tau_c
   std::vector<double> front_velocity;   // U, m/s
   std::vector<double> front_thickness;  // H, m
+  std::vector<double> front_lift;       // basal gap of the head, mean diameters (NaN: no head)
+  std::vector<double> front_lift_off;   // fraction of the head's bins off the bed (NaN: no head)
   std::vector<double> froude;           // densimetric Fr_d (NaN when dry)
   std::vector<double> froude_printed;   // the paper's printed form (NaN when dry)
   std::vector<double> hydro_ratio;      // F_hydro / F_G of the front (NaN when dry)
@@ -151,8 +172,8 @@ class Tracker {
  public:
   Tracker(const MetricsParams& p, bool submerged);
 
-  // Names of the values sample() returns, in order: front_velocity, front_thickness and,
-  // submerged, froude, froude_printed, hydro_force_ratio.
+  // Names of the values sample() returns, in order: front_velocity, front_thickness,
+  // front_lift, front_lift_off and, submerged, froude, froude_printed, hydro_force_ratio.
   std::vector<std::string> columns() const;
   // Whether the sample at t_tc should carry the fluid fields (the pore pressure at 1 tau_c).
   bool wants_fields(double t_tc) const;

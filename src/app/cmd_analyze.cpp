@@ -54,6 +54,14 @@ nlohmann::json froude_series(const std::vector<std::string>& names, const std::v
           {"froude_printed", array(column(names, rows, "froude_printed"))}};
 }
 
+// the basal gap series of a table (null when it has no front_lift column: a run of an older build)
+nlohmann::json front_lift_series(const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows) {
+  if (std::find(names.begin(), names.end(), "front_lift") == names.end()) return nullptr;
+  return {{"t_over_tau_c", array(column(names, rows, "t_over_tau_c"))},
+          {"front_lift", array(column(names, rows, "front_lift"))},
+          {"front_lift_off", array(column(names, rows, "front_lift_off"))}};
+}
+
 struct Csv {
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
@@ -110,6 +118,9 @@ constexpr Key kKeys[] = {
     {"hydro_force_peak_t_tc", "tau_c"},
     {"free_surface_normalized", "1/m"},
     {"free_surface_length", "m"},
+    {"front_lift_peak", "d"},
+    {"front_lift_peak_t_tc", "tau_c"},
+    {"lift_off_duration_tc", "tau_c"},
 };
 
 }  // namespace
@@ -127,7 +138,11 @@ nlohmann::json metrics_json(const scenario::CollapseResult& r) {
           {"hydro_force_peak_normalized", or_null(m.hydro_force_peak_normalized)},
           {"hydro_force_peak_t_tc", or_null(m.hydro_force_peak_t_tc)},
           {"free_surface_normalized", or_null(m.free_surface_normalized)},
-          {"free_surface_length", or_null(m.free_surface_length)}};
+          {"free_surface_length", or_null(m.free_surface_length)},
+          {"front_lift_series", front_lift_series(r.series.columns, r.series.rows)},
+          {"front_lift_peak", or_null(m.front_lift_peak)},
+          {"front_lift_peak_t_tc", or_null(m.front_lift_peak_t_tc)},
+          {"lift_off_duration_tc", or_null(m.lift_off_duration_tc)}};
 }
 
 int cmd_analyze(const AnalyzeArgs& args) {
@@ -163,6 +178,7 @@ int cmd_analyze(const AnalyzeArgs& args) {
   out["fluid"] = summary.value("fluid", false);
   out["slope_deg"] = summary.contains("slope_deg") ? summary["slope_deg"] : nlohmann::json(nullptr);
   out["froude_series"] = froude_series(series.names, series.rows);
+  out["front_lift_series"] = front_lift_series(series.names, series.rows);
   out["runout_series"] = {{"t_over_tau_c", array(t)}, {"runout_normalized", array(rn)}};
   if (a.json) {
     std::printf("%s\n", out.dump().c_str());
@@ -174,7 +190,7 @@ int cmd_analyze(const AnalyzeArgs& args) {
     const auto& v = out[k.name];
     std::printf("  %-38s %14s %s\n", k.name, v.is_null() ? "null" : v.dump().c_str(), v.is_null() ? "" : k.unit);
   }
-  std::printf("  froude_series, runout_series: in series.csv (or with --json)\n");
+  std::printf("  froude_series, front_lift_series, runout_series: in series.csv (or with --json)\n");
   return 0;
 }
 

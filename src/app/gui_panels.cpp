@@ -48,22 +48,37 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
     else
       ImGui::Text("%s", l.phase.c_str());
     if (!l.latest || l.phase == "failed") ImGui::TextWrapped("  %s", l.status.c_str());
-    if (l.latest && l.latest->submerged) {
-      // the live densimetric Froude number of the front (docs/metrics.md), once per snapshot
-      static std::map<std::string, std::pair<const snapshot::Snapshot*, std::optional<analysis::Froude>>> cache;
-      auto& [seen, fr] = cache[l.name];
-      if (seen != l.latest.get()) {
+    if (l.latest) {
+      // the live densimetric Froude number (submerged) and basal gap of the front (both lanes;
+      // docs/metrics.md), once per snapshot
+      struct Live {
+        const snapshot::Snapshot* seen = nullptr;
+        std::optional<analysis::Froude> fr;
+        std::optional<analysis::FrontLift> lift;
+      };
+      static std::map<std::string, Live> cache;
+      Live& live = cache[l.name];
+      const analysis::MetricsParams mp;
+      if (live.seen != l.latest.get()) {
         snapshot::Snapshot s = *l.latest;
         if (s.front > 0) s.runout = s.front;  // the front region follows the front now
-        fr = analysis::froude(s, analysis::MetricsParams{});
-        seen = l.latest.get();
+        live.fr = analysis::froude(s, mp);
+        live.lift = analysis::front_lift(s, mp);
+        live.seen = l.latest.get();
       }
-      if (fr)
-        ImGui::Text("  front: Fr_d = %.2f%s (U = %.3f m/s, H = %.1f mm)", fr->densimetric,
-                    fr->densimetric > analysis::MetricsParams{}.froude_threshold ? ", hydroplaning" : "", fr->velocity,
-                    fr->thickness * 1e3);
+      if (l.latest->submerged) {
+        if (live.fr)
+          ImGui::Text("  front: Fr_d = %.2f%s (U = %.3f m/s, H = %.1f mm)", live.fr->densimetric,
+                      live.fr->densimetric > mp.froude_threshold ? ", hydroplaning" : "", live.fr->velocity,
+                      live.fr->thickness * 1e3);
+        else
+          ImGui::TextUnformatted("  front: Fr_d -");
+      }
+      if (live.lift)
+        ImGui::Text("  head: basal gap %.2f d, %.0f%% off the bed%s", live.lift->gap, 100.0 * live.lift->off_bed,
+                    live.lift->gap > mp.lift_threshold ? ", lifted off" : "");
       else
-        ImGui::TextUnformatted("  front: Fr_d -");
+        ImGui::TextUnformatted("  head: basal gap -");
     }
   }
 }

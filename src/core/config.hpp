@@ -96,6 +96,9 @@ struct AnalysisConfig {
   double mobilized_speed = 0.05;    // mobilized grain: speed above this fraction of sqrt(g H_i)
   double front_diameters = 15.0;    // front region: this many mean grain diameters behind L_f
   double bin_diameters = 2.0;       // surface profile bins, mean grain diameters
+  double lift_diameters = 5.0;      // head of the front for its basal gap, mean grain diameters behind L_f
+  double lift_contact = 0.1;        // a head bin is off the bed above this basal gap, mean grain diameters
+  double lift_threshold = 0.25;     // lift-off: the head's mean basal gap above this, mean grain diameters
 };
 
 // Lid-driven cavity (validation case `cavity`), lattice units.
@@ -298,6 +301,14 @@ void describe(Config& c, V& v) {
   v("analysis.bin_diameters", c.analysis.bin_diameters,
     range("d", "bin width of the surface profile (front thickness, free surface), mean grain diameters", 0.5, 100.0,
           false, false));
+  v("analysis.lift_diameters", c.analysis.lift_diameters,
+    range("d", "head of the front whose basal gap is measured, mean grain diameters behind L_f", 1.0, 1000.0, false,
+          false));
+  v("analysis.lift_contact", c.analysis.lift_contact,
+    range("d", "a bin of the head is off the bed when its basal gap exceeds this, mean grain diameters", 0.0, 10.0,
+          false, false));
+  v("analysis.lift_threshold", c.analysis.lift_threshold,
+    range("d", "lift-off: the head's mean basal gap above this, mean grain diameters", 0.0, 10.0, false, false));
 
   v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
   v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));

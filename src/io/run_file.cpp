@@ -17,7 +17,8 @@ std::string series_units(const std::string& c) {
   static const std::map<std::string, std::string> known = {
       {"t", "s"}, {"t_over_tau_c", "1"}, {"runout", "m"}, {"runout_normalized", "1"},
       {"kinetic_energy", "J/m"}, {"mass_corrected", "1"},
-      {"front_position", "m"}, {"front_velocity", "m/s"}, {"front_thickness", "m"}};
+      {"front_position", "m"}, {"front_velocity", "m/s"}, {"front_thickness", "m"},
+      {"front_lift", "d"}, {"front_lift_off", "1"}};
   const auto it = known.find(c);
   if (it != known.end()) return it->second;
   if (c.find("froude") != std::string::npos || c.find("normalized") != std::string::npos) return "1";

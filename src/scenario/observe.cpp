@@ -19,6 +19,9 @@ analysis::MetricsParams metrics_params(const Config& c) {
   p.mobilized_speed = c.analysis.mobilized_speed;
   p.front_diameters = c.analysis.front_diameters;
   p.bin_diameters = c.analysis.bin_diameters;
+  p.lift_diameters = c.analysis.lift_diameters;
+  p.lift_contact = c.analysis.lift_contact;
+  p.lift_threshold = c.analysis.lift_threshold;
   return p;
 }
 }  // namespace
@@ -147,7 +150,8 @@ void Observer::save(Archive& a) const {
   // the paper's measurements so far
   const analysis::TrackerState& t = tracker_.state;
   for (auto [name, v] : {std::pair{"t_tc", &t.t_tc}, {"front_velocity", &t.front_velocity},
-                         {"front_thickness", &t.front_thickness}, {"froude", &t.froude},
+                         {"front_thickness", &t.front_thickness}, {"front_lift", &t.front_lift},
+                         {"front_lift_off", &t.front_lift_off}, {"froude", &t.froude},
                          {"froude_printed", &t.froude_printed}, {"hydro_ratio", &t.hydro_ratio}})
     a.put(std::string("observer/tracker/") + name, *v);
   a.put("observer/tracker/scalars",
@@ -172,7 +176,8 @@ void Observer::load(const Archive& a) {
   runout_max_ = res_.final_runout_si;
   analysis::TrackerState& t = tracker_.state;
   for (auto [name, v] : {std::pair{"t_tc", &t.t_tc}, {"front_velocity", &t.front_velocity},
-                         {"front_thickness", &t.front_thickness}, {"froude", &t.froude},
+                         {"front_thickness", &t.front_thickness}, {"front_lift", &t.front_lift},
+                         {"front_lift_off", &t.front_lift_off}, {"froude", &t.froude},
                          {"froude_printed", &t.froude_printed}, {"hydro_ratio", &t.hydro_ratio}})
     *v = a.get<double>(std::string("observer/tracker/") + name);
   const auto sc = a.get<double>("observer/tracker/scalars", 10);

@@ -216,8 +216,10 @@ TEST(Metrics, TimeAboveAThresholdIsInterpolatedBetweenSamples) {
 TEST(Metrics, TrackerSeriesAndFinalMetrics) {
   const analysis::MetricsParams p;
   analysis::Tracker wet(p, true), dry(p, false);
-  EXPECT_EQ(dry.columns(), (std::vector<std::string>{"front_velocity", "front_thickness"}));
-  EXPECT_EQ(wet.columns().size(), 5u);
+  EXPECT_EQ(dry.columns(),
+            (std::vector<std::string>{"front_velocity", "front_thickness", "front_lift", "front_lift_off"}));
+  EXPECT_EQ(wet.columns().size(), 7u);
+  EXPECT_EQ(wet.columns()[4], "froude");
   const double mg = 2650.0 * kPi * 1e-6 * 9.81;
   const double fr_per_speed = 1.0 / std::sqrt(1.65 * 9.81 * 0.01);
   // the front speeds up to Fr = 1 at 2 tau_c and slows down linearly to 0 at 4 tau_c,
@@ -234,8 +236,9 @@ TEST(Metrics, TrackerSeriesAndFinalMetrics) {
     EXPECT_EQ(wet.wants_fields(t), t >= 1.0 && k <= 2) << t;
     if (wet.wants_fields(t)) fill_pressure(s, [](int, int, double, double) { return -0.125; });
     const auto row = wet.sample(s);
-    ASSERT_EQ(row.size(), 5u);
-    EXPECT_NEAR(row[2], fr, 1e-12);
+    ASSERT_EQ(row.size(), 7u);
+    EXPECT_NEAR(row[2], 0.0, 1e-12);  // the block rests on the bed
+    EXPECT_NEAR(row[4], fr, 1e-12);
     s.submerged = false;
     dry.sample(s);
   }
@@ -268,6 +271,134 @@ TEST(Metrics, TrackerSeriesAndFinalMetrics) {
   EXPECT_FALSE(early.metrics(false).front_effective_stress_4tc);
   ASSERT_TRUE(early.metrics(true).front_effective_stress_4tc);
   EXPECT_NEAR(*early.metrics(true).front_effective_stress_4tc, 75 * 1.0 / 0.03, 1e-9);
+}
+
+namespace {
+// raise the grains whose centre is in [x_lo, x_hi) by dy
+void raise(snapshot::Snapshot& s, double x_lo, double x_hi, double dy) {
+  for (std::size_t i = 0; i < s.grains.size(); ++i)
+    if (s.grains.x[i] >= x_lo && s.grains.x[i] < x_hi) s.grains.y[i] += dy;
+}
+}  // namespace
+
+TEST(Metrics, FrontLiftIsZeroOnTheBedAndTheRaiseOfARaisedFront) {
+  const analysis::MetricsParams p;  // head of 5 d = 10 mm, bins of d = 2 mm
+  snapshot::Snapshot s = block(false);
+  auto fl = analysis::front_lift(s, p);
+  ASSERT_TRUE(fl.has_value());
+  EXPECT_EQ(fl->bins, 5);
+  EXPECT_NEAR(fl->gap, 0.0, 1e-12);
+  EXPECT_EQ(fl->off_bed, 0.0);
+  // grains pressed into the bed (a contact overlap) count as on it, not below it
+  for (auto& y : s.grains.y) y -= 1e-5;
+  EXPECT_NEAR(analysis::front_lift(s, p)->gap, 0.0, 1e-12);
+  // the whole block half a diameter up: 0.5 d in every bin, all off the bed; submerged the same
+  s = block(true);
+  raise(s, 0.0, 1.0, 1e-3);
+  fl = analysis::front_lift(s, p);
+  ASSERT_TRUE(fl.has_value());
+  EXPECT_NEAR(fl->gap, 0.5, 1e-9);
+  EXPECT_EQ(fl->off_bed, 1.0);
+  // 0.05 d up: a gap, but below lift_contact (0.1 d): still on the bed
+  s = block(false);
+  raise(s, 0.0, 1.0, 1e-4);
+  fl = analysis::front_lift(s, p);
+  EXPECT_NEAR(fl->gap, 0.05, 1e-9);
+  EXPECT_EQ(fl->off_bed, 0.0);
+  // no grains: null
+  snapshot::Snapshot empty;
+  EXPECT_FALSE(analysis::front_lift(empty, p).has_value());
+}
+
+TEST(Metrics, FrontLiftCountsOnlyTheHeadBinsBehindTheFront) {
+  analysis::MetricsParams p;
+  // everything behind the head (centres below 70 mm, still in the 15 d front region) 3 d up:
+  // the head rests on the bed
+  snapshot::Snapshot s = block(false);
+  raise(s, 0.0, 0.07, 6e-3);
+  EXPECT_NEAR(analysis::front_lift(s, p)->gap, 0.0, 1e-12);
+  // the head 0.5 d up, the rest on the bed
+  s = block(false);
+  raise(s, 0.07, 1.0, 1e-3);
+  auto fl = analysis::front_lift(s, p);
+  EXPECT_NEAR(fl->gap, 0.5, 1e-6);  // the resting grain at 69 mm touches the head's start
+  EXPECT_EQ(fl->off_bed, 1.0);
+  // a resting block to 74 mm, then three columns 1 d up from 74.3 mm (L_f = 80.3 mm): bins
+  // [78.3, 80.3], [76.3, 78.3], [74.3, 76.3] have 1 d of gap, [72.3, 74.3], [70.3, 72.3] none
+  s = snapshot::Snapshot{};
+  add_block(s, 37, 5, 1e-3);
+  add_block(s, 3, 5, 1e-3, 0.0743);
+  raise(s, 0.0743, 1.0, 2e-3);
+  s.runout = 0.0803;
+  fl = analysis::front_lift(s, p);
+  ASSERT_TRUE(fl.has_value());
+  EXPECT_EQ(fl->bins, 5);
+  EXPECT_NEAR(fl->gap, 0.6, 1e-9);
+  EXPECT_NEAR(fl->off_bed, 0.6, 1e-12);
+  // a head of 3 d: only the raised bins
+  p.lift_diameters = 3.0;
+  fl = analysis::front_lift(s, p);
+  EXPECT_EQ(fl->bins, 3);
+  EXPECT_NEAR(fl->gap, 1.0, 1e-9);
+  EXPECT_EQ(fl->off_bed, 1.0);
+  // a head of 2.5 d: two full bins and a half one, [75.3, 76.3], which the raised grain
+  // centred at 75.3 mm reaches with its bottom
+  p.lift_diameters = 2.5;
+  fl = analysis::front_lift(s, p);
+  EXPECT_EQ(fl->bins, 3);
+  EXPECT_NEAR(fl->gap, 1.0, 1e-9);
+}
+
+TEST(Metrics, FrontLiftSeesTheLowestPointOfADiscOverABin) {
+  // one disc of r = 1 mm at the front alone: the bins its edge reaches see its lower surface
+  // there, y - sqrt(r^2 - dx^2) at the nearer edge of the bin
+  snapshot::Snapshot s;
+  add_block(s, 1, 1, 1e-3, 0.0);
+  s.grains.y[0] = 5e-3;
+  s.runout = 2e-3;
+  analysis::MetricsParams p;
+  p.lift_diameters = 1.0;  // one bin, [0, 2 mm]: the disc's bottom, 4 mm = 2 d
+  EXPECT_NEAR(analysis::front_lift(s, p)->gap, 2.0, 1e-9);
+  // L_f set ahead of the disc's edge (snapshot.runout): the bin is counted back from it
+  s.runout = 3e-3;
+  auto fl = analysis::front_lift(s, p);
+  ASSERT_TRUE(fl.has_value());
+  // bin [1 mm, 3 mm] holds the disc's centre (x = 1 mm): its bottom
+  EXPECT_NEAR(fl->gap, 2.0, 1e-9);
+  // bin [1.5, 3.5 mm] reaches the disc 0.5 mm right of its centre: 5 - sqrt(1 - 0.25) mm
+  s.runout = 3.5e-3;
+  fl = analysis::front_lift(s, p);
+  ASSERT_TRUE(fl.has_value());
+  EXPECT_NEAR(fl->gap, (5.0 - std::sqrt(0.75)) / 2.0, 1e-9);
+}
+
+TEST(Metrics, TrackerLiftOffDurationAndPeakDryAndSubmerged) {
+  const analysis::MetricsParams p;  // lift-off above 0.25 d
+  analysis::Tracker wet(p, true), dry(p, false);
+  // the head rises to 0.5 d at 2 tau_c and settles back linearly by 4 tau_c; the dry one stays
+  for (int k = 0; k <= 8; ++k) {
+    const double t = 0.5 * k;
+    const double gap = t <= 2.0 ? 0.25 * t : std::max(0.0, 0.25 * (4.0 - t));
+    snapshot::Snapshot s = block(true);
+    s.t_tau = t;
+    raise(s, 0.0, 1.0, gap * 2e-3);
+    const auto row = wet.sample(s);
+    EXPECT_NEAR(row[2], gap, 1e-9) << t;
+    EXPECT_EQ(row[3], gap > 0.1 ? 1.0 : 0.0) << t;
+    snapshot::Snapshot d = block(false);
+    d.t_tau = t;
+    dry.sample(d);
+  }
+  const auto m = wet.metrics(false);
+  ASSERT_TRUE(m.front_lift_peak && m.front_lift_peak_t_tc && m.lift_off_duration_tc);
+  EXPECT_NEAR(*m.front_lift_peak, 0.5, 1e-9);
+  EXPECT_NEAR(*m.front_lift_peak_t_tc, 2.0, 1e-12);
+  // above 0.25 d from 1 tau_c to 3 tau_c
+  EXPECT_NEAR(*m.lift_off_duration_tc, 2.0, 1e-9);
+  const auto d = dry.metrics(false);
+  ASSERT_TRUE(d.front_lift_peak && d.lift_off_duration_tc);
+  EXPECT_NEAR(*d.front_lift_peak, 0.0, 1e-12);
+  EXPECT_EQ(*d.lift_off_duration_tc, 0.0);
 }
 
 TEST(Metrics, BedNormalForceOfARestingDiscIsItsWeight) {
