@@ -369,7 +369,7 @@ Metrics Tracker::metrics(bool at_rest) const {
                                       st.front_lift.begin());
     m.front_lift_peak_t_tc = st.t_tc[k];
   }
-  if (!st.front_lift.empty()) m.lift_off_duration_tc = time_above(st.t_tc, st.front_lift, p_.lift_threshold);
+  if (!st.front_lift.empty()) m.lift_off_duration_tc = time_above(st.t_tc, st.front_lift_off, p_.lift_off_fraction);
   if (!submerged_) return m;
   m.excess_pore_pressure_shear_plane_1tc = finite_or_null(st.pore_pressure);
   m.failure_plane_angle_deg = finite_or_null(st.plane_angle_deg);

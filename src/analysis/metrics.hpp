@@ -27,7 +27,7 @@ struct MetricsParams {
   double froude_threshold = 0.4;   // hydroplaning: densimetric Froude number above this (Harbitz et al. 2003)
   double lift_diameters = 5.0;     // head of the front for the basal gap: this many mean diameters behind L_f
   double lift_contact = 0.1;       // a head bin is off the bed when its basal gap exceeds this, mean diameters
-  double lift_threshold = 0.25;    // lift-off: the head's mean basal gap above this, mean diameters
+  double lift_off_fraction = 0.5;  // lift-off: more than this fraction of the head's bins off the bed
   double pore_time_tc = 1.0;       // when the failure-plane pore pressure is measured, tau_c
   double stress_time_tc = 4.0;     // when the front stress is measured, tau_c
 };
@@ -140,7 +140,7 @@ struct Metrics {
   std::optional<double> free_surface_length;                   // m, at the peak
   std::optional<double> front_lift_peak;                       // largest basal gap of the head, d
   std::optional<double> front_lift_peak_t_tc;                  // when, tau_c
-  std::optional<double> lift_off_duration_tc;                  // basal gap above lift_threshold, tau_c
+  std::optional<double> lift_off_duration_tc;                  // head off the bed (lift_off_fraction), tau_c
 };
 
 // Everything a Tracker accumulates: plain vectors (one entry per sample) and scalars, so a

@@ -76,7 +76,7 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
       }
       if (live.lift)
         ImGui::Text("  head: basal gap %.2f d, %.0f%% off the bed%s", live.lift->gap, 100.0 * live.lift->off_bed,
-                    live.lift->gap > mp.lift_threshold ? ", lifted off" : "");
+                    live.lift->off_bed > mp.lift_off_fraction ? ", lifted off" : "");
       else
         ImGui::TextUnformatted("  head: basal gap -");
     }

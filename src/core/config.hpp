@@ -98,7 +98,7 @@ struct AnalysisConfig {
   double bin_diameters = 2.0;       // surface profile bins, mean grain diameters
   double lift_diameters = 5.0;      // head of the front for its basal gap, mean grain diameters behind L_f
   double lift_contact = 0.1;        // a head bin is off the bed above this basal gap, mean grain diameters
-  double lift_threshold = 0.25;     // lift-off: the head's mean basal gap above this, mean grain diameters
+  double lift_off_fraction = 0.5;   // lift-off: more than this fraction of the head's bins off the bed
 };
 
 // Lid-driven cavity (validation case `cavity`), lattice units.
@@ -307,8 +307,9 @@ void describe(Config& c, V& v) {
   v("analysis.lift_contact", c.analysis.lift_contact,
     range("d", "a bin of the head is off the bed when its basal gap exceeds this, mean grain diameters", 0.0, 10.0,
           false, false));
-  v("analysis.lift_threshold", c.analysis.lift_threshold,
-    range("d", "lift-off: the head's mean basal gap above this, mean grain diameters", 0.0, 10.0, false, false));
+  v("analysis.lift_off_fraction", c.analysis.lift_off_fraction,
+    range("", "lift-off: more than this fraction of the head's bins off the bed (analysis.lift_contact)", 0.0, 1.0,
+          false, true));
 
   v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
   v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));

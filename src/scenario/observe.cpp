@@ -21,7 +21,7 @@ analysis::MetricsParams metrics_params(const Config& c) {
   p.bin_diameters = c.analysis.bin_diameters;
   p.lift_diameters = c.analysis.lift_diameters;
   p.lift_contact = c.analysis.lift_contact;
-  p.lift_threshold = c.analysis.lift_threshold;
+  p.lift_off_fraction = c.analysis.lift_off_fraction;
   return p;
 }
 }  // namespace

@@ -373,31 +373,38 @@ TEST(Metrics, FrontLiftSeesTheLowestPointOfADiscOverABin) {
 }
 
 TEST(Metrics, TrackerLiftOffDurationAndPeakDryAndSubmerged) {
-  const analysis::MetricsParams p;  // lift-off above 0.25 d
+  const analysis::MetricsParams p;  // lift-off: more than half of the head's bins off the bed
   analysis::Tracker wet(p, true), dry(p, false);
-  // the head rises to 0.5 d at 2 tau_c and settles back linearly by 4 tau_c; the dry one stays
-  for (int k = 0; k <= 8; ++k) {
+  // the head's leading k bins (k = 0..5) lifted by 0.5 d: up to the whole head at 2.5 tau_c,
+  // then down again by 5 tau_c; the dry head has its tip column 0.4 d up all along (grains
+  // perched there) and never lifts off
+  for (int k = 0; k <= 10; ++k) {
     const double t = 0.5 * k;
-    const double gap = t <= 2.0 ? 0.25 * t : std::max(0.0, 0.25 * (4.0 - t));
+    const int bins = k <= 5 ? k : 10 - k;
     snapshot::Snapshot s = block(true);
     s.t_tau = t;
-    raise(s, 0.0, 1.0, gap * 2e-3);
+    raise(s, 0.08 - bins * 2e-3, 1.0, 1e-3);
     const auto row = wet.sample(s);
-    EXPECT_NEAR(row[2], gap, 1e-9) << t;
-    EXPECT_EQ(row[3], gap > 0.1 ? 1.0 : 0.0) << t;
+    ASSERT_EQ(row.size(), 7u);
+    EXPECT_NEAR(row[2], 0.5 * bins / 5.0, 1e-6) << t;
+    EXPECT_NEAR(row[3], bins / 5.0, 1e-12) << t;
     snapshot::Snapshot d = block(false);
     d.t_tau = t;
-    dry.sample(d);
+    raise(d, 0.078, 1.0, 0.8e-3);
+    const auto drow = dry.sample(d);
+    EXPECT_NEAR(drow[2], 0.08, 1e-9) << t;
+    EXPECT_NEAR(drow[3], 0.2, 1e-12) << t;
   }
   const auto m = wet.metrics(false);
   ASSERT_TRUE(m.front_lift_peak && m.front_lift_peak_t_tc && m.lift_off_duration_tc);
-  EXPECT_NEAR(*m.front_lift_peak, 0.5, 1e-9);
-  EXPECT_NEAR(*m.front_lift_peak_t_tc, 2.0, 1e-12);
-  // above 0.25 d from 1 tau_c to 3 tau_c
-  EXPECT_NEAR(*m.lift_off_duration_tc, 2.0, 1e-9);
+  EXPECT_NEAR(*m.front_lift_peak, 0.5, 1e-6);
+  EXPECT_NEAR(*m.front_lift_peak_t_tc, 2.5, 1e-12);
+  // off-bed fraction k / 5 above 0.5 from 1.25 tau_c (between 0.4 and 0.6) to 3.75 tau_c
+  EXPECT_NEAR(*m.lift_off_duration_tc, 2.5, 1e-9);
+  // dry: one bin of five off the bed all along: no lift-off
   const auto d = dry.metrics(false);
   ASSERT_TRUE(d.front_lift_peak && d.lift_off_duration_tc);
-  EXPECT_NEAR(*d.front_lift_peak, 0.0, 1e-12);
+  EXPECT_NEAR(*d.front_lift_peak, 0.08, 1e-9);
   EXPECT_EQ(*d.lift_off_duration_tc, 0.0);
 }
 
