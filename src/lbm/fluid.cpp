@@ -632,8 +632,8 @@ class FluidT final : public Fluid {
     apply_links<Odd>(n, links.data() + k0, int(k - k0), disc_forces_[n]);
   }
 
-  // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule as
-  // selects; their momentum is added to `sum`. Written for the vectorizer: every population
+  // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule
+  // blended; their momentum is added to `sum`. Written for the vectorizer: every population
   // is addressed from the start of the one array that holds all nine (gathers and
   // scatters), the directions' constants come from small tables, and no two links write the
   // same value or one that another link reads.

@@ -44,9 +44,8 @@ struct Behind {
   double item_cost = 2.5;
 
   // Cut the rows into nt parts of about equal cost: a row costs its swept nodes plus
-  // item_cost times the work of the items over it (rows through the column hold many short
-  // segments and most of the links, so equal row or segment counts would give one thread far
-  // more to do than the other). Then give each item to the part that holds its rows. The
+  // item_cost times the work of the items over it (rows through the column hold most of the
+  // links, so equal row counts would give one thread far more to do than the other). Then give each item to the part that holds its rows. The
   // cut only decides which thread does what: the results do not depend on it.
   void plan(const Geometry& geo, int nt, const std::vector<Item>& list) {
     learn();
