@@ -58,7 +58,6 @@ class FluidT final : public Fluid {
     mem_.reset(mem);
     for (int k = 0; k < Q; ++k) f_[k] = static_cast<T*>(mem) + k * stride_;
     for (int k = 0; k < Q; ++k) off_[k] = cx[k] + std::int64_t(cy[k]) * geo_.stride();
-    make_slots();
     // first touch with the sweep's thread layout, then the rest state (g = 0)
     const std::int64_t total = Q * stride_;
     T* base = static_cast<T*>(mem);
@@ -570,14 +569,23 @@ class FluidT final : public Fluid {
   // A link of a disc: fluid node (x, y), direction `dir` from it into a node the disc owns.
   // Two 32-bit words, so that the vectorized loop over links reads no type narrower than 32
   // bits (GCC sizes its vectors by the narrowest type in the loop: byte fields made it 32
-  // links a vector, and a disc's ~100 links went mostly through the scalar remainder).
+  // links a vector, and a disc's ~100 links went mostly through the scalar remainder). The
+  // direction's opposite and its components ride along, so the loop derives the direction's
+  // constants and slots by arithmetic instead of gathering them from tables.
   struct LinkRef {
     std::int32_t x;
-    std::int32_t packed;  // y | dir << 16 | second << 20; second: the node behind it (x - c_dir) is fluid
-    static LinkRef make(std::int32_t x, int y, int dir, bool second) { return {x, y | dir << 16 | int(second) << 20}; }
+    // y (bits 0-15) | dir (16-19) | opp(dir) (20-23) | c_x + 1 (24-25) | c_y + 1 (26-27) |
+    // second (28): the node behind it (x - c_dir) is fluid
+    std::int32_t packed;
+    static LinkRef make(std::int32_t x, int y, int dir, bool second) {
+      return {x, y | dir << 16 | opp[dir] << 20 | (cx[dir] + 1) << 24 | (cy[dir] + 1) << 26 | int(second) << 28};
+    }
     int y() const { return packed & 0xffff; }
     int dir() const { return (packed >> 16) & 0xf; }
-    int second() const { return (packed >> 20) & 1; }
+    int opp_dir() const { return (packed >> 20) & 0xf; }
+    int ex() const { return ((packed >> 24) & 3) - 1; }
+    int ey() const { return ((packed >> 26) & 3) - 1; }
+    int second() const { return (packed >> 28) & 1; }
   };
 
   // The interpolated bounce-back of disc n's rows up to `upto` after the sweep of parity Odd
@@ -635,35 +643,45 @@ class FluidT final : public Fluid {
   // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule
   // blended; their momentum is added to `sum`. Written for the vectorizer: every population
   // is addressed from the start of the one array that holds all nine (gathers and
-  // scatters), the directions' constants come from small tables, and no two links write the
-  // same value or one that another link reads.
+  // scatters), the directions' constants and slots are arithmetic on the link's fields, and
+  // no two links write the same value or one that another link reads.
   template <bool Odd>
   void apply_links(std::size_t n, const LinkRef* L, int count, DiscForce& sum) {
     const Disc d = discs_[n];
     const double r2 = d.r * d.r;
     const std::int64_t stride = geo_.stride();
     T* const base = f_[0];
-    const Slots& sl = Odd ? odd_slots_ : even_slots_;
+    const std::int64_t S = stride_;  // from one population's array to the next
     double fx_sum = 0, fy_sum = 0, t_sum = 0;
 #pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
     for (int k = 0; k < count; ++k) {
-      const int i = L[k].dir(), y = L[k].y();
+      const int i = L[k].dir(), o = L[k].opp_dir(), cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y();
       const std::int64_t p = std::int64_t(y + 1) * stride + (L[k].x + 1);  // geo_.index(x, y)
-      const double ex = sl.cx[i], ey = sl.cy[i];
+      const double ex = cxi, ey = cyi;
+      // the direction's constants: |c|^2 = 1 + diag, 1 / (2 |c|^2), 6 w_i (blends: exact)
+      const double diag = cxi * cxi + cyi * cyi - 1, len2 = 1 + diag;
+      const double half_inv_len2 = (1 - diag) * 0.5 + diag * 0.25, w6 = (1 - diag) * (6 * w[1]) + diag * (6 * w[5]);
+      // the slots, relative to the node's index in the array of all nine: post-collision f_i
+      // and f_opp(i) of the node, f_i of the node behind it, and where the next sweep reads
+      // f_opp(i) of the node (what the link writes); after an odd sweep population k of node
+      // n is at f_k[n + c_k], after an even one at f_opp(k)[n]
+      const std::int64_t off = cxi + std::int64_t(cyi) * stride;
+      const std::int64_t out = Odd ? i * S + off : o * S, out_j = Odd ? o * S - off : i * S;
+      const std::int64_t behind_slot = Odd ? i * S : o * S - off, in = Odd ? o * S : i * S + off;
       const double ddx = L[k].x - d.x, ddy = y - d.y;
       // first crossing of x + t c_i with the circle, t in (0, 1]
       const double b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
-      const double b2 = b * b - 4 * sl.len2[i] * c, disc = b2 > 0 ? b2 : 0.0;
-      const double t = (-b - std::sqrt(disc)) * sl.half_inv_len2[i], q = t < 1e-6 ? 1e-6 : t < 1.0 ? t : 1.0;
+      const double b2 = b * b - 4 * len2 * c, disc = b2 > 0 ? b2 : 0.0;
+      const double t = (-b - std::sqrt(disc)) * half_inv_len2, q = t < 1e-6 ? 1e-6 : t < 1.0 ? t : 1.0;
       const double bx = ddx + q * ex, by = ddy + q * ey;
       const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
-      // post-collision f_i and f_j at the node, f_i at the node behind it when that is fluid
-      // (else f_i at the node: simple bounce-back); the slot is chosen by arithmetic on the
-      // offsets, not by a select that GCC would turn into a branch around the load
-      const std::int64_t out = sl.out[i], behind = out + std::int64_t(L[k].second()) * (sl.behind[i] - out);
-      const double fi = base[p + out], fj = base[p + sl.out[sl.opp[i]]], fb = base[p + behind];
+      // f_i at the node behind it when that is fluid, else f_i at the node (simple
+      // bounce-back): chosen by arithmetic on the offsets, not by a select that GCC would
+      // turn into a branch around the load
+      const std::int64_t behind = out + std::int64_t(L[k].second()) * (behind_slot - out);
+      const double fi = base[p + out], fj = base[p + out_j], fb = base[p + behind];
       // moving-wall term with the reference density (Ladd 1994)
-      const double cu6 = sl.w6[i] * (ex * uwx + ey * uwy);
+      const double cu6 = w6 * (ex * uwx + ey * uwy);
       // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
       // (the two branches of the rule are blended with weights 0 and 1, not selected: GCC
       // would move the load only one side uses into a branch, and a loop with a branch in it
@@ -672,7 +690,7 @@ class FluidT final : public Fluid {
       const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
       const double g_near = q2 * fi + (1 - q2) * fb - cu6;
       const T value = T(far * g_far + (1 - far) * g_near);
-      base[p + sl.in[i]] = value;
+      base[p + in] = value;
       // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
       // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
       // disc or a wall (where its surface has no links) feels the excess pressure only, not
@@ -688,37 +706,6 @@ class FluidT final : public Fluid {
     sum.fy += fy_sum;
     sum.torque += t_sum;
   }
-  // Per direction i, for the links after a sweep of one parity, relative to the node's index
-  // in the array of all nine populations: where the post-collision f_i of the node is (out),
-  // where that of the node behind it is (behind), and where the next sweep reads f_opp(i) of
-  // the node (in, what the link writes); and the direction's constants.
-  struct Slots {
-    std::int64_t out[Q], behind[Q], in[Q];
-    int opp[Q];
-    double cx[Q], cy[Q], len2[Q], half_inv_len2[Q], w6[Q];
-  };
-  Slots odd_slots_, even_slots_;
-  void make_slots() {
-    for (int odd = 0; odd < 2; ++odd) {
-      Slots& s = odd ? odd_slots_ : even_slots_;
-      // slot of population k of node i: odd f_k[i + c_k] (post), even f_opp(k)[i]
-      const auto post = [&](int k) { return odd ? k * stride_ + off_[k] : opp[k] * stride_; };
-      for (int i = 0; i < Q; ++i) {
-        s.out[i] = post(i);
-        s.behind[i] = post(i) - off_[i];
-        // the next sweep reads f_opp(i) of the node from f_opp(i)[node] (after odd) or from
-        // f_i[node + c_i] (after even)
-        s.in[i] = odd ? opp[i] * stride_ : i * stride_ + off_[i];
-        s.opp[i] = opp[i];
-        s.cx[i] = cx[i];
-        s.cy[i] = cy[i];
-        s.len2[i] = cx[i] * cx[i] + cy[i] * cy[i];
-        s.half_inv_len2[i] = i ? 0.5 / s.len2[i] : 0.0;
-        s.w6[i] = 6.0 * w[i];
-      }
-    }
-  }
-
   // what the sweep does behind itself: a disc's links, and a look ahead at the rows of the
   // solid map those will read when they are found again (not touched by the sweep)
   template <bool Odd>
