@@ -241,7 +241,7 @@ class FluidT final : public Fluid {
   // numbers (slow arithmetic). (Masking them in the sweep's loop instead put a byte load in
   // it, and GCC sized its vectors by that byte: 32 doubles a vector, spilled registers and a
   // ~40 % slower sweep in double.)
-  static constexpr long kResetCovered = 16;
+  static constexpr long kResetCovered = 64;
   void reset_covered() { fill_covered(0.0); }
   void fill_covered(double value) override {
     const T v = T(value);
