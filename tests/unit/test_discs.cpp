@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "lbm/fluid.hpp"
@@ -29,6 +31,26 @@ double mean_drag(double u_disc, double u_fluid, int from, int to) {
     d.x += u_disc;
   }
   return sum / (to - from);
+}
+
+// Move the discs at their velocities for `steps` steps (before_step(fluid) after each
+// set_discs); the fluid's hash at the end and every disc's force at every step.
+template <class Before>
+std::pair<std::uint64_t, std::vector<DiscForce>> move_discs(Fluid& fl, std::vector<Disc> discs, int steps,
+                                                              Before before_step) {
+  std::vector<DiscForce> forces;
+  for (int s = 0; s < steps; ++s) {
+    for (auto& d : discs) {
+      d.x += d.ux;
+      d.y += d.uy;
+    }
+    fl.set_discs(discs);
+    before_step(fl);
+    fl.step(1);
+    forces.insert(forces.end(), fl.disc_forces().begin(), fl.disc_forces().end());
+  }
+  EXPECT_TRUE(fl.finite());
+  return {fl.hash(), forces};
 }
 
 }  // namespace
@@ -106,18 +128,7 @@ TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
       for (int j = 0; j < 7; ++j)
         discs.push_back({8.0 + 13.0 * i + 0.7 * (j % 2), 5.4 + 16.1 * j, 5.0 + 0.4 * ((i + 2 * j) % 5),
                          0.01 * std::cos(i + j), 0.008 * std::sin(2.0 * i - j), 0.001 * ((i * j) % 3 - 1)});
-    std::vector<DiscForce> forces;
-    for (int s = 0; s < 150; ++s) {
-      for (auto& d : discs) {
-        d.x += d.ux;
-        d.y += d.uy;
-      }
-      fl->set_discs(discs);
-      fl->step(1);
-      forces.insert(forces.end(), fl->disc_forces().begin(), fl->disc_forces().end());
-    }
-    EXPECT_TRUE(fl->finite());
-    return std::pair{fl->hash(), forces};
+    return move_discs(*fl, discs, 150, [](Fluid&) {});
   };
   const auto one = run(1, false);
   for (int threads : {1, 2, 3}) {
@@ -149,19 +160,9 @@ TEST(Discs, WhatCoveredNodesHoldNeverReachesTheFluid) {
       for (int j = 0; j < 5; ++j)  // packed: neighbours 0.6-1.5 cells apart, some overlapping
         discs.push_back({7.0 + 11.3 * i + 0.5 * (j % 2), 6.2 + 11.1 * j, 5.0 + 0.3 * ((i + j) % 3),
                          0.02 * std::cos(i + 2.0 * j), 0.015 * std::sin(i - j), 0.002 * ((i + j) % 3 - 1)});
-    std::vector<DiscForce> forces;
-    for (int s = 0; s < 120; ++s) {
-      for (auto& d : discs) {
-        d.x += d.ux;
-        d.y += d.uy;
-      }
-      fl->set_discs(discs);
-      if (poison) fl->fill_covered(std::nan(""));
-      fl->step(1);
-      forces.insert(forces.end(), fl->disc_forces().begin(), fl->disc_forces().end());
-    }
-    EXPECT_TRUE(fl->finite());
-    return std::pair{fl->hash(), forces};
+    return move_discs(*fl, discs, 120, [&](Fluid& f) {
+      if (poison) f.fill_covered(std::nan(""));
+    });
   };
   const auto clean = run(false), poisoned = run(true);
   EXPECT_EQ(clean.first, poisoned.first);
