@@ -27,6 +27,7 @@
 #include "app/gui_panels.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "scenario/observe.hpp"
 #include "core/log.hpp"
 #include "render/context_glfw.hpp"
 #include "render/frames.hpp"
@@ -275,6 +276,7 @@ class Window {
       l.series(i.t_tau, i.runout);
       i.rate = l.rate();
       i.latest = panels_[k].shown;
+      i.metrics = scenario::metrics_params(l.config());
       out.push_back(std::move(i));
     }
     return out;

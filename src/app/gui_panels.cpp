@@ -58,7 +58,7 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
       };
       static std::map<std::string, Live> cache;
       Live& live = cache[l.name];
-      const analysis::MetricsParams mp;
+      const analysis::MetricsParams& mp = l.metrics;
       if (live.seen != l.latest.get()) {
         snapshot::Snapshot s = *l.latest;
         if (s.front > 0) s.runout = s.front;  // the front region follows the front now

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/metrics.hpp"
 #include "render/renderer.hpp"
 #include "snapshot/snapshot.hpp"
 
@@ -30,6 +31,7 @@ struct LaneInfo {
   std::vector<float> t_tau, runout;  // live series
   double rate = 0.0;     // t/tau_c per wall second
   snapshot::SnapshotPtr latest;      // may be null
+  analysis::MetricsParams metrics;   // the lane's config's (live Froude number, lift-off)
 };
 
 struct GuiState {

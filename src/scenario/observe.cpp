@@ -9,7 +9,6 @@
 
 namespace runout::scenario {
 
-namespace {
 analysis::MetricsParams metrics_params(const Config& c) {
   analysis::MetricsParams p;
   p.grain_density = c.grains.density;
@@ -24,7 +23,6 @@ analysis::MetricsParams metrics_params(const Config& c) {
   p.lift_off_fraction = c.analysis.lift_off_fraction;
   return p;
 }
-}  // namespace
 
 Observer::Observer(const Config& c, const setup::Deposit& dep, const dem::Model& model, CollapseResult& res,
                    const FrameSink& frames, bool submerged, std::vector<std::string> extra_columns)

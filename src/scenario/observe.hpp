@@ -19,6 +19,9 @@
 
 namespace runout::scenario {
 
+// the study's measurements as a config sets them (grain and fluid densities, `[analysis]`)
+analysis::MetricsParams metrics_params(const Config& c);
+
 class Observer {
  public:
   // extra_columns: series columns after t, t_over_tau_c, runout, runout_normalized,

@@ -169,3 +169,19 @@ TEST(Instability, DeepOverlapOrNonFiniteGrainIsExit3NamingTheGrains) {
   t.vx[1] = std::nan("");
   EXPECT_THROW(scenario::check_grains(t, 1, 0.1), Error);
 }
+
+// The live readouts of the window (Froude number, lift-off) measure as the run's own
+// analysis does: with the config's densities and `[analysis]` keys, not the defaults.
+TEST(Metrics, ParamsFollowTheConfig) {
+  const Config c = load_config(RUNOUT_SOURCE_DIR "/configs/tiny.toml",
+                               {"grains.density=2500", "fluid.density=1020", "analysis.front_diameters=12",
+                                "analysis.lift_diameters=4", "analysis.lift_contact=0.2",
+                                "analysis.lift_off_fraction=0.7"});
+  const analysis::MetricsParams p = scenario::metrics_params(c);
+  EXPECT_EQ(p.grain_density, 2500.0);
+  EXPECT_EQ(p.fluid_density, 1020.0);
+  EXPECT_EQ(p.front_diameters, 12.0);
+  EXPECT_EQ(p.lift_diameters, 4.0);
+  EXPECT_EQ(p.lift_contact, 0.2);
+  EXPECT_EQ(p.lift_off_fraction, 0.7);
+}
