@@ -57,10 +57,8 @@ const BoundaryValue* Geometry::value(int x, int y) const {
 
 namespace {
 bool swept(Node n) { return n == Node::fluid || n == Node::object; }
-}  // namespace
 
-namespace {
-// the runs of nodes in row y of `types` (padded, rows of `stride`) for which `in` holds
+// the runs of the nx nodes from padded index `first` on (one row) whose type `in` accepts
 template <class In>
 void runs(std::vector<Segment>& segs, const std::vector<Node>& types, std::int64_t first, int nx, In in) {
   segs.clear();
@@ -79,7 +77,7 @@ void runs(std::vector<Segment>& segs, const std::vector<Node>& types, std::int64
 void Geometry::fluid_runs() const {
   if (!fluid_dirty_) return;
   // rows are segmented independently of each other
-#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads_))
+#pragma omp parallel for schedule(static, 16) num_threads(threads_)
   for (int y = 0; y < ny_; ++y)
     if (dirty_rows_[std::size_t(y)] & kFluidRuns) {
       runs(row_segments_[std::size_t(y)], types_, index(0, y), nx_, [](Node n) { return n == Node::fluid; });
@@ -95,9 +93,9 @@ void Geometry::fluid_runs() const {
   fluid_dirty_ = false;
 }
 
-void Geometry::sweep_runs(int threads) {
+void Geometry::sweep_runs() {
   if (!sweep_dirty_) return;
-#pragma omp parallel for schedule(static, 16) num_threads(std::max(1, threads))
+#pragma omp parallel for schedule(static, 16) num_threads(threads_)
   for (int y = 0; y < ny_; ++y)
     if (dirty_rows_[std::size_t(y)] & kSweepRuns) {
       runs(row_sweep_segments_[std::size_t(y)], types_, index(0, y), nx_, swept);
@@ -134,7 +132,7 @@ bool Geometry::restore_covered(const std::vector<Node>& types) {
 
 void Geometry::refresh(int threads) {
   threads_ = std::max(1, threads);
-  sweep_runs(threads_);
+  sweep_runs();
 }
 
 void Geometry::finalize() {
@@ -188,7 +186,7 @@ void Geometry::finalize() {
     }
   }
   fluid_runs();
-  sweep_runs(threads_);
+  sweep_runs();
 }
 
 }  // namespace runout::lbm

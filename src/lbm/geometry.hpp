@@ -118,9 +118,9 @@ class Geometry {
   mutable std::vector<char> dirty_rows_;  // per row: which runs must be found again
   static constexpr char kFluidRuns = 1, kSweepRuns = 2;
   bool sweep_dirty_ = false;
-  int threads_ = 1;  // as the last refresh()
+  int threads_ = 1;  // as the last refresh() (>= 1)
   void fluid_runs() const;
-  void sweep_runs(int threads);
+  void sweep_runs();
   void retype(std::int64_t padded, Node kind);  // and mark its row
 };
 
