@@ -107,6 +107,8 @@ runout_validation(taylor_green taylor-green)
 runout_validation(taylor_green_float taylor-green --set fluid.precision=float)
 # Schaefer-Turek 2D-1 at D = 20 nodes (CI size): C_D within 3 %, dp within 5 %; --full checks 1 % and 2 % at D = 40
 runout_validation(cylinder cylinder)
+# float storage: its links also do their arithmetic in float (C_D and dp within 2e-5 of the double run)
+runout_validation(cylinder_float cylinder --set fluid.precision=float)
 
 # the module walls of DESIGN.md, checked on the sources
 add_test(NAME module_walls COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-walls ${CMAKE_SOURCE_DIR}/src)

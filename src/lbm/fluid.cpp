@@ -276,6 +276,9 @@ class FluidT final : public Fluid {
     if (geo_.ny() > 0xffff)  // a link keeps its row in 16 bits (LinkRef)
       throw std::invalid_argument("lbm: moving discs need a lattice of at most 65535 rows (ny = " +
                                   std::to_string(geo_.ny()) + ")");
+    if (Q * stride_ > std::int64_t(INT32_MAX))  // the links address the nine arrays with 32-bit indices
+      throw std::invalid_argument("lbm: moving discs need a lattice of at most " + std::to_string(INT32_MAX / Q) +
+                                  " nodes with its ghost layer (has " + std::to_string(stride_) + ")");
     // incremental when every disc is still there and moved less than a cell along each axis:
     // only the nodes within 1.5 cells of its edge can change; otherwise start over
     bool incremental = discs.size() == discs_.size();
@@ -633,78 +636,100 @@ class FluidT final : public Fluid {
       }
       find_row_[n] = upto + 1;
     }
-    // the links of the rows up to `upto` not done yet (kept in row order)
+    // the links of the rows up to `upto` not done yet (kept in row order); before the disc's
+    // last row a whole number of vectors only, the rest left for the next band (a link may
+    // be done any time after the sweep has passed its rows: no later node update touches
+    // what it reads or writes), so the vector loop's scalar remainder runs once a disc
     std::size_t& k = cursor_[n];
     const std::size_t k0 = k;
-    while (k < links.size() && links[k].y() <= upto) ++k;
+    if (upto >= ring_rows(discs_[n], discs_[n].r + 1.5).second)
+      k = links.size();
+    else  // rows ascend: a block whose last link is done is done
+      while (k + kLinkBlock <= links.size() && links[k + kLinkBlock - 1].y() <= upto) k += kLinkBlock;
     apply_links<Odd>(n, links.data() + k0, int(k - k0), disc_forces_[n]);
+    prefetch_links(n, k);
+  }
+  static constexpr int kLinkBlock = int(32 / sizeof(T));  // links a 256-bit vector of apply_links holds
+  // ask for the cache lines of the next band's links (they come from memory once a step)
+  void prefetch_links(std::size_t n, std::size_t k) const {
+    const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
+    for (int b = 0; b < 256; b += 64) __builtin_prefetch(p + b);
   }
 
   // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule
   // blended; their momentum is added to `sum`. Written for the vectorizer: every population
   // is addressed from the start of the one array that holds all nine (gathers and
-  // scatters), the directions' constants and slots are arithmetic on the link's fields, and
-  // no two links write the same value or one that another link reads.
+  // scatters, 32-bit indices: the nine arrays hold < 2^31 values, set_discs checks), the
+  // directions' constants and slots are arithmetic on the link's fields, and no two links
+  // write the same value or one that another link reads. The arithmetic is in the storage's
+  // precision (8 links a 256-bit vector in float); positions are taken relative to the
+  // disc's centre in whole cells first, so the float differences keep the double's digits.
   template <bool Odd>
   void apply_links(std::size_t n, const LinkRef* L, int count, DiscForce& sum) {
+    using R = T;
     const Disc d = discs_[n];
-    const double r2 = d.r * d.r;
-    const std::int64_t stride = geo_.stride();
+    const double fx0 = std::floor(d.x), fy0 = std::floor(d.y);
+    const std::int32_t x0 = std::int32_t(fx0), y0 = std::int32_t(fy0);
+    const R dxf = R(d.x - fx0), dyf = R(d.y - fy0), r2 = R(d.r * d.r);
+    const R ux = R(d.ux), uy = R(d.uy), om = R(d.omega);
+    const std::int32_t stride = std::int32_t(geo_.stride());
     T* const base = f_[0];
-    const std::int64_t S = stride_;  // from one population's array to the next
-    double fx_sum = 0, fy_sum = 0, t_sum = 0;
+    const std::int32_t S = std::int32_t(stride_);  // from one population's array to the next
+    R fx_sum = 0, fy_sum = 0, t_sum = 0;
 #pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
     for (int k = 0; k < count; ++k) {
-      const int i = L[k].dir(), o = L[k].opp_dir(), cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y();
-      const std::int64_t p = std::int64_t(y + 1) * stride + (L[k].x + 1);  // geo_.index(x, y)
-      const double ex = cxi, ey = cyi;
-      // the direction's constants: |c|^2 = 1 + diag, 1 / (2 |c|^2), 6 w_i (blends: exact)
-      const double diag = cxi * cxi + cyi * cyi - 1, len2 = 1 + diag;
-      const double half_inv_len2 = (1 - diag) * 0.5 + diag * 0.25, w6 = (1 - diag) * (6 * w[1]) + diag * (6 * w[5]);
+      const std::int32_t i = L[k].dir(), o = L[k].opp_dir(), cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y(),
+                         x = L[k].x;
+      const std::int32_t p = (y + 1) * stride + (x + 1);  // geo_.index(x, y)
+      const R ex = R(cxi), ey = R(cyi);
+      // the direction's constants: |c|^2 = 1 + diag, 6 w_i (blends: exact)
+      const R diag = R(cxi * cxi + cyi * cyi - 1), len2 = 1 + diag;
+      const R w6 = R(6 * w[1]) - diag * R(6 * w[1] - 6 * w[5]);
       // the slots, relative to the node's index in the array of all nine: post-collision f_i
       // and f_opp(i) of the node, f_i of the node behind it, and where the next sweep reads
       // f_opp(i) of the node (what the link writes); after an odd sweep population k of node
       // n is at f_k[n + c_k], after an even one at f_opp(k)[n]
-      const std::int64_t off = cxi + std::int64_t(cyi) * stride;
-      const std::int64_t out = Odd ? i * S + off : o * S, out_j = Odd ? o * S - off : i * S;
-      const std::int64_t behind_slot = Odd ? i * S : o * S - off, in = Odd ? o * S : i * S + off;
-      const double ddx = L[k].x - d.x, ddy = y - d.y;
-      // first crossing of x + t c_i with the circle, t in (0, 1]
-      const double b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
-      const double b2 = b * b - 4 * len2 * c, disc = b2 > 0 ? b2 : 0.0;
-      const double t = (-b - std::sqrt(disc)) * half_inv_len2, q = t < 1e-6 ? 1e-6 : t < 1.0 ? t : 1.0;
-      const double bx = ddx + q * ex, by = ddy + q * ey;
-      const double uwx = d.ux - d.omega * by, uwy = d.uy + d.omega * bx;
+      const std::int32_t off = cxi + cyi * stride, iS = i * S, oS = o * S;
+      const std::int32_t out = Odd ? iS + off : oS, out_j = Odd ? oS - off : iS;
+      const std::int32_t behind_slot = Odd ? iS : oS - off, in = Odd ? oS : iS + off;
+      const R ddx = R(x - x0) - dxf, ddy = R(y - y0) - dyf;
+      // first crossing of x + t c_i with the circle, t in (0, 1], in the form without
+      // cancellation: t = 2 c / (-b + sqrt(b^2 - 4 |c_i|^2 c))
+      const R b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
+      const R b2 = b * b - 4 * len2 * c, disc = b2 > 0 ? b2 : R(0);
+      const R t = 2 * c / (std::sqrt(disc) - b), q = t < R(1e-6) ? R(1e-6) : t < 1 ? t : R(1);
+      const R bx = ddx + q * ex, by = ddy + q * ey;
+      const R uwx = ux - om * by, uwy = uy + om * bx;
       // f_i at the node behind it when that is fluid, else f_i at the node (simple
       // bounce-back): chosen by arithmetic on the offsets, not by a select that GCC would
       // turn into a branch around the load
-      const std::int64_t behind = out + std::int64_t(L[k].second()) * (behind_slot - out);
-      const double fi = base[p + out], fj = base[p + out_j], fb = base[p + behind];
+      const std::int32_t behind = out + (-L[k].second() & (behind_slot - out));
+      const R fi = base[p + out], fj = base[p + out_j], fb = base[p + behind];
       // moving-wall term with the reference density (Ladd 1994)
-      const double cu6 = w6 * (ex * uwx + ey * uwy);
+      const R cu6 = w6 * (ex * uwx + ey * uwy);
       // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
       // (the two branches of the rule are blended with weights 0 and 1, not selected: GCC
       // would move the load only one side uses into a branch, and a loop with a branch in it
       // is not vectorized; the blend is exact since both sides are finite)
-      const double q2 = 2 * q, far = q >= 0.5;
-      const double g_far = (fi + (q2 - 1) * fj - cu6) / q2;
-      const double g_near = q2 * fi + (1 - q2) * fb - cu6;
+      const R q2 = 2 * q, far = q >= R(0.5) ? R(1) : R(0);
+      const R g_far = (fi + (q2 - 1) * fj - cu6) / q2;
+      const R g_near = q2 * fi + (1 - q2) * fb - cu6;
       const T value = T(far * g_far + (1 - far) * g_near);
       base[p + in] = value;
       // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
       // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
       // disc or a wall (where its surface has no links) feels the excess pressure only, not
       // the lattice's reference pressure rho_0 c_s^2 on its open side
-      const double fo = fi, fin = double(value);
-      const double fx = (fo + fin) * ex - (fo - fin) * uwx;
-      const double fy = (fo + fin) * ey - (fo - fin) * uwy;
+      const R fo = fi, fin = R(value);
+      const R fx = (fo + fin) * ex - (fo - fin) * uwx;
+      const R fy = (fo + fin) * ey - (fo - fin) * uwy;
       fx_sum += fx;
       fy_sum += fy;
       t_sum += bx * fy - by * fx;
     }
-    sum.fx += fx_sum;
-    sum.fy += fy_sum;
-    sum.torque += t_sum;
+    sum.fx += double(fx_sum);
+    sum.fy += double(fy_sum);
+    sum.torque += double(t_sum);
   }
   // what the sweep does behind itself: a disc's links, and a look ahead at the rows of the
   // solid map those will read when they are found again (not touched by the sweep)
@@ -712,6 +737,7 @@ class FluidT final : public Fluid {
   struct DiscRows {
     FluidT* f;
     void operator()(std::int32_t n, int upto) const { f->template disc_links<Odd>(std::size_t(n), upto); }
+    void prefetch_item(std::int32_t n) const { f->prefetch_links(std::size_t(n), 0); }
     void prefetch(int y) const {
       if (y < 0 || y >= f->geo_.ny()) return;
       const std::int64_t row = f->geo_.index(0, y), n = f->geo_.nx();

@@ -36,7 +36,7 @@ struct Behind {
   std::vector<double> nodes, items;    // per row: swept nodes, item work
   // per part while sweeping: the next row to do, the next item to start, the items under way
   std::vector<int> next_row;
-  std::vector<std::size_t> next_item;
+  std::vector<std::size_t> next_item, next_prefetch;
   std::vector<std::vector<Item>> active;
   // per part: its swept nodes, its item work, and the seconds the last sweep spent on it
   std::vector<double> part_nodes, part_items, seconds;
@@ -82,6 +82,7 @@ struct Behind {
     active.resize(n);
     next_row.assign(row.begin(), row.end() - 1);
     next_item.assign(n, 0);
+    next_prefetch.assign(n, 0);
     seconds.assign(n, 0.0);
     for (auto& o : own) o.clear();
     for (auto& a : active) a.clear();
@@ -129,6 +130,7 @@ struct Behind {
     std::size_t& k = next_item[t];
     for (; r <= y - 2; ++r) {
       fn.prefetch(r + 3);
+      for (std::size_t& q = next_prefetch[t]; q < o.size() && o[q].lo <= r + 3; ++q) fn.prefetch_item(o[q].id);
       while (k < o.size() && o[k].lo <= r) a.push_back(o[k++]);
       std::size_t keep = 0;
       for (std::size_t m = 0; m < a.size(); ++m) {

@@ -14,12 +14,14 @@ using namespace runout::lbm;
 namespace {
 
 // mean drag along x over steps [from, to) of a disc of radius r moving at u_disc through
-// fluid that starts at u_fluid, in a periodic box
-double mean_drag(double u_disc, double u_fluid, int from, int to) {
+// fluid that starts at u_fluid, in a periodic box (single: float storage, whose links also
+// do their arithmetic in float)
+double mean_drag(double u_disc, double u_fluid, int from, int to, bool single) {
   const int nx = 240, ny = 120;
   const double r = 6.0;
   FluidParams p;
   p.tau = 0.8;
+  p.single_precision = single;
   auto fl = make_fluid(Geometry(nx, ny, true, true), p);
   fl->init_equilibrium([&](int, int, double&, double& ux, double&) { ux = u_fluid; });
   Disc d{60.3, 60.2, r, u_disc, 0.0, 0.0};
@@ -56,39 +58,50 @@ std::pair<std::uint64_t, std::vector<DiscForce>> move_discs(Fluid& fl, std::vect
 }  // namespace
 
 TEST(Discs, GalileanInvarianceOfTheDrag) {
-  // a disc moving at U through still fluid and a fixed disc in a stream -U feel the same drag
+  // a disc moving at U through still fluid and a fixed disc in a stream -U feel the same
+  // drag, in double and in float storage
   const double U = 0.02;
-  const double moving = mean_drag(U, 0.0, 400, 1600);
-  const double fixed = mean_drag(0.0, -U, 400, 1600);
-  std::printf("drag: moving %.6g, fixed %.6g, ratio %.5f\n", moving, fixed, moving / fixed);
-  ASSERT_LT(fixed, 0.0);
-  EXPECT_NEAR(moving / fixed, 1.0, 0.02) << "moving " << moving << ", fixed " << fixed;
+  double fixed_double = 0;
+  for (const bool single : {false, true}) {
+    const double moving = mean_drag(U, 0.0, 400, 1600, single);
+    const double fixed = mean_drag(0.0, -U, 400, 1600, single);
+    std::printf("drag (%s): moving %.6g, fixed %.6g, ratio %.5f\n", single ? "float" : "double", moving, fixed,
+                moving / fixed);
+    ASSERT_LT(fixed, 0.0);
+    EXPECT_NEAR(moving / fixed, 1.0, 0.02) << (single ? "float" : "double") << ": moving " << moving << ", fixed " << fixed;
+    if (!single) fixed_double = fixed;
+    else EXPECT_NEAR(fixed / fixed_double, 1.0, 1e-4) << "float drag " << fixed << " against double " << fixed_double;
+  }
 }
 
 TEST(Discs, FreeDiscInShearSpinsAtHalfTheShearRate) {
   // simple shear between walls moving at +-U; a neutrally buoyant disc at the centre turns
-  // at omega = -gamma / 2 (Jeffery 1922; low particle Reynolds number)
+  // at omega = -gamma / 2 (Jeffery 1922; low particle Reynolds number); double and float
   const int nx = 64, ny = 64;
   const double U = 0.01, r = 5.0;
-  Geometry g(nx, ny, true, false);
-  g.set_side('N', Node::velocity, {U, 0.0});
-  g.set_side('S', Node::velocity, {-U, 0.0});
-  FluidParams p;
-  p.tau = 1.0;
-  auto fl = make_fluid(g, p);
-  const double gamma = 2 * U / ny;
-  fl->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = gamma * (y + 0.5 - ny / 2.0); });
-  const double m = M_PI * r * r, inertia = 0.5 * m * r * r;
-  Disc d{nx / 2.0 - 0.5, ny / 2.0 - 0.5, r, 0.0, 0.0, 0.0};
-  for (int s = 0; s < 30000; ++s) {
-    fl->set_discs({d});
-    fl->step(1);
-    d.omega += fl->disc_forces()[0].torque / inertia;
+  for (const bool single : {false, true}) {
+    Geometry g(nx, ny, true, false);
+    g.set_side('N', Node::velocity, {U, 0.0});
+    g.set_side('S', Node::velocity, {-U, 0.0});
+    FluidParams p;
+    p.tau = 1.0;
+    p.single_precision = single;
+    auto fl = make_fluid(g, p);
+    const double gamma = 2 * U / ny;
+    fl->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = gamma * (y + 0.5 - ny / 2.0); });
+    const double m = M_PI * r * r, inertia = 0.5 * m * r * r;
+    Disc d{nx / 2.0 - 0.5, ny / 2.0 - 0.5, r, 0.0, 0.0, 0.0};
+    for (int s = 0; s < 30000; ++s) {
+      fl->set_discs({d});
+      fl->step(1);
+      d.omega += fl->disc_forces()[0].torque / inertia;
+    }
+    const char* what = single ? "float" : "double";
+    std::printf("spin (%s): omega %.6g, -gamma/2 %.6g, ratio %.5f\n", what, d.omega, -gamma / 2, d.omega / (-gamma / 2));
+    EXPECT_NEAR(d.omega / (-gamma / 2), 1.0, 0.03) << what << ": omega " << d.omega << ", -gamma/2 " << -gamma / 2;
+    // by symmetry no net force
+    EXPECT_NEAR(fl->disc_forces()[0].fx, 0.0, 1e-9) << what;
   }
-  std::printf("spin: omega %.6g, -gamma/2 %.6g, ratio %.5f\n", d.omega, -gamma / 2, d.omega / (-gamma / 2));
-  EXPECT_NEAR(d.omega / (-gamma / 2), 1.0, 0.03) << "omega " << d.omega << ", -gamma/2 " << -gamma / 2;
-  // by symmetry no net force
-  EXPECT_NEAR(fl->disc_forces()[0].fx, 0.0, 1e-9);
 }
 
 TEST(Discs, FixedDiscForceIsDeterministicAcrossThreadCounts) {
