@@ -129,16 +129,23 @@ class FluidT final : public Fluid {
   }
 
   double total_mass() const override {
+    const T* src[Q];
+    std::int64_t shift[Q];
+    in_arrays(src, shift);
     double mass = 0;
     const auto& segs = geo_.segments();
     const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
 #pragma omp parallel for schedule(static) reduction(+ : mass) num_threads(p_.threads)
-    for (std::int64_t s = 0; s < nseg; ++s)
+    for (std::int64_t s = 0; s < nseg; ++s) {
+      double m = 0;
+#pragma omp simd reduction(+ : m)
       for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) {
         double rho = 1;
-        for (int k = 0; k < Q; ++k) rho += in_slot(k, i);
-        mass += rho;
+        for (int k = 0; k < Q; ++k) rho += double(src[k][i - shift[k]]);
+        m += rho;
       }
+      mass += m;
+    }
     for (const auto& n : psm_) {
       double rho = 1;
       for (int k = 0; k < Q; ++k) rho += in_slot(k, n.node);
@@ -259,12 +266,20 @@ class FluidT final : public Fluid {
     const double deficit = mass_target_ - total_mass();
     const double drho = deficit / double(geo_.fluid_count());
     mass_corrected_ += deficit;
+    T* dst[Q];
+    std::int64_t shift[Q];
+    in_arrays(dst, shift);
     const auto& segs = geo_.segments();
     const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
 #pragma omp parallel for schedule(static) num_threads(p_.threads)
     for (std::int64_t s = 0; s < nseg; ++s)
-      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i)
-        for (int k = 0; k < Q; ++k) in_slot(k, i) += T(w[k] * drho);
+      for (int k = 0; k < Q; ++k) {
+        T* const a = dst[k];
+        const std::int64_t sh = shift[k];
+        const T add = T(w[k] * drho);
+#pragma omp simd
+        for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) a[i - sh] += add;
+      }
   }
 
   void set_discs(const std::vector<Disc>& discs) override {
@@ -514,6 +529,15 @@ class FluidT final : public Fluid {
   // where the next sweep reads population k of node i
   T& in_slot(int k, std::int64_t i) const {
     return (steps_ & 1) ? f_[opp[k]][i - off_[k]] : f_[k][i];
+  }
+  // in_slot(k, i) is a[k][i - shift[k]]: the arrays and shifts of the coming sweep's inputs
+  template <class P>
+  void in_arrays(P* a, std::int64_t* shift) const {
+    const bool odd = (steps_ & 1) != 0;
+    for (int k = 0; k < Q; ++k) {
+      a[k] = odd ? f_[opp[k]] : f_[k];
+      shift[k] = odd ? off_[k] : 0;
+    }
   }
 
   // call fn(padded index, squared distance to the centre) for the domain nodes of the disc's
