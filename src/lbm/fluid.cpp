@@ -441,6 +441,19 @@ class FluidT final : public Fluid {
       }
     }
   }
+  // ask for the cache lines of the solid map and the node types over the disc's box, as
+  // finding its links reads them
+  void prefetch_box(const Disc& d) const {
+    const double hi = d.r + 2.5;
+    const auto [y0, y1] = ring_rows(d, hi);
+    const int x0 = std::max(0, int(d.x - hi)), x1 = std::min(geo_.nx() - 1, int(d.x + hi));
+    for (int y = y0; y <= y1; ++y) {
+      const std::int64_t row = geo_.index(0, y);
+      for (int x = x0; x <= x1 + 15; x += 16) __builtin_prefetch(owner_.data() + row + std::min(x, x1));
+      __builtin_prefetch(geo_.types().data() + row + x0);
+      __builtin_prefetch(geo_.types().data() + row + x1);
+    }
+  }
   // per thread: nodes given up (node, disc) and nodes claimed in set_discs
   std::vector<std::vector<std::pair<std::int64_t, std::int32_t>>> gone_;
   std::vector<std::vector<std::int64_t>> claimed_;
@@ -755,20 +768,17 @@ class FluidT final : public Fluid {
     sum.fy += double(fy_sum);
     sum.torque += double(t_sum);
   }
-  // what the sweep does behind itself: a disc's links, and a look ahead at the rows of the
-  // solid map those will read when they are found again (not touched by the sweep)
+  // what the sweep does behind itself: a disc's links, and a look ahead at what a disc about
+  // to start will read that the sweep does not bring in
   template <bool Odd>
   struct DiscRows {
     FluidT* f;
     void operator()(std::int32_t n, int upto) const { f->template disc_links<Odd>(std::size_t(n), upto); }
-    void prefetch_item(std::int32_t n) const { f->prefetch_links(std::size_t(n), 0); }
-    void prefetch(int y) const {
-      if (y < 0 || y >= f->geo_.ny()) return;
-      const std::int64_t row = f->geo_.index(0, y), n = f->geo_.nx();
-      const std::int32_t* o = f->owner_.data() + row;
-      for (std::int64_t x = 0; x < n; x += 16) __builtin_prefetch(o + x);
-      const Node* ty = f->geo_.types().data() + row;
-      for (std::int64_t x = 0; x < n; x += 64) __builtin_prefetch(ty + x);
+    // a disc about to start: its links, and when it finds them again the rows of the solid
+    // map and node types they come from (the sweep does not touch those)
+    void prefetch_item(std::int32_t n) const {
+      f->prefetch_links(std::size_t(n), 0);
+      if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
     }
   };
 

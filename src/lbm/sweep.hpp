@@ -129,7 +129,6 @@ struct Behind {
     auto& a = active[t];
     std::size_t& k = next_item[t];
     for (; r <= y - 2; ++r) {
-      fn.prefetch(r + 3);
       for (std::size_t& q = next_prefetch[t]; q < o.size() && o[q].lo <= r + 3; ++q) fn.prefetch_item(o[q].id);
       while (k < o.size() && o[k].lo <= r) a.push_back(o[k++]);
       std::size_t keep = 0;
