@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <omp.h>
+#include <sys/mman.h>
 #include <unordered_set>
 #include <algorithm>
 
@@ -45,6 +46,21 @@ inline void sum_moments(Get&& get, double& rho, double& jx, double& jy) {
   }
 }
 
+// Memory for the distributions: 2 MB aligned and, where the kernel leaves transparent huge
+// pages to the program (Debian's default "madvise"), backed by them. With 4 KB pages the
+// links' gathers from nine arrays tens of MB apart and the solid map's lookups miss the TLB
+// all the time; with 2 MB pages a whole lattice is a few dozen entries.
+void* huge_page_alloc(std::size_t bytes) {
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  const std::size_t size = (bytes + huge - 1) / huge * huge;
+  void* mem = std::aligned_alloc(bytes >= huge ? huge : 64, size);
+  if (!mem) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  if (bytes >= huge) madvise(mem, size, MADV_HUGEPAGE);  // advice only: a refusal changes nothing
+#endif
+  return mem;
+}
+
 template <class T>
 class FluidT final : public Fluid {
  public:
@@ -53,8 +69,7 @@ class FluidT final : public Fluid {
     geo_.finalize();
     const std::int64_t n = geo_.padded_size();
     stride_ = (n + 15) / 16 * 16;
-    void* mem = std::aligned_alloc(64, sizeof(T) * Q * stride_);
-    if (!mem) throw std::bad_alloc();
+    void* mem = huge_page_alloc(sizeof(T) * Q * stride_);
     mem_.reset(mem);
     for (int k = 0; k < Q; ++k) f_[k] = static_cast<T*>(mem) + k * stride_;
     for (int k = 0; k < Q; ++k) off_[k] = cx[k] + std::int64_t(cy[k]) * geo_.stride();
