@@ -27,13 +27,14 @@ struct Behind {
     int lo, hi;
     std::int32_t id;
     double work;  // in units of its own kind (a disc: its expected number of links)
-    bool operator<(const Item& o) const { return lo != o.lo ? lo < o.lo : id < o.id; }
   };
   std::vector<std::size_t> seg;        // first segment of each part, and the end
   std::vector<int> row;                // first row of each part, and ny
   std::vector<std::vector<Item>> own;  // per part, by first row
   std::vector<Item> shared;
   std::vector<double> nodes, items;    // per row: swept nodes, item work
+  std::vector<std::size_t> start;      // counting sort of the items by first row
+  std::vector<Item> by_row;
   // per part while sweeping: the next row to do, the next item to start, the items under way
   std::vector<int> next_row;
   std::vector<std::size_t> next_item, next_prefetch;
@@ -53,10 +54,15 @@ struct Behind {
     const int ny = geo.ny();
     const auto& sg = geo.sweep_segments();
     nodes.assign(std::size_t(ny), 0.0);
-    items.assign(std::size_t(ny), 0.0);
     for (const Segment& s : sg) nodes[std::size_t(s.begin / geo.stride() - 1)] += double(s.end - s.begin);
-    for (const Item& it : list)
-      for (int y = it.lo; y <= it.hi; ++y) items[std::size_t(y)] += it.work / double(it.hi - it.lo + 1);
+    // (an item's work spread evenly over its rows, as differences summed up)
+    items.assign(std::size_t(ny) + 1, 0.0);
+    for (const Item& it : list) {
+      const double per_row = it.work / double(it.hi - it.lo + 1);
+      items[std::size_t(it.lo)] += per_row;
+      items[std::size_t(it.hi) + 1] -= per_row;
+    }
+    for (int y = 1; y <= ny; ++y) items[std::size_t(y)] += items[std::size_t(y) - 1];
     double total = 0;
     for (int y = 0; y < ny; ++y) total += nodes[std::size_t(y)] + item_cost * items[std::size_t(y)];
     row.assign(n + 1, ny);
@@ -87,8 +93,14 @@ struct Behind {
     for (auto& o : own) o.clear();
     for (auto& a : active) a.clear();
     shared.clear();
-    for (const Item& it : list) add(it);
-    for (auto& o : own) std::sort(o.begin(), o.end());
+    // each part's items by first row (a counting sort: the discs move a little every step,
+    // so their order changes every step), the same order for any cut
+    start.assign(std::size_t(ny) + 1, 0);
+    for (const Item& it : list) ++start[std::size_t(it.lo) + 1];
+    for (int y = 1; y <= ny; ++y) start[std::size_t(y)] += start[std::size_t(y) - 1];
+    by_row.resize(list.size());
+    for (const Item& it : list) by_row[start[std::size_t(it.lo)]++] = it;
+    for (const Item& it : by_row) add(it);
   }
   // Fit seconds = a nodes + b items over the parts of the last sweep (least squares) and
   // move item_cost a fifth of the way to b / a; nothing when the fit is ill-posed (one part,
