@@ -796,7 +796,7 @@ class FluidT final : public Fluid {
     // a disc about to start: its links, and when it finds them again the rows of the solid
     // map and node types they come from (the sweep does not touch those)
     void prefetch_item(std::int32_t n) const {
-      if (n < 0) return;
+      if (n < 0) return f->prefetch_group(-1 - n);
       f->prefetch_links(std::size_t(n), 0);
       if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
     }
@@ -874,12 +874,11 @@ class FluidT final : public Fluid {
     }
   }
 
-  // boundary link l of the domain after the sweep of parity `odd`: fill what the next
+  // boundary link L of the domain after the sweep of parity `odd`: fill what the next
   // sweep reads across it
-  void boundary_link(std::int64_t l, bool odd) {
+  void boundary_link(const Link& L, bool odd) {
     // post-collision population k of node i, as the sweep just done left it
     const auto post = [&](int k, std::int64_t i) -> T { return odd ? f_[k][i + off_[k]] : f_[opp[k]][i]; };
-    const Link& L = geo_.links()[std::size_t(l)];
     if (geo_.type_at(L.node) == Node::object) return;  // covered by a disc for now
     const int i = L.dir, j = opp[i];
     const std::int64_t x = L.node;
@@ -934,15 +933,15 @@ class FluidT final : public Fluid {
     const auto& links = geo_.links();
     const std::int64_t stride = geo_.stride();
     if (p_.psm) {
-      for (std::size_t l = 0; l < links.size(); ++l) late_links_.push_back(std::int64_t(l));
+      late_links_ = links;
       return;
     }
     const int band = Behind::band, ngroups = (geo_.ny() + band - 1) / band;
-    std::vector<std::vector<std::int64_t>> by_group(static_cast<std::size_t>(ngroups));
+    std::vector<std::vector<Link>> by_group(static_cast<std::size_t>(ngroups));
     for (std::size_t l = 0; l < links.size(); ++l) {
       const std::int64_t y = links[l].node / stride - 1, ys = links[l].src / stride - 1;
-      if (y < 0 || y >= geo_.ny() || std::abs(ys - y) > 1) late_links_.push_back(std::int64_t(l));
-      else by_group[std::size_t(y / band)].push_back(std::int64_t(l));
+      if (y < 0 || y >= geo_.ny() || std::abs(ys - y) > 1) late_links_.push_back(links[l]);
+      else by_group[std::size_t(y / band)].push_back(links[l]);
     }
     for (int g = 0; g < ngroups; ++g) {
       group_first_.push_back(group_links_.size());
@@ -955,9 +954,21 @@ class FluidT final : public Fluid {
     for (std::size_t k = group_first_[std::size_t(g)]; k < group_first_[std::size_t(g) + 1]; ++k)
       boundary_link(group_links_[k], Odd);
   }
+  // ask for a group's links and for the node types at the ends of its rows (the side walls'
+  // nodes: the sweep does not read the types)
+  void prefetch_group(int g) const {
+    const char* a = reinterpret_cast<const char*>(group_links_.data() + group_first_[std::size_t(g)]);
+    const char* e = reinterpret_cast<const char*>(group_links_.data() + group_first_[std::size_t(g) + 1]);
+    for (; a < e; a += 64) __builtin_prefetch(a);
+    const Node* type = geo_.types().data();
+    for (int y = g * Behind::band; y < std::min((g + 1) * Behind::band, geo_.ny()); ++y) {
+      __builtin_prefetch(type + geo_.index(0, y));
+      __builtin_prefetch(type + geo_.index(geo_.nx() - 1, y));
+    }
+  }
   std::size_t groups_made_ = std::size_t(-1);   // geo_.links().size() when the groups were made
-  std::vector<std::size_t> group_first_;        // per group: its first entry in group_links_, and the end
-  std::vector<std::int64_t> group_links_, late_links_;
+  std::vector<std::size_t> group_first_;  // per group: its first entry in group_links_, and the end
+  std::vector<Link> group_links_, late_links_;
 
   // after the sweep of parity `odd`: the boundary links the sweep has not done
   void boundary_pass(bool odd) {
