@@ -705,7 +705,7 @@ class FluidT final : public Fluid {
   // ask for the cache lines of the next band's links (they come from memory once a step)
   void prefetch_links(std::size_t n, std::size_t k) const {
     const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
-    for (int b = 0; b < 256; b += 64) __builtin_prefetch(p + b);
+    for (int b = 0; b < 512; b += 64) __builtin_prefetch(p + b);
   }
 
   // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule
