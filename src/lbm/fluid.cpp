@@ -61,6 +61,20 @@ void* huge_page_alloc(std::size_t bytes) {
   return mem;
 }
 
+// a std::vector allocator on huge_page_alloc, for the solid map (8 MB at 2000 x 1000, read
+// at random around each disc that moved)
+template <class U>
+struct HugePages {
+  using value_type = U;
+  HugePages() = default;
+  template <class V>
+  HugePages(const HugePages<V>&) {}
+  U* allocate(std::size_t n) { return static_cast<U*>(huge_page_alloc(n * sizeof(U))); }
+  void deallocate(U* p, std::size_t) { std::free(p); }
+  template <class V>
+  bool operator==(const HugePages<V>&) const { return true; }
+};
+
 template <class T>
 class FluidT final : public Fluid {
  public:
@@ -200,7 +214,7 @@ class FluidT final : public Fluid {
     std::vector<std::uint8_t> types(geo_.types().size());
     for (std::size_t p = 0; p < types.size(); ++p) types[p] = std::uint8_t(geo_.types()[p]);
     a.put(pre + "types", types);
-    a.put(pre + "owner", owner_);
+    a.put(pre + "owner", std::vector<std::int32_t>(owner_.begin(), owner_.end()));
     std::vector<double> discs;
     discs.reserve(6 * discs_.size());
     for (const Disc& d : discs_) discs.insert(discs.end(), {d.x, d.y, d.r, d.ux, d.uy, d.omega});
@@ -243,7 +257,8 @@ class FluidT final : public Fluid {
       psm_.clear();
       set_discs_psm(discs);
     } else {
-      owner_ = a.get<std::int32_t>(pre + "owner");
+      const auto owner = a.get<std::int32_t>(pre + "owner");
+      owner_.assign(owner.begin(), owner.end());
       if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
@@ -321,54 +336,59 @@ class FluidT final : public Fluid {
     const int nt = std::max(1, p_.threads);
     // (no edges known after a restore: every disc is scanned once)
     if (!incremental || edge_.size() != discs.size()) edge_.assign(discs.size(), Edge{});
-    scan_.resize(discs.size());
+    // the discs whose edge may have crossed a node since their last scan (all of them when
+    // starting over); most grains barely move from one step to the next
+    scanned_.clear();
+    for (std::size_t n = 0; n < discs.size(); ++n)
+      if (!incremental || !unchanged(edge_[n], discs[n])) scanned_.push_back(std::int32_t(n));
+    const std::int64_t ns = std::int64_t(scanned_.size());
     gone_.resize(std::size_t(nt));
     claimed_.resize(std::size_t(nt));
     const auto owner = [this](std::int64_t p) { return std::atomic_ref<std::int32_t>(owner_[std::size_t(p)]); };
-    const std::int64_t n_old = std::int64_t(discs_.size()), n_new = std::int64_t(discs.size());
+    const std::int64_t n_old = std::int64_t(discs_.size());
 #pragma omp parallel num_threads(nt)
     {
       auto& gone = gone_[std::size_t(omp_get_thread_num())];
       auto& claimed = claimed_[std::size_t(omp_get_thread_num())];
       gone.clear();
       claimed.clear();
+      const auto give_up = [&](std::int64_t p, std::int32_t id) {
+        if (owner(p).load(std::memory_order_relaxed) != id) return;
+        owner(p).store(-1, std::memory_order_relaxed);
+        gone.emplace_back(p, id);
+      };
       // 1. each disc gives up the nodes it owns and no longer covers (all of them when
-      //    starting over)
+      //    starting over). The solid map is large and was last touched a step ago: the
+      //    rings of the discs two places ahead in the list are fetched meanwhile.
+      if (!incremental) {
 #pragma omp for schedule(static, 32)
-      for (std::int64_t n = 0; n < n_old; ++n) {
-        const std::int32_t id = std::int32_t(n);
-        // the solid map is large and was last touched a step ago: fetch the next discs' rings
-        if (incremental && n + 2 < n_new) prefetch_ring(discs[std::size_t(n + 2)]);
-        const auto give_up = [&](std::int64_t p) {
-          if (owner(p).load(std::memory_order_relaxed) != id) return;
-          owner(p).store(-1, std::memory_order_relaxed);
-          gone.emplace_back(p, id);
-        };
-        if (!incremental) {
-          for_box(discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p); });
-          continue;
+        for (std::int64_t n = 0; n < n_old; ++n)
+          for_box(discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p, std::int32_t(n)); });
+      } else {
+#pragma omp for schedule(static, 8)
+        for (std::int64_t k = 0; k < ns; ++k) {
+          if (k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
+          const std::int32_t id = scanned_[std::size_t(k)];
+          const Disc& d = discs[std::size_t(id)];
+          const double hi = d.r + 1.5;
+          double margin = 1.0;
+          for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
+            if (dist2 < d.r * d.r || dist2 > hi * hi) return;
+            give_up(p, id);
+            margin = std::min(margin, std::sqrt(dist2) - d.r);
+          });
+          edge_[std::size_t(id)] = {d.x, d.y, d.r, margin};
         }
-        const Disc& d = discs[std::size_t(n)];
-        scan_[std::size_t(n)] = !unchanged(edge_[std::size_t(n)], d);
-        if (!scan_[std::size_t(n)]) continue;
-        const double hi = d.r + 1.5;
-        double margin = 1.0;
-        for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
-          if (dist2 < d.r * d.r || dist2 > hi * hi) return;
-          give_up(p);
-          margin = std::min(margin, std::sqrt(dist2) - d.r);
-        });
-        edge_[std::size_t(n)] = {d.x, d.y, d.r, margin};
       }
       // 2. each disc claims the free nodes it now covers (all of them when new); a claim is
       //    marked -2 - id until phase 3, and a lower index takes over a higher one's claim
-#pragma omp for schedule(static, 32)  // as phase 1: a thread finds its discs' rings in its cache
-      for (std::int64_t n = 0; n < n_new; ++n) {
-        const Disc& d = discs[std::size_t(n)];
-        const std::int32_t id = std::int32_t(n), mark = -2 - id;
-        if (incremental && !scan_[std::size_t(n)]) continue;  // skipped in phase 1 too
+#pragma omp for schedule(static, 8)  // as phase 1: a thread finds its discs' rings in its cache
+      for (std::int64_t k = 0; k < ns; ++k) {
+        if (incremental && k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
+        const std::int32_t id = scanned_[std::size_t(k)], mark = -2 - id;
+        const Disc& d = discs[std::size_t(id)];
         const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0;
-        double margin = incremental ? edge_[std::size_t(n)].margin : 0.0;
+        double margin = incremental ? edge_[std::size_t(id)].margin : 0.0;
         for_ring(d, lo, d.r, [&](std::int64_t p, double dist2) {
           if (dist2 < lo * lo || dist2 >= d.r * d.r) return;
           margin = std::min(margin, d.r - std::sqrt(dist2));
@@ -379,7 +399,7 @@ class FluidT final : public Fluid {
           }
           if (cur == -1 || cur < mark) claimed.push_back(p);
         });
-        edge_[std::size_t(n)] = {d.x, d.y, d.r, margin};
+        edge_[std::size_t(id)] = {d.x, d.y, d.r, margin};
       }
     }
     // 3. the node types follow the owners; nodes given up and not claimed again are refilled.
@@ -434,7 +454,7 @@ class FluidT final : public Fluid {
     double x = 0, y = 0, r = -1, margin = 0;
   };
   std::vector<Edge> edge_;
-  std::vector<char> scan_;  // per disc: set_discs scans it this time
+  std::vector<std::int32_t> scanned_;  // the discs set_discs scans this time
   // true when a disc at d covers the nodes it covered at the scan that left e
   static bool unchanged(const Edge& e, const Disc& d) {
     const double move2 = (d.x - e.x) * (d.x - e.x) + (d.y - e.y) * (d.y - e.y), m = e.margin - 1e-9;
@@ -1030,7 +1050,7 @@ class FluidT final : public Fluid {
   std::vector<PsmNode> psm_;                       // grouped by disc
   std::vector<std::array<double, 3>> psm_force_;   // force and torque from each node
   std::vector<DiscForce> disc_forces_;
-  std::vector<std::int32_t> owner_;   // padded: index of the disc covering the node, or -1
+  std::vector<std::int32_t, HugePages<std::int32_t>> owner_;  // padded: index of the disc covering the node, or -1
 
   Geometry geo_;
   FluidParams p_;
