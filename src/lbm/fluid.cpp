@@ -342,6 +342,7 @@ class FluidT final : public Fluid {
     for (std::size_t n = 0; n < discs.size(); ++n)
       if (!incremental || !unchanged(edge_[n], discs[n])) scanned_.push_back(std::int32_t(n));
     const std::int64_t ns = std::int64_t(scanned_.size());
+    band_.resize(scanned_.size());
     gone_.resize(std::size_t(nt));
     claimed_.resize(std::size_t(nt));
     const auto owner = [this](std::int64_t p) { return std::atomic_ref<std::int32_t>(owner_[std::size_t(p)]); };
@@ -370,8 +371,15 @@ class FluidT final : public Fluid {
           if (k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
           const std::int32_t id = scanned_[std::size_t(k)];
           const Disc& d = discs[std::size_t(id)];
-          const double hi = d.r + 1.5;
-          double margin = 1.0;
+          // a node's distance to the centre has changed by at most the distance the disc
+          // moved since its last scan, so only the nodes within that of the edge can have
+          // crossed it (at most 1.5 cells: the coupling keeps a grain under half a cell a
+          // step and the margin under one cell)
+          const Edge& e = edge_[std::size_t(id)];
+          const double move = e.r == d.r ? std::hypot(d.x - e.x, d.y - e.y) : 1.5;
+          const double w = std::min(1.5, move + 1e-6), hi = d.r + w;
+          band_[std::size_t(k)] = w;
+          double margin = std::min(1.0, w);  // no node lies closer to the edge outside the band
           for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
             if (dist2 < d.r * d.r || dist2 > hi * hi) return;
             give_up(p, id);
@@ -387,7 +395,7 @@ class FluidT final : public Fluid {
         if (incremental && k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
         const std::int32_t id = scanned_[std::size_t(k)], mark = -2 - id;
         const Disc& d = discs[std::size_t(id)];
-        const double lo = incremental ? std::max(0.0, d.r - 1.5) : 0.0;
+        const double lo = incremental ? std::max(0.0, d.r - band_[std::size_t(k)]) : 0.0;
         double margin = incremental ? edge_[std::size_t(id)].margin : 0.0;
         for_ring(d, lo, d.r, [&](std::int64_t p, double dist2) {
           if (dist2 < lo * lo || dist2 >= d.r * d.r) return;
@@ -420,16 +428,6 @@ class FluidT final : public Fluid {
           if (o >= 0 && std::size_t(o) < stale_.size()) stale_[std::size_t(o)] = 1;
         }
     };
-    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
-    for (const auto& gone : gone_)
-      for (const auto& [p, id] : gone) {
-        if (std::size_t(id) < stale_.size()) stale_[std::size_t(id)] = 1;
-        if (owner_[std::size_t(p)] == -1) {
-          geo_.set_covered(p, false);
-          uncovered.emplace_back(p, id);
-          retyped(p);
-        }
-      }
     for (const auto& claimed : claimed_)
       for (const std::int64_t p : claimed) {
         std::int32_t& o = owner_[std::size_t(p)];
@@ -441,10 +439,48 @@ class FluidT final : public Fluid {
           retyped(p);
         }
       }
+    // A node one disc gave up may lie where it overlapped another: that one takes it (the
+    // lowest index of those covering it). Its scan looked only near its own edge, or not at
+    // all if it stood still; an overlap is less than 1.5 cells deep, so the node two cells
+    // further into the other disc is that disc's, and the owners within two hops name it.
+    // (all found before any is taken, so the outcome does not depend on the order)
+    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered, taken;
+    for (const auto& gone : gone_)
+      for (const auto& [p, id] : gone) {
+        if (std::size_t(id) < stale_.size()) stale_[std::size_t(id)] = 1;
+        if (owner_[std::size_t(p)] != -1) continue;
+        const std::int32_t other = covering_owner(p, discs);
+        if (other >= 0) taken.emplace_back(p, other);
+        else uncovered.emplace_back(p, id);
+      }
+    for (const auto& [p, other] : taken) {
+      owner_[std::size_t(p)] = other;
+      stale_[std::size_t(other)] = 1;
+    }
+    for (const auto& [p, id] : uncovered) {
+      geo_.set_covered(p, false);
+      retyped(p);
+    }
     geo_.refresh(nt);
     discs_ = discs;
     refill(uncovered);
     disc_forces_.assign(discs_.size(), DiscForce{});
+  }
+  // the lowest index of the discs that own a node within two hops of p and cover p, or -1
+  std::int32_t covering_owner(std::int64_t p, const std::vector<Disc>& discs) const {
+    const std::int64_t stride = geo_.stride();
+    const int x = int(p % stride) - 1, y = int(p / stride) - 1;
+    std::int32_t best = -1;
+    for (int i = 1; i < Q; ++i)
+      for (int hop = 1; hop <= 2; ++hop) {
+        const int xn = x + hop * cx[i], yn = y + hop * cy[i];
+        if (xn < -1 || yn < -1 || xn > geo_.nx() || yn > geo_.ny()) continue;
+        const std::int32_t o = owner_[std::size_t(geo_.index(xn, yn))];
+        if (o < 0 || std::size_t(o) >= discs.size() || (best >= 0 && o >= best)) continue;
+        const Disc& d = discs[std::size_t(o)];
+        if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r * d.r) best = o;
+      }
+    return best;
   }
   // Where each disc was when its edge was last scanned, and the distance from that edge to
   // the nearest node within 1.5 cells of it (at most 1): while the disc stays closer than
@@ -455,6 +491,7 @@ class FluidT final : public Fluid {
   };
   std::vector<Edge> edge_;
   std::vector<std::int32_t> scanned_;  // the discs set_discs scans this time
+  std::vector<double> band_;           // and for each, how far from its edge a node can have crossed it
   // true when a disc at d covers the nodes it covered at the scan that left e
   static bool unchanged(const Edge& e, const Disc& d) {
     const double move2 = (d.x - e.x) * (d.x - e.x) + (d.y - e.y) * (d.y - e.y), m = e.margin - 1e-9;

@@ -187,6 +187,36 @@ TEST(Discs, WhatCoveredNodesHoldNeverReachesTheFluid) {
   EXPECT_EQ(differ, 0u);
 }
 
+// Two discs overlapping by about a cell, the lower index owning the lens between them: when
+// it moves away, the other one, standing still, must get the lens back; no node inside a
+// disc may turn into fluid (its links would not see it, and it would read covered nodes).
+TEST(Discs, ADiscStandingStillTakesBackWhatAnOverlappingOneLeaves) {
+  FluidParams p;
+  p.tau = 0.8;
+  auto fl = make_fluid(Geometry(80, 40, true, false), p);
+  fl->init_equilibrium([](int, int, double&, double&, double&) {});
+  std::vector<Disc> discs = {{30.3, 20.2, 6.0, 0.0, 0.0, 0.0}, {41.4, 20.6, 6.0, 0.0, 0.0, 0.0}};
+  const auto fluid_inside = [&] {
+    int n = 0;
+    for (const Disc& d : discs)
+      for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 80; ++x)
+          n += (x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r * d.r && fl->geometry().type(x, y) == Node::fluid;
+    return n;
+  };
+  fl->set_discs(discs);
+  fl->step(1);
+  ASSERT_EQ(fluid_inside(), 0);
+  for (int s = 0; s < 60; ++s) {  // the first disc moves away at 0.1 cells a step
+    discs[0].x -= 0.1;
+    discs[0].ux = -0.1;
+    fl->set_discs(discs);
+    fl->step(1);
+    ASSERT_EQ(fluid_inside(), 0) << "step " << s;
+  }
+  EXPECT_TRUE(fl->finite());
+}
+
 TEST(Discs, MovingDiscKeepsMassWithinABound) {
   // covering and refilling nodes changes the mass; a disc crossing the box loses little
   FluidParams p;
