@@ -99,8 +99,9 @@ TEST(Discs, FreeDiscInShearSpinsAtHalfTheShearRate) {
     const char* what = single ? "float" : "double";
     std::printf("spin (%s): omega %.6g, -gamma/2 %.6g, ratio %.5f\n", what, d.omega, -gamma / 2, d.omega / (-gamma / 2));
     EXPECT_NEAR(d.omega / (-gamma / 2), 1.0, 0.03) << what << ": omega " << d.omega << ", -gamma/2 " << -gamma / 2;
-    // by symmetry no net force
-    EXPECT_NEAR(fl->disc_forces()[0].fx, 0.0, 1e-9) << what;
+    // by symmetry no net force (to the rounding of ~100 link terms of ~0.2 each: float's
+    // 6e-8 of them leaves up to ~1e-6)
+    EXPECT_NEAR(fl->disc_forces()[0].fx, 0.0, single ? 2e-6 : 1e-9) << what;
   }
 }
 
