@@ -77,18 +77,19 @@ std::string collapse_plan(const Config& c) {
                     " grains, tau_c = " + fmt(tau_c) + " s, t_end = " + fmt(c.run.t_end) + " tau_c";
   const double dem_steps = c.run.t_end * tau_c / setup::dem_time_step(c);
   double seconds = grains * dem_steps / kExpectedDemSteps;
+  const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
   if (c.fluid.enabled) {
     const FluidDomain fd = fluid_domain(c, L, H);
     const double steps = std::ceil(c.run.t_end * tau_c / fd.units.dt);
     const double nodes = double(fd.nx) * fd.ny;
-    seconds += nodes * steps / (kExpectedCoupledMlups * 1e6);
+    seconds += nodes * steps / (coupled_mlups * 1e6);
     out += "; fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes, " + fmt(steps) +
            " LBM steps, " + std::to_string(fd.substeps) + " DEM substeps each, expected Mach " +
            fmt(std::round(fd.units.mach * 1000) / 1000) + ", distributions " +
            fmt(std::round(nodes * 9 * (c.fluid.precision == "float" ? 4 : 8) / 1e8) / 10) + " GB";
   }
   out += "; expected wall time at most " + fmt(std::round(seconds / 36.0) / 100) + " h (" +
-         fmt(kExpectedCoupledMlups) + " MLUPS coupled, " + fmt(kExpectedDemSteps) +
+         fmt(coupled_mlups) + " MLUPS coupled in " + c.fluid.precision + ", " + fmt(kExpectedDemSteps) +
          " DEM particle-steps/s; earlier stop at rest)";
   return out;
 }

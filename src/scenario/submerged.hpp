@@ -64,7 +64,8 @@ void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau, co
 inline constexpr double kUnderResolvedTau = 0.02;
 
 // Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
-inline constexpr double kExpectedCoupledMlups = 60.0;     // coupled LBM-DEM lattice updates (BENCHMARKS.md)
+inline constexpr double kExpectedCoupledMlups = 60.0;       // coupled LBM-DEM lattice updates, double (BENCHMARKS.md)
+inline constexpr double kExpectedCoupledMlupsFloat = 120.0;  // the same with fluid.precision = "float"
 inline constexpr double kExpectedDemSteps = 3.0e7;        // DEM particle-steps per second
 
 // What a collapse config will do, before doing it: column, grains (estimated), lattice,
