@@ -31,7 +31,8 @@ for i, a in enumerate([0.002, 0.004, 0.008]):
             dry = 1.0 + 10 * a + 0.02 * s
             r = dry + (diff[s][i] if wet else 0.0)
             m = {"final_runout_normalized": r, "wall_seconds": 1.5, "t_end_tau_c": 10.0, "slope_deg": s, "fluid": wet,
-                 "front_effective_stress_4tc": 100 * a * (0.5 if wet else 1.0)}
+                 "front_effective_stress_4tc": 100 * a * (0.5 if wet else 1.0),
+                 "front_lift_peak": 0.3 if wet else 0.02, "lift_off_duration_tc": 0.5 if wet else 0.0}
             if wet:
                 m.update({"excess_pore_pressure_shear_plane_1tc": -0.1 - a, "froude_peak": 0.5,
                           "hydroplaning_duration_tc": 3.0, "hydro_force_peak_normalized": 0.1 + a,
@@ -63,6 +64,10 @@ for r in rows:
     assert abs(float(r["threshold_volume_m2"]) - want) < 1e-12, r
     if r["fluid.enabled"] == "false":
         assert r["excess_pore_pressure_shear_plane_1tc"] == "" and r["froude_peak"] == "", r
+    # the head's lift-off, dry and submerged alike (constructed: 0.02 / 0.3 d, 0 / 0.5 tau_c)
+    wet = r["fluid.enabled"] == "true"
+    assert abs(float(r["front_lift_peak"]) - (0.3 if wet else 0.02)) < 1e-12, r
+    assert abs(float(r["lift_off_duration_tc"]) - (0.5 if wet else 0.0)) < 1e-12, r
 print("thresholds", t)
 EOF2
 python=python3
