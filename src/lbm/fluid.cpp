@@ -325,7 +325,7 @@ class FluidT final : public Fluid {
       throw std::invalid_argument("lbm: moving discs need a lattice of at most " + std::to_string(INT32_MAX / Q) +
                                   " nodes with its ghost layer (has " + std::to_string(stride_) + ")");
     // incremental when every disc is still there and moved less than a cell along each axis:
-    // only the nodes within 1.5 cells of its edge can change; otherwise start over
+    // only the nodes near its edge can change; otherwise start over
     bool incremental = discs.size() == discs_.size();
     for (std::size_t n = 0; incremental && n < discs.size(); ++n)
       incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
@@ -373,11 +373,11 @@ class FluidT final : public Fluid {
           const Disc& d = discs[std::size_t(id)];
           // a node's distance to the centre has changed by at most the distance the disc
           // moved since its last scan, so only the nodes within that of the edge can have
-          // crossed it (at most 1.5 cells: the coupling keeps a grain under half a cell a
-          // step and the margin under one cell)
+          // crossed it (the coupling keeps a grain under half a cell a step and the margin
+          // is under one cell, so this is mostly a small fraction of a cell)
           const Edge& e = edge_[std::size_t(id)];
           const double move = e.r == d.r ? std::hypot(d.x - e.x, d.y - e.y) : 1.5;
-          const double w = std::min(1.5, move + 1e-6), hi = d.r + w;
+          const double w = move + 1e-6, hi = d.r + w;
           band_[std::size_t(k)] = w;
           double margin = std::min(1.0, w);  // no node lies closer to the edge outside the band
           for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
@@ -483,7 +483,7 @@ class FluidT final : public Fluid {
     return best;
   }
   // Where each disc was when its edge was last scanned, and the distance from that edge to
-  // the nearest node within 1.5 cells of it (at most 1): while the disc stays closer than
+  // the nearest node in the band scanned (at most 1): while the disc stays closer than
   // that to where it was (and keeps its radius), no node can have crossed its edge, so
   // phases 1 and 2 of set_discs skip it. Most grains barely move from one step to the next.
   struct Edge {
@@ -709,9 +709,9 @@ class FluidT final : public Fluid {
   // changes type, so they are kept from step to step (links_) and found again only when
   // set_discs has marked them stale: then, each fluid node within r + sqrt 2 of the centre,
   // each direction into a node the disc owns, row by row. No fluid node lies inside a disc's
-  // edge (set_discs claims the nodes up to 1.5 cells inside it, and another grain's circle
-  // cannot reach deeper before the overlap check stops the run), so the ring outside the
-  // edge is enough.
+  // edge (set_discs claims every node its edge crosses, and a node another disc leaves in
+  // their overlap, less than 1.5 cells deep before the overlap check stops the run), so the
+  // ring outside the edge is enough.
   template <bool Odd>
   void disc_links(std::size_t n, int upto) {
     auto& links = links_[n];
