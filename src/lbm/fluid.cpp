@@ -7,12 +7,13 @@
 #include <cstring>
 #include <stdexcept>
 #include <omp.h>
-#include <sys/mman.h>
 #include <unordered_set>
 #include <algorithm>
 
 #include "lbm/collision.hpp"
 #include "lbm/lattice.hpp"
+#include "lbm/links.hpp"
+#include "lbm/memory.hpp"
 #include "lbm/sweep.hpp"
 
 namespace runout::lbm {
@@ -46,35 +47,6 @@ inline void sum_moments(Get&& get, double& rho, double& jx, double& jy) {
   }
 }
 
-// Memory for the distributions: 2 MB aligned and, where the kernel leaves transparent huge
-// pages to the program (Debian's default "madvise"), backed by them. With 4 KB pages the
-// links' gathers from nine arrays tens of MB apart and the solid map's lookups miss the TLB
-// all the time; with 2 MB pages a whole lattice is a few dozen entries.
-void* huge_page_alloc(std::size_t bytes) {
-  constexpr std::size_t huge = std::size_t(2) << 20;
-  const std::size_t size = (bytes + huge - 1) / huge * huge;
-  void* mem = std::aligned_alloc(bytes >= huge ? huge : 64, size);
-  if (!mem) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  if (bytes >= huge) madvise(mem, size, MADV_HUGEPAGE);  // advice only: a refusal changes nothing
-#endif
-  return mem;
-}
-
-// a std::vector allocator on huge_page_alloc, for the solid map (8 MB at 2000 x 1000, read
-// at random around each disc that moved)
-template <class U>
-struct HugePages {
-  using value_type = U;
-  HugePages() = default;
-  template <class V>
-  HugePages(const HugePages<V>&) {}
-  U* allocate(std::size_t n) { return static_cast<U*>(huge_page_alloc(n * sizeof(U))); }
-  void deallocate(U* p, std::size_t) { std::free(p); }
-  template <class V>
-  bool operator==(const HugePages<V>&) const { return true; }
-};
-
 template <class T>
 class FluidT final : public Fluid {
  public:
@@ -83,7 +55,7 @@ class FluidT final : public Fluid {
     geo_.finalize();
     const std::int64_t n = geo_.padded_size();
     stride_ = (n + 15) / 16 * 16;
-    void* mem = huge_page_alloc(sizeof(T) * Q * stride_);
+    void* mem = detail::huge_page_alloc(sizeof(T) * Q * stride_);
     mem_.reset(mem);
     for (int k = 0; k < Q; ++k) f_[k] = static_cast<T*>(mem) + k * stride_;
     for (int k = 0; k < Q; ++k) off_[k] = cx[k] + std::int64_t(cy[k]) * geo_.stride();
@@ -678,28 +650,6 @@ class FluidT final : public Fluid {
     }
   }
 
-  // A link of a disc: fluid node (x, y), direction `dir` from it into a node the disc owns.
-  // Two 32-bit words, so that the vectorized loop over links reads no type narrower than 32
-  // bits (GCC sizes its vectors by the narrowest type in the loop: byte fields made it 32
-  // links a vector, and a disc's ~100 links went mostly through the scalar remainder). The
-  // direction's opposite and its components ride along, so the loop derives the direction's
-  // constants and slots by arithmetic instead of gathering them from tables.
-  struct LinkRef {
-    std::int32_t x;
-    // y (bits 0-15) | dir (16-19) | opp(dir) (20-23) | c_x + 1 (24-25) | c_y + 1 (26-27) |
-    // second (28): the node behind it (x - c_dir) is fluid
-    std::int32_t packed;
-    static LinkRef make(std::int32_t x, int y, int dir, bool second) {
-      return {x, y | dir << 16 | opp[dir] << 20 | (cx[dir] + 1) << 24 | (cy[dir] + 1) << 26 | int(second) << 28};
-    }
-    int y() const { return packed & 0xffff; }
-    int dir() const { return (packed >> 16) & 0xf; }
-    int opp_dir() const { return (packed >> 20) & 0xf; }
-    int ex() const { return ((packed >> 24) & 3) - 1; }
-    int ey() const { return ((packed >> 26) & 3) - 1; }
-    int second() const { return (packed >> 28) & 1; }
-  };
-
   // The interpolated bounce-back of disc n's rows up to `upto` after the sweep of parity Odd
   // (Behind calls it band by band); the momentum exchanged is added to the disc's force
   // (zeroed by plan_behind; a disc's links are done in order by one thread, so its sum is the
@@ -727,7 +677,7 @@ class FluidT final : public Fluid {
         // found without branching on the data: a node's direction is kept when the node is
         // fluid and its neighbour that way belongs to this disc
         constexpr int kMax = 256;
-        LinkRef found[kMax];
+        detail::LinkRef found[kMax];
         int nl = 0;
         ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
           if (nl > kMax - Q) {
@@ -737,7 +687,7 @@ class FluidT final : public Fluid {
           const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
           const std::int32_t x = std::int32_t(p - row);
           for (int i = 1; i < Q; ++i) {
-            found[nl] = LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
+            found[nl] = detail::LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
             nl += int(near & (owner[p + off_[i]] == id));
           }
         });
@@ -755,91 +705,17 @@ class FluidT final : public Fluid {
       k = links.size();
     else  // rows ascend: a block whose last link is done is done
       while (k + kLinkBlock <= links.size() && links[k + kLinkBlock - 1].y() <= upto) k += kLinkBlock;
-    apply_links<Odd>(n, links.data() + k0, int(k - k0), disc_forces_[n]);
+    detail::apply_links<T, Odd>(f_[0], std::int32_t(geo_.stride()), std::int32_t(stride_), discs_[n], links.data() + k0,
+                                int(k - k0), disc_forces_[n]);
     prefetch_links(n, k);
   }
-  static constexpr int kLinkBlock = int(32 / sizeof(T));  // links a 256-bit vector of apply_links holds
+  static constexpr int kLinkBlock = detail::link_block<T>;
   // ask for the cache lines of the next band's links (they come from memory once a step)
   void prefetch_links(std::size_t n, std::size_t k) const {
     const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
     for (int b = 0; b < 512; b += 64) __builtin_prefetch(p + b);
   }
 
-  // the bounce-back of `count` links of disc n, with the branches of Bouzidi's rule
-  // blended; their momentum is added to `sum`. Written for the vectorizer: every population
-  // is addressed from the start of the one array that holds all nine (gathers and
-  // scatters, 32-bit indices: the nine arrays hold < 2^31 values, set_discs checks), the
-  // directions' constants and slots are arithmetic on the link's fields, and no two links
-  // write the same value or one that another link reads. The arithmetic is in the storage's
-  // precision (8 links a 256-bit vector in float); positions are taken relative to the
-  // disc's centre in whole cells first, so the float differences keep the double's digits.
-  template <bool Odd>
-  void apply_links(std::size_t n, const LinkRef* L, int count, DiscForce& sum) {
-    using R = T;
-    const Disc d = discs_[n];
-    const double fx0 = std::floor(d.x), fy0 = std::floor(d.y);
-    const std::int32_t x0 = std::int32_t(fx0), y0 = std::int32_t(fy0);
-    const R dxf = R(d.x - fx0), dyf = R(d.y - fy0), r2 = R(d.r * d.r);
-    const R ux = R(d.ux), uy = R(d.uy), om = R(d.omega);
-    const std::int32_t stride = std::int32_t(geo_.stride());
-    T* const base = f_[0];
-    const std::int32_t S = std::int32_t(stride_);  // from one population's array to the next
-    R fx_sum = 0, fy_sum = 0, t_sum = 0;
-#pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
-    for (int k = 0; k < count; ++k) {
-      const std::int32_t i = L[k].dir(), o = L[k].opp_dir(), cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y(),
-                         x = L[k].x;
-      const std::int32_t p = (y + 1) * stride + (x + 1);  // geo_.index(x, y)
-      const R ex = R(cxi), ey = R(cyi);
-      // the direction's constants: |c|^2 = 1 + diag, 6 w_i (blends: exact)
-      const R diag = R(cxi * cxi + cyi * cyi - 1), len2 = 1 + diag;
-      const R w6 = R(6 * w[1]) - diag * R(6 * w[1] - 6 * w[5]);
-      // the slots, relative to the node's index in the array of all nine: post-collision f_i
-      // and f_opp(i) of the node, f_i of the node behind it, and where the next sweep reads
-      // f_opp(i) of the node (what the link writes); after an odd sweep population k of node
-      // n is at f_k[n + c_k], after an even one at f_opp(k)[n]
-      const std::int32_t off = cxi + cyi * stride, iS = i * S, oS = o * S;
-      const std::int32_t out = Odd ? iS + off : oS, out_j = Odd ? oS - off : iS;
-      const std::int32_t behind_slot = Odd ? iS : oS - off, in = Odd ? oS : iS + off;
-      const R ddx = R(x - x0) - dxf, ddy = R(y - y0) - dyf;
-      // first crossing of x + t c_i with the circle, t in (0, 1], in the form without
-      // cancellation: t = 2 c / (-b + sqrt(b^2 - 4 |c_i|^2 c))
-      const R b = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
-      const R b2 = b * b - 4 * len2 * c, disc = b2 > 0 ? b2 : R(0);
-      const R t = 2 * c / (std::sqrt(disc) - b), q = t < R(1e-6) ? R(1e-6) : t < 1 ? t : R(1);
-      const R bx = ddx + q * ex, by = ddy + q * ey;
-      const R uwx = ux - om * by, uwy = uy + om * bx;
-      // f_i at the node behind it when that is fluid, else f_i at the node (simple
-      // bounce-back): chosen by arithmetic on the offsets, not by a select that GCC would
-      // turn into a branch around the load
-      const std::int32_t behind = out + (-L[k].second() & (behind_slot - out));
-      const R fi = base[p + out], fj = base[p + out_j], fb = base[p + behind];
-      // moving-wall term with the reference density (Ladd 1994)
-      const R cu6 = w6 * (ex * uwx + ey * uwy);
-      // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
-      // (the two branches of the rule are blended with weights 0 and 1, not selected: GCC
-      // would move the load only one side uses into a branch, and a loop with a branch in it
-      // is not vectorized; the blend is exact since both sides are finite)
-      const R q2 = 2 * q, far = q >= R(0.5) ? R(1) : R(0);
-      const R g_far = (fi + (q2 - 1) * fj - cu6) / q2;
-      const R g_near = q2 * fi + (1 - q2) * fb - cu6;
-      const T value = T(far * g_far + (1 - far) * g_near);
-      base[p + in] = value;
-      // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
-      // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
-      // disc or a wall (where its surface has no links) feels the excess pressure only, not
-      // the lattice's reference pressure rho_0 c_s^2 on its open side
-      const R fo = fi, fin = R(value);
-      const R fx = (fo + fin) * ex - (fo - fin) * uwx;
-      const R fy = (fo + fin) * ey - (fo - fin) * uwy;
-      fx_sum += fx;
-      fy_sum += fy;
-      t_sum += bx * fy - by * fx;
-    }
-    sum.fx += double(fx_sum);
-    sum.fy += double(fy_sum);
-    sum.torque += double(t_sum);
-  }
   // what the sweep does behind itself: a disc's links, and a look ahead at what a disc about
   // to start will read that the sweep does not bring in
   template <bool Odd>
@@ -1069,7 +945,7 @@ class FluidT final : public Fluid {
     behind_.plan(geo_, std::max(1, p_.threads), items_);
   }
   std::vector<Behind::Item> items_;
-  std::vector<std::vector<LinkRef>> links_;  // per disc, in row order
+  std::vector<std::vector<detail::LinkRef>> links_;  // per disc, in row order
   std::vector<char> stale_;                   // per disc: links_ must be found again
   std::vector<char> find_;                    // per disc: this sweep finds them
   std::vector<std::size_t> cursor_;           // per disc: first link not done yet
@@ -1087,7 +963,7 @@ class FluidT final : public Fluid {
   std::vector<PsmNode> psm_;                       // grouped by disc
   std::vector<std::array<double, 3>> psm_force_;   // force and torque from each node
   std::vector<DiscForce> disc_forces_;
-  std::vector<std::int32_t, HugePages<std::int32_t>> owner_;  // padded: index of the disc covering the node, or -1
+  std::vector<std::int32_t, detail::HugePages<std::int32_t>> owner_;  // padded: index of the disc covering the node, or -1
 
   Geometry geo_;
   FluidParams p_;
