@@ -93,6 +93,8 @@ class FluidT final : public Fluid {
   }
 
   void init_equilibrium(const InitFn& init) override {
+    add_.fill(T(0));  // a correction planned for the state this replaces
+    pending_ = false;
     for (int y = 0; y < geo_.ny(); ++y)
       for (int x = 0; x < geo_.nx(); ++x) {
         const auto i = geo_.index(x, y);
@@ -116,7 +118,7 @@ class FluidT final : public Fluid {
         const auto i = geo_.index(x, y);
         if (!geo_.is_fluid(i) && geo_.type_at(i) != Node::partial) continue;
         double rho, jx, jy;
-        sum_moments([&](int k) { return double(in_slot(k, i)); }, rho, jx, jy);
+        sum_moments([&](int k) { return double(corrected(k, i)); }, rho, jx, jy);
         const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
         m.rho[o] = rho;
         m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
@@ -126,7 +128,7 @@ class FluidT final : public Fluid {
 
   void distributions(int x, int y, double* f) const override {
     const auto i = geo_.index(x, y);
-    for (int k = 0; k < Q; ++k) f[k] = double(in_slot(k, i)) + w[k];
+    for (int k = 0; k < Q; ++k) f[k] = double(corrected(k, i)) + w[k];
   }
 
   double total_mass() const override {
@@ -152,6 +154,9 @@ class FluidT final : public Fluid {
       for (int k = 0; k < Q; ++k) rho += in_slot(k, n.node);
       mass += rho;
     }
+    // a correction the next sweep will add
+    if (pending_)
+      for (int k = 0; k < Q; ++k) mass += double(add_[std::size_t(k)]) * double(geo_.fluid_count());
     return mass;
   }
 
@@ -173,7 +178,7 @@ class FluidT final : public Fluid {
     for (const auto& s : geo_.segments())
       for (std::int64_t i = s.begin; i < s.end; ++i)
         for (int k = 0; k < Q; ++k) {
-          const T v = in_slot(k, i);
+          const T v = corrected(k, i);
           unsigned char b[sizeof(T)];
           std::memcpy(b, &v, sizeof(T));
           for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
@@ -198,6 +203,7 @@ class FluidT final : public Fluid {
     a.put_int(pre + "hold_every", hold_every_);
     a.put(pre + "mass_target", mass_target_);
     a.put(pre + "mass_corrected", mass_corrected_);
+    a.put(pre + "mass_pending", std::vector<double>(add_.begin(), add_.end()));  // the next sweep adds it
     a.put(pre + "force", std::vector<double>{p_.force_x, p_.force_y});
     a.put_int(pre + "precision_bytes", std::int64_t(sizeof(T)));
   }
@@ -223,6 +229,13 @@ class FluidT final : public Fluid {
     hold_every_ = int(a.get_int(pre + "hold_every"));
     mass_target_ = a.get_double(pre + "mass_target");
     mass_corrected_ = a.get_double(pre + "mass_corrected");
+    add_.fill(T(0));
+    pending_ = false;
+    if (a.has(pre + "mass_pending")) {  // (checkpoints before it was kept have none pending)
+      const auto pending = a.get<double>(pre + "mass_pending", Q);
+      for (int k = 0; k < Q; ++k) add_[std::size_t(k)] = T(pending[std::size_t(k)]);
+      pending_ = std::any_of(add_.begin(), add_.end(), [](T v) { return v != T(0); });
+    }
     const auto force = a.get<double>(pre + "force", 2);
     set_force(force[0], force[1]);
     if (p_.psm) {
@@ -263,11 +276,22 @@ class FluidT final : public Fluid {
           for (int k = 0; k < Q; ++k) in_slot(k, i) = v;
   }
 
-  // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum
+  // spread the mass deficit over the fluid nodes: g_k += w_k drho keeps the momentum. The
+  // next sweep adds it as it reads each node (a separate pass would read and write the
+  // whole lattice once more). Until then what reads the distributions adds it as it reads
+  // (corrected(); the mass sum adds it in total), the refill of uncovered nodes leaves it
+  // out of what it writes, and a checkpoint keeps it; the state itself does not change.
   void correct_mass() {
     const double deficit = mass_target_ - total_mass();
     const double drho = deficit / double(geo_.fluid_count());
     mass_corrected_ += deficit;
+    for (int k = 0; k < Q; ++k) add_[std::size_t(k)] = T(w[k] * drho);
+    pending_ = true;
+  }
+  // the planned correction, added to the fluid nodes now (the pass the sweep saves; PSM,
+  // whose pass over its nodes reads and writes populations between steps)
+  void settle() {
+    if (!pending_) return;
     T* dst[Q];
     std::int64_t shift[Q];
     in_arrays(dst, shift);
@@ -278,11 +302,15 @@ class FluidT final : public Fluid {
       for (int k = 0; k < Q; ++k) {
         T* const a = dst[k];
         const std::int64_t sh = shift[k];
-        const T add = T(w[k] * drho);
+        const T add = add_[std::size_t(k)];
 #pragma omp simd
         for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) a[i - sh] += add;
       }
+    add_.fill(T(0));
+    pending_ = false;
   }
+  std::array<T, Q> add_{};  // the correction the next sweep adds to what it reads
+  bool pending_ = false;
 
   void set_discs(const std::vector<Disc>& discs) override {
     if (p_.psm) {
@@ -506,6 +534,7 @@ class FluidT final : public Fluid {
 
   // PSM: the nodes each disc overlaps, with their weight B and the solid's velocity there
   void set_discs_psm(const std::vector<Disc>& discs) {
+    settle();  // PSM's nodes read and write populations here
     for (const auto& n : psm_) geo_.set_partial(n.node, false);
     psm_.clear();
     if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
@@ -735,6 +764,8 @@ class FluidT final : public Fluid {
     }
   };
 
+  // population k of node i with the pending mass correction, as the next sweep will read it
+  T corrected(int k, std::int64_t i) const { return T(in_slot(k, i) + add_[std::size_t(k)]); }
   // nodes a disc has left: equilibrium at the disc's wall velocity plus the non-equilibrium
   // part of the fluid neighbour furthest from the disc
   void refill(const std::vector<std::pair<std::int64_t, std::int32_t>>& old) {
@@ -755,7 +786,7 @@ class FluidT final : public Fluid {
         const std::int64_t pn = p + off_[k];
         if (!geo_.is_fluid(pn) || uncovered.count(pn)) continue;
         double rho = 1;
-        for (int m = 0; m < Q; ++m) rho += in_slot(m, pn);
+        for (int m = 0; m < Q; ++m) rho += corrected(m, pn);
         rho_sum += rho;
         ++count;
         const double dot = (cx[k] * (x - d.x) + cy[k] * (y - d.y)) / std::sqrt(double(cx[k] * cx[k] + cy[k] * cy[k]));
@@ -768,10 +799,12 @@ class FluidT final : public Fluid {
       double neq[Q] = {0};
       if (nb >= 0) {
         double r, jx, jy;
-        sum_moments([&](int m) { return double(in_slot(m, nb)); }, r, jx, jy);
-        for (int m = 0; m < Q; ++m) neq[m] = in_slot(m, nb) + w[m] - equilibrium(m, r, jx / r, jy / r);
+        sum_moments([&](int m) { return double(corrected(m, nb)); }, r, jx, jy);
+        for (int m = 0; m < Q; ++m) neq[m] = corrected(m, nb) + w[m] - equilibrium(m, r, jx / r, jy / r);
       }
-      for (int m = 0; m < Q; ++m) in_slot(m, p) = T(equilibrium(m, rho, ux, uy) - w[m] + neq[m]);
+      // (less the correction the next sweep will add to it)
+      for (int m = 0; m < Q; ++m)
+        in_slot(m, p) = T(T(equilibrium(m, rho, ux, uy) - w[m] + neq[m]) - add_[std::size_t(m)]);
     }
   }
 
@@ -788,8 +821,10 @@ class FluidT final : public Fluid {
     c.s_eps = T(p_.mrt_s_eps);
     c.fx = T(p_.force_x);
     c.fy = T(p_.force_y);
-    if (odd) sweep<T, true>(f_.data(), off_, geo_, c, p_.threads, behind_, DiscRows<true>{this});
-    else sweep<T, false>(f_.data(), off_, geo_, c, p_.threads, behind_, DiscRows<false>{this});
+    if (odd) sweep<T, true>(f_.data(), off_, geo_, c, add_, p_.threads, behind_, DiscRows<true>{this});
+    else sweep<T, false>(f_.data(), off_, geo_, c, add_, p_.threads, behind_, DiscRows<false>{this});
+    add_.fill(T(0));
+    pending_ = false;
   }
 
   template <Op O>

@@ -155,10 +155,11 @@ struct Behind {
 };
 
 // one sweep over the sweep segments (Odd selects the AA step), each part of `behind` by one
-// thread, with the part's items done behind it (after(id, up to row))
+// thread, with the part's items done behind it (after(id, up to row)); add[k] is added to
+// population k of every node as it is read (a mass correction; zeros otherwise)
 template <class T, bool Odd, class C, class After>
-void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col, int threads,
-           Behind& behind, const After& after) {
+void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col,
+           const std::array<T, Q>& add, int threads, Behind& behind, const After& after) {
   T* const f0 = f[0];
   T* const f1 = f[1];
   T* const f2 = f[2];
@@ -185,6 +186,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     behind.reach(std::size_t(t), int(b / stride - 1), after);
     // a private copy: its fields cannot alias the distributions, so they stay in registers
     const C c = col;
+    const std::array<T, Q> a = add;
 #pragma GCC ivdep
     for (std::int64_t i = b; i < e; ++i) {
       T g[Q];
@@ -210,6 +212,8 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
         g[7] = f7[i];
         g[8] = f8[i];
       }
+#pragma GCC unroll 9
+      for (int k = 0; k < Q; ++k) g[k] += a[std::size_t(k)];
       c(g);
       if constexpr (Odd) {
         // push into the neighbours' slots of the same direction

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/archive.hpp"
 #include "lbm/fluid.hpp"
 
 using namespace runout::lbm;
@@ -216,6 +217,64 @@ TEST(Discs, ADiscStandingStillTakesBackWhatAnOverlappingOneLeaves) {
     ASSERT_EQ(fluid_inside(), 0) << "step " << s;
   }
   EXPECT_TRUE(fl->finite());
+}
+
+// The mass correction is planned at the end of a step and added by the next sweep as it
+// reads. In between, what reads the fluid must see it (the mass sum, the hash) without
+// changing the state, and a checkpoint must keep it: a run stopped there, saved and
+// restored goes on as the run that was not. (Not bit for bit: a fluid restored on its own
+// differs from the run it left in the last digits, with or without a correction pending,
+// as at session 4's code; dropping the correction would show at ~1e-7.)
+TEST(Discs, APendingMassCorrectionIsSeenAndKeptByACheckpoint) {
+  const auto make = [] {
+    FluidParams p;
+    p.tau = 0.7;
+    p.threads = 2;
+    auto fl = make_fluid(Geometry(100, 60, true, false), p);
+    fl->init_equilibrium([](int, int y, double&, double& ux, double&) { ux = 0.02 * std::sin(0.1 * y); });
+    return fl;
+  };
+  const std::vector<Disc> discs = {{30.2, 30.1, 6.0, 0.03, 0.01, 0.001}, {62.7, 28.4, 5.5, -0.02, 0.015, -0.002}};
+  const auto moved = [&](int steps) {
+    std::vector<Disc> d = discs;
+    for (auto& x : d) {
+      x.x += steps * x.ux;
+      x.y += steps * x.uy;
+    }
+    return d;
+  };
+  auto straight = make();
+  straight->set_discs(discs);
+  straight->hold_mass(5);
+  const double m0 = straight->total_mass();
+  const auto whole = move_discs(*straight, discs, 12, [](Fluid&) {});
+
+  auto first = make();
+  first->set_discs(discs);
+  first->hold_mass(5);
+  const auto part = move_discs(*first, discs, 10, [](Fluid&) {});  // step 10 planned a correction
+  // the mass with the planned correction is the target again (to rounding), and reading
+  // does not change the state
+  EXPECT_NEAR(first->total_mass() / m0, 1.0, 1e-12);
+  const std::uint64_t h = first->hash();
+  Moments m;
+  first->moments(m);
+  EXPECT_EQ(first->hash(), h);
+  EXPECT_EQ(h, part.first);
+  runout::Archive a;
+  first->save(a, "fluid/");
+  auto second = make();
+  second->load(a, "fluid/");
+  EXPECT_EQ(second->hash(), h);
+  EXPECT_EQ(second->total_mass(), first->total_mass());
+  const auto rest = move_discs(*second, moved(10), 2, [](Fluid&) {});
+  ASSERT_EQ(rest.second.size(), 2 * discs.size());
+  for (std::size_t k = 0; k < rest.second.size(); ++k) {
+    const DiscForce& want = whole.second[10 * discs.size() + k];
+    std::printf("force %zu: restored %.17g, straight %.17g\n", k, rest.second[k].fx, want.fx);
+    EXPECT_NEAR(rest.second[k].fx, want.fx, 1e-11 * std::abs(want.fx)) << k;
+    EXPECT_NEAR(rest.second[k].fy, want.fy, 1e-11 * std::abs(want.fy)) << k;
+  }
 }
 
 TEST(Discs, MovingDiscKeepsMassWithinABound) {
