@@ -222,9 +222,7 @@ TEST(Discs, ADiscStandingStillTakesBackWhatAnOverlappingOneLeaves) {
 // The mass correction is planned at the end of a step and added by the next sweep as it
 // reads. In between, what reads the fluid must see it (the mass sum, the hash) without
 // changing the state, and a checkpoint must keep it: a run stopped there, saved and
-// restored goes on as the run that was not. (Not bit for bit: a fluid restored on its own
-// differs from the run it left in the last digits, with or without a correction pending,
-// as at session 4's code; dropping the correction would show at ~1e-7.)
+// restored goes on bit for bit as the run that was not.
 TEST(Discs, APendingMassCorrectionIsSeenAndKeptByACheckpoint) {
   const auto make = [] {
     FluidParams p;
@@ -235,12 +233,13 @@ TEST(Discs, APendingMassCorrectionIsSeenAndKeptByACheckpoint) {
     return fl;
   };
   const std::vector<Disc> discs = {{30.2, 30.1, 6.0, 0.03, 0.01, 0.001}, {62.7, 28.4, 5.5, -0.02, 0.015, -0.002}};
-  const auto moved = [&](int steps) {
+  const auto moved = [&](int steps) {  // as move_discs moves them, step by step
     std::vector<Disc> d = discs;
-    for (auto& x : d) {
-      x.x += steps * x.ux;
-      x.y += steps * x.uy;
-    }
+    for (int s = 0; s < steps; ++s)
+      for (auto& x : d) {
+        x.x += x.ux;
+        x.y += x.uy;
+      }
     return d;
   };
   auto straight = make();
@@ -268,12 +267,13 @@ TEST(Discs, APendingMassCorrectionIsSeenAndKeptByACheckpoint) {
   EXPECT_EQ(second->hash(), h);
   EXPECT_EQ(second->total_mass(), first->total_mass());
   const auto rest = move_discs(*second, moved(10), 2, [](Fluid&) {});
+  EXPECT_EQ(rest.first, whole.first);
   ASSERT_EQ(rest.second.size(), 2 * discs.size());
   for (std::size_t k = 0; k < rest.second.size(); ++k) {
     const DiscForce& want = whole.second[10 * discs.size() + k];
-    std::printf("force %zu: restored %.17g, straight %.17g\n", k, rest.second[k].fx, want.fx);
-    EXPECT_NEAR(rest.second[k].fx, want.fx, 1e-11 * std::abs(want.fx)) << k;
-    EXPECT_NEAR(rest.second[k].fy, want.fy, 1e-11 * std::abs(want.fy)) << k;
+    EXPECT_EQ(rest.second[k].fx, want.fx) << k;
+    EXPECT_EQ(rest.second[k].fy, want.fy) << k;
+    EXPECT_EQ(rest.second[k].torque, want.torque) << k;
   }
 }
 
