@@ -94,7 +94,6 @@ class FluidT final : public Fluid {
 
   void init_equilibrium(const InitFn& init) override {
     add_.fill(T(0));  // a correction planned for the state this replaces
-    pending_ = false;
     for (int y = 0; y < geo_.ny(); ++y)
       for (int x = 0; x < geo_.nx(); ++x) {
         const auto i = geo_.index(x, y);
@@ -118,7 +117,9 @@ class FluidT final : public Fluid {
         const auto i = geo_.index(x, y);
         if (!geo_.is_fluid(i) && geo_.type_at(i) != Node::partial) continue;
         double rho, jx, jy;
-        sum_moments([&](int k) { return double(corrected(k, i)); }, rho, jx, jy);
+        // (the planned correction is for the fluid nodes; PSM's partial nodes have none)
+        const bool fluid = geo_.is_fluid(i);
+        sum_moments([&](int k) { return double(fluid ? corrected(k, i) : in_slot(k, i)); }, rho, jx, jy);
         const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
         m.rho[o] = rho;
         m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
@@ -155,8 +156,7 @@ class FluidT final : public Fluid {
       mass += rho;
     }
     // a correction the next sweep will add
-    if (pending_)
-      for (int k = 0; k < Q; ++k) mass += double(add_[std::size_t(k)]) * double(geo_.fluid_count());
+    for (int k = 0; k < Q; ++k) mass += double(add_[std::size_t(k)]) * double(geo_.fluid_count());
     return mass;
   }
 
@@ -230,11 +230,9 @@ class FluidT final : public Fluid {
     mass_target_ = a.get_double(pre + "mass_target");
     mass_corrected_ = a.get_double(pre + "mass_corrected");
     add_.fill(T(0));
-    pending_ = false;
     if (a.has(pre + "mass_pending")) {  // (checkpoints before it was kept have none pending)
       const auto pending = a.get<double>(pre + "mass_pending", Q);
       for (int k = 0; k < Q; ++k) add_[std::size_t(k)] = T(pending[std::size_t(k)]);
-      pending_ = std::any_of(add_.begin(), add_.end(), [](T v) { return v != T(0); });
     }
     const auto force = a.get<double>(pre + "force", 2);
     set_force(force[0], force[1]);
@@ -286,12 +284,11 @@ class FluidT final : public Fluid {
     const double drho = deficit / double(geo_.fluid_count());
     mass_corrected_ += deficit;
     for (int k = 0; k < Q; ++k) add_[std::size_t(k)] = T(w[k] * drho);
-    pending_ = true;
   }
   // the planned correction, added to the fluid nodes now (the pass the sweep saves; PSM,
   // whose pass over its nodes reads and writes populations between steps)
   void settle() {
-    if (!pending_) return;
+    if (std::all_of(add_.begin(), add_.end(), [](T v) { return v == T(0); })) return;
     T* dst[Q];
     std::int64_t shift[Q];
     in_arrays(dst, shift);
@@ -307,10 +304,8 @@ class FluidT final : public Fluid {
         for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) a[i - sh] += add;
       }
     add_.fill(T(0));
-    pending_ = false;
   }
-  std::array<T, Q> add_{};  // the correction the next sweep adds to what it reads
-  bool pending_ = false;
+  std::array<T, Q> add_{};  // the correction the next sweep adds to what it reads (zeros: none)
 
   void set_discs(const std::vector<Disc>& discs) override {
     if (p_.psm) {
@@ -824,7 +819,6 @@ class FluidT final : public Fluid {
     if (odd) sweep<T, true>(f_.data(), off_, geo_, c, add_, p_.threads, behind_, DiscRows<true>{this});
     else sweep<T, false>(f_.data(), off_, geo_, c, add_, p_.threads, behind_, DiscRows<false>{this});
     add_.fill(T(0));
-    pending_ = false;
   }
 
   template <Op O>
