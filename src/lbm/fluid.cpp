@@ -10,6 +10,7 @@
 #include <unordered_set>
 #include <algorithm>
 
+#include "lbm/boundary.hpp"
 #include "lbm/collision.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/links.hpp"
@@ -34,18 +35,6 @@ struct FreeDeleter {
   void operator()(void* p) const { std::free(p); }
 };
 
-// density and momentum of the nine (shifted) populations get(0..8)
-template <class Get>
-inline void sum_moments(Get&& get, double& rho, double& jx, double& jy) {
-  rho = 1;
-  jx = jy = 0;
-  for (int k = 0; k < Q; ++k) {
-    const double g = get(k);
-    rho += g;
-    jx += g * cx[k];
-    jy += g * cy[k];
-  }
-}
 
 template <class T>
 class FluidT final : public Fluid {
@@ -747,13 +736,13 @@ class FluidT final : public Fluid {
     FluidT* f;
     // n >= 0: disc n; n < 0: group -1 - n of the domain's boundary links
     void operator()(std::int32_t n, int upto) const {
-      if (n < 0) f->template boundary_group<Odd>(-1 - n);
+      if (n < 0) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
       else f->template disc_links<Odd>(std::size_t(n), upto);
     }
     // a disc about to start: its links, and when it finds them again the rows of the solid
     // map and node types they come from (the sweep does not touch those)
     void prefetch_item(std::int32_t n) const {
-      if (n < 0) return f->prefetch_group(-1 - n);
+      if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
       f->prefetch_links(std::size_t(n), 0);
       if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
     }
@@ -836,108 +825,9 @@ class FluidT final : public Fluid {
     }
   }
 
-  // boundary link L of the domain after the sweep of parity `odd`: fill what the next
-  // sweep reads across it
-  void boundary_link(const Link& L, bool odd) {
-    // post-collision population k of node i, as the sweep just done left it
-    const auto post = [&](int k, std::int64_t i) -> T { return odd ? f_[k][i + off_[k]] : f_[opp[k]][i]; };
-    if (geo_.type_at(L.node) == Node::object) return;  // covered by a disc for now
-    const int i = L.dir, j = opp[i];
-    const std::int64_t x = L.node;
-    T value = T(0);
-    switch (L.kind) {
-      case Node::wall:
-      case Node::object:  // not made by finalize (disc links are separate): bounce back
-      case Node::partial:
-        value = post(i, x);
-        break;
-      case Node::velocity: {
-        // Ladd 1994: f_j = f*_i - 2 w_i rho (c_i . u_w) / c_s^2
-        double rho = 1;
-        for (int k = 0; k < Q; ++k) rho += post(k, x);
-        value = T(post(i, x) - 6.0 * w[i] * rho * (cx[i] * L.ux + cy[i] * L.uy));
-        break;
-      }
-      case Node::pressure: {
-        // anti-bounce-back (Ginzburg, Verhaeghe & d'Humieres 2008):
-        // f_j = -f*_i + 2 w_i rho_w [1 + (c_i.u)^2 / (2 c_s^4) - u^2 / (2 c_s^2)]
-        double rho, jx, jy;
-        sum_moments([&](int k) { return double(post(k, x)); }, rho, jx, jy);
-        const double ux = jx / rho, uy = jy / rho, cu = cx[i] * ux + cy[i] * uy;
-        const double feq2 = 2.0 * w[i] * L.rho * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
-        value = T(-(double(post(i, x)) + w[i]) + feq2 - w[i]);
-        break;
-      }
-      case Node::free_slip:
-      case Node::fluid:  // periodic image
-        // (a disc covering the node the population comes from stands there like a wall:
-        // what a covered node holds is no population, see reset_covered)
-        value = geo_.type_at(L.src) == Node::object ? post(i, x) : post(L.src_dir, L.src);
-        break;
-    }
-    // where the next sweep reads population j of node x
-    if (odd) f_[j][x] = value;
-    else f_[i][x + off_[i]] = value;
-  }
-
-  // The domain's boundary links (in row order) in groups of Behind::band rows, done by the
-  // sweep right behind it as the discs' links are: after the sweep the rows at the sides of
-  // the domain are out of cache, one row a link. A link reads what the sweep wrote at its
-  // node and at its source node and writes a slot of the boundary node, which no node
-  // update touches, so it may be done any time after the sweep has passed both. A link
-  // whose source is more than a row away (a periodic image across the domain) is done
-  // after the sweep. Not with PSM, whose pass over the partial nodes follows the sweep.
-  void make_boundary_groups() {
-    groups_made_ = geo_.links().size();
-    group_first_.clear();
-    group_links_.clear();
-    late_links_.clear();
-    const auto& links = geo_.links();
-    const std::int64_t stride = geo_.stride();
-    if (p_.psm) {
-      late_links_ = links;
-      return;
-    }
-    const int band = Behind::band, ngroups = (geo_.ny() + band - 1) / band;
-    std::vector<std::vector<Link>> by_group(static_cast<std::size_t>(ngroups));
-    for (std::size_t l = 0; l < links.size(); ++l) {
-      const std::int64_t y = links[l].node / stride - 1, ys = links[l].src / stride - 1;
-      if (y < 0 || y >= geo_.ny() || std::abs(ys - y) > 1) late_links_.push_back(links[l]);
-      else by_group[std::size_t(y / band)].push_back(links[l]);
-    }
-    for (int g = 0; g < ngroups; ++g) {
-      group_first_.push_back(group_links_.size());
-      group_links_.insert(group_links_.end(), by_group[std::size_t(g)].begin(), by_group[std::size_t(g)].end());
-    }
-    group_first_.push_back(group_links_.size());
-  }
-  template <bool Odd>
-  void boundary_group(int g) {
-    for (std::size_t k = group_first_[std::size_t(g)]; k < group_first_[std::size_t(g) + 1]; ++k)
-      boundary_link(group_links_[k], Odd);
-  }
-  // ask for a group's links and for the node types at the ends of its rows (the side walls'
-  // nodes: the sweep does not read the types)
-  void prefetch_group(int g) const {
-    const char* a = reinterpret_cast<const char*>(group_links_.data() + group_first_[std::size_t(g)]);
-    const char* e = reinterpret_cast<const char*>(group_links_.data() + group_first_[std::size_t(g) + 1]);
-    for (; a < e; a += 64) __builtin_prefetch(a);
-    const Node* type = geo_.types().data();
-    for (int y = g * Behind::band; y < std::min((g + 1) * Behind::band, geo_.ny()); ++y) {
-      __builtin_prefetch(type + geo_.index(0, y));
-      __builtin_prefetch(type + geo_.index(geo_.nx() - 1, y));
-    }
-  }
-  std::size_t groups_made_ = std::size_t(-1);   // geo_.links().size() when the groups were made
-  std::vector<std::size_t> group_first_;  // per group: its first entry in group_links_, and the end
-  std::vector<Link> group_links_, late_links_;
-
   // after the sweep of parity `odd`: the boundary links the sweep has not done
-  void boundary_pass(bool odd) {
-    const std::int64_t nl = static_cast<std::int64_t>(late_links_.size());
-#pragma omp parallel for schedule(static) num_threads(p_.threads) if (nl > 4096)
-    for (std::int64_t k = 0; k < nl; ++k) boundary_link(late_links_[std::size_t(k)], odd);
-  }
+  void boundary_pass(bool odd) { domain_.late_pass(odd, f_.data(), off_, geo_, p_.threads); }
+  detail::DomainLinks domain_;  // the domain's boundary links, grouped for the sweep
 
   // The discs' links are done by the sweep, right behind it (disc_links, Behind): disc by
   // disc, each disc's links in a fixed order by one thread, so the forces are the same
@@ -965,11 +855,11 @@ class FluidT final : public Fluid {
         items_.push_back({y0, y1, std::int32_t(n), 18.0 * discs_[n].r});
       }
     }
-    if (groups_made_ != geo_.links().size()) make_boundary_groups();
-    for (std::size_t g = 0; g + 1 < group_first_.size(); ++g)
-      if (group_first_[g + 1] > group_first_[g]) {
-        const int lo = int(g) * Behind::band, hi = std::min(lo + Behind::band, geo_.ny()) - 1;
-        items_.push_back({lo, hi, -1 - std::int32_t(g), double(group_first_[g + 1] - group_first_[g])});
+    if (!domain_.made_for(geo_)) domain_.make(geo_, p_.psm);
+    for (int g = 0; g < domain_.groups(); ++g)
+      if (domain_.size(g) > 0) {
+        const int lo = g * Behind::band, hi = std::min(lo + Behind::band, geo_.ny()) - 1;
+        items_.push_back({lo, hi, -1 - std::int32_t(g), double(domain_.size(g))});
       }
     behind_.plan(geo_, std::max(1, p_.threads), items_);
   }

@@ -19,4 +19,17 @@ inline double equilibrium(int i, double rho, double ux, double uy) {
   return w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
 }
 
+// density and momentum of the nine (shifted) populations get(0..8)
+template <class Get>
+inline void sum_moments(Get&& get, double& rho, double& jx, double& jy) {
+  rho = 1;
+  jx = jy = 0;
+  for (int k = 0; k < Q; ++k) {
+    const double g = get(k);
+    rho += g;
+    jx += g * cx[k];
+    jy += g * cy[k];
+  }
+}
+
 }  // namespace runout::lbm
