@@ -677,56 +677,144 @@ class FluidT final : public Fluid {
   // ring outside the edge is enough.
   template <bool Odd>
   void disc_links(std::size_t n, int upto) {
-    auto& links = links_[n];
-    if (find_[n]) {
-      const Disc d = discs_[n];
-      const std::int32_t id = std::int32_t(n);
-      const double hi = d.r + 1.42;
-      const Node* type = geo_.types().data();
-      const std::int32_t* owner = owner_.data();
-      const auto [y0, y1] = ring_rows(d, hi);
-      for (int y = std::max(y0, find_row_[n]); y <= std::min(y1, upto); ++y) {
-        const std::int64_t row = geo_.index(0, y);
-        // found without branching on the data: a node's direction is kept when the node is
-        // fluid and its neighbour that way belongs to this disc
-        constexpr int kMax = 256;
-        detail::LinkRef found[kMax];
-        int nl = 0;
-        ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
-          if (nl > kMax - Q) {
-            links.insert(links.end(), found, found + nl);
-            nl = 0;
-          }
-          const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
-          const std::int32_t x = std::int32_t(p - row);
-          for (int i = 1; i < Q; ++i) {
-            found[nl] = detail::LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
-            nl += int(near & (owner[p + off_[i]] == id));
-          }
-        });
-        links.insert(links.end(), found, found + nl);
-      }
-      find_row_[n] = upto + 1;
-    }
+    if (find_[n]) find_links(n, upto);
     // the links of the rows up to `upto` not done yet (kept in row order); before the disc's
     // last row a whole number of vectors only, the rest left for the next band (a link may
     // be done any time after the sweep has passed its rows: no later node update touches
     // what it reads or writes), so the vector loop's scalar remainder runs once a disc
     std::size_t& k = cursor_[n];
     const std::size_t k0 = k;
-    if (upto >= ring_rows(discs_[n], discs_[n].r + 1.5).second)
-      k = links.size();
-    else  // rows ascend: a block whose last link is done is done
-      while (k + kLinkBlock <= links.size() && links[k + kLinkBlock - 1].y() <= upto) k += kLinkBlock;
-    detail::apply_links<T, Odd>(f_[0], std::int32_t(geo_.stride()), std::int32_t(stride_), discs_[n], links.data() + k0,
-                                int(k - k0), disc_forces_[n]);
+    k = chunk_end(n, k0, upto);
+    apply<Odd>(n, k0, k, disc_forces_[n]);
     prefetch_links(n, k);
   }
+  // find disc n's links in its rows up to `upto` not looked at yet: each fluid node within
+  // r + sqrt 2 of the centre, each direction into a node the disc owns, row by row
+  void find_links(std::size_t n, int upto) {
+    auto& links = links_[n];
+    const Disc d = discs_[n];
+    const std::int32_t id = std::int32_t(n);
+    const double hi = d.r + 1.42;
+    const Node* type = geo_.types().data();
+    const std::int32_t* owner = owner_.data();
+    const auto [y0, y1] = ring_rows(d, hi);
+    for (int y = std::max(y0, find_row_[n]); y <= std::min(y1, upto); ++y) {
+      const std::int64_t row = geo_.index(0, y);
+      // found without branching on the data: a node's direction is kept when the node is
+      // fluid and its neighbour that way belongs to this disc
+      constexpr int kMax = 256;
+      detail::LinkRef found[kMax];
+      int nl = 0;
+      ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
+        if (nl > kMax - Q) {
+          links.insert(links.end(), found, found + nl);
+          nl = 0;
+        }
+        const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
+        const std::int32_t x = std::int32_t(p - row);
+        for (int i = 1; i < Q; ++i) {
+          found[nl] = detail::LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
+          nl += int(near & (owner[p + off_[i]] == id));
+        }
+      });
+      links.insert(links.end(), found, found + nl);
+    }
+    find_row_[n] = std::max(find_row_[n], upto + 1);
+  }
+  // where the piece of disc n's links that starts at k0 and ends with row `upto` ends: at its
+  // last link, or before the disc's last row at the end of its last whole vector of links
+  // with rows up to `upto` (rows ascend: a block whose last link is in is in)
+  std::size_t chunk_end(std::size_t n, std::size_t k, int upto) const {
+    const auto& links = links_[n];
+    if (upto >= ring_rows(discs_[n], discs_[n].r + 1.5).second) return links.size();
+    while (k + kLinkBlock <= links.size() && links[k + kLinkBlock - 1].y() <= upto) k += kLinkBlock;
+    return k;
+  }
+  template <bool Odd>
+  void apply(std::size_t n, std::size_t k0, std::size_t k1, DiscForce& sum) {
+    detail::apply_links<T, Odd>(f_[0], std::int32_t(geo_.stride()), std::int32_t(stride_), discs_[n],
+                                links_[n].data() + k0, int(k1 - k0), sum);
+  }
+  // The same links done going down (Behind::reach_down): disc n once the rows from y - 1 up
+  // are swept, all of it when `last`. It is cut into the same pieces as going up (the rows of
+  // the band ends, whole vectors but for the last piece), done from the top piece down as
+  // their rows are swept, and their sums are added up from the first piece on, as going up:
+  // the force is the same bit for bit whichever way the links were done.
+  template <bool Odd>
+  void disc_links_down(std::size_t t, std::size_t n, int y, bool last) {
+    Down& s = down_[n];
+    if (s.count == kDone) return;
+    const int lo = items_lo_[n], hi = ring_rows(discs_[n], discs_[n].r + 1.5).second;
+    const auto pieces_up = [&](auto&& fn) {  // the pieces as going up does them
+      std::size_t k = 0;
+      for (int r = lo; r <= hi; ++r)
+        if (r == hi || (r - lo + 1) % Behind::band == 0) {
+          const std::size_t e = chunk_end(n, k, r);
+          fn(k, e);
+          k = e;
+        }
+    };
+    if (s.count == kNotStarted) {
+      if (find_[n]) find_links(n, hi);
+      if (last) {  // all at once: as going up
+        pieces_up([&](std::size_t k, std::size_t e) { apply<Odd>(n, k, e, disc_forces_[n]); });
+        s.count = kDone;
+        return;
+      }
+      // (only region t's downward thread adds to pieces_[t], and only while sweeping)
+      auto& pieces = pieces_[t];
+      s.first = std::uint32_t(pieces.size());
+      pieces_up([&](std::size_t k, std::size_t e) {
+        if (e > k) pieces.push_back({std::uint32_t(k), std::uint32_t(e), links_[n][k].y(), DiscForce{}});
+      });
+      s.count = s.next = std::int32_t(pieces.size() - s.first);
+    }
+    auto& pieces = pieces_[t];
+    for (; s.next > 0; --s.next) {
+      Piece& p = pieces[s.first + std::uint32_t(s.next) - 1];
+      if (!last && p.lowest < y) {
+        prefetch_links(n, p.k0);  // the next piece down
+        break;
+      }
+      apply<Odd>(n, p.k0, p.k1, p.sum);
+    }
+    if (s.next == 0) {
+      DiscForce& f = disc_forces_[n];
+      for (std::int32_t b = 0; b < s.count; ++b) {
+        const DiscForce& part = pieces[s.first + std::uint32_t(b)].sum;
+        f.fx += part.fx;
+        f.fy += part.fy;
+        f.torque += part.torque;
+      }
+      s.count = kDone;
+    }
+  }
+  static constexpr std::int32_t kNotStarted = -1, kDone = -2;
+  // a piece of a disc's links done going down: links [k0, k1), the row of the first
+  // (rows ascend), their sum
+  struct Piece {
+    std::uint32_t k0, k1;
+    int lowest;
+    DiscForce sum;
+  };
+  struct Down {
+    std::uint32_t first = 0;  // its first piece in pieces_ of the region
+    std::int32_t count = -1;  // its pieces (kNotStarted, kDone)
+    std::int32_t next = 0;    // the pieces from `next` on are done
+  };
+  std::vector<std::vector<Piece>> pieces_;  // per region, this sweep
+  std::vector<Down> down_;                  // per disc, this sweep
+  std::vector<int> items_lo_;               // per disc: its item's first row
   static constexpr int kLinkBlock = detail::link_block<T>;
   // ask for the cache lines of the next band's links (they come from memory once a step)
   void prefetch_links(std::size_t n, std::size_t k) const {
     const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
     for (int b = 0; b < 512; b += 64) __builtin_prefetch(p + b);
+  }
+  // the same for the last band's links (going down)
+  void prefetch_links_end(std::size_t n) const {
+    const char* e = reinterpret_cast<const char*>(links_[n].data() + links_[n].size());
+    for (int b = 64; b <= 512; b += 64) __builtin_prefetch(e - b);
   }
 
   // what the sweep does behind itself: a disc's links, and a look ahead at what a disc about
@@ -739,12 +827,25 @@ class FluidT final : public Fluid {
       if (n < 0) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
       else f->template disc_links<Odd>(std::size_t(n), upto);
     }
+    // going down, in region t (a group is done whole, at its first row)
+    void down(std::size_t t, std::int32_t n, int y, bool last) const {
+      if (n < 0) {
+        if (last) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
+      } else {
+        f->template disc_links_down<Odd>(t, std::size_t(n), y, last);
+      }
+    }
     // a disc about to start: its links, and when it finds them again the rows of the solid
     // map and node types they come from (the sweep does not touch those)
     void prefetch_item(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
       f->prefetch_links(std::size_t(n), 0);
       if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+    }
+    void prefetch_item_down(std::int32_t n) const {
+      if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
+      if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+      else f->prefetch_links_end(std::size_t(n));
     }
   };
 
@@ -844,6 +945,8 @@ class FluidT final : public Fluid {
       find_.assign(discs_.size(), 0);
       cursor_.assign(discs_.size(), 0);
       find_row_.assign(discs_.size(), 0);
+      down_.assign(discs_.size(), Down{});
+      items_lo_.resize(discs_.size());
       for (std::size_t n = 0; n < discs_.size(); ++n) {
         if (stale_[n]) {  // found again by this sweep
           links_[n].clear();
@@ -851,6 +954,7 @@ class FluidT final : public Fluid {
           stale_[n] = 0;
         }
         const auto [y0, y1] = ring_rows(discs_[n], discs_[n].r + 1.5);
+        items_lo_[n] = y0;
         // a disc of radius r has about 18 r links (measured)
         items_.push_back({y0, y1, std::int32_t(n), 18.0 * discs_[n].r});
       }
@@ -862,6 +966,8 @@ class FluidT final : public Fluid {
         items_.push_back({lo, hi, -1 - std::int32_t(g), double(domain_.size(g))});
       }
     behind_.plan(geo_, std::max(1, p_.threads), items_);
+    pieces_.resize(behind_.own.size());
+    for (auto& p : pieces_) p.clear();
   }
   std::vector<Behind::Item> items_;
   std::vector<std::vector<detail::LinkRef>> links_;  // per disc, in row order

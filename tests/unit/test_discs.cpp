@@ -125,11 +125,12 @@ TEST(Discs, FixedDiscForceIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(a.torque, b.torque);
 }
 
-// Many moving discs, some overlapping, some straddling the cut between two threads' rows,
-// some pressed against the walls: the distributions, the solid map and every disc's force
-// must not depend on the thread count (each thread does the links of the discs in its rows
-// right behind its sweep; the discs across a cut are done after it), nor on whether the
-// links are kept from step to step or found again at every step.
+// Many moving discs, some overlapping, some pressed against the walls: the distributions,
+// the solid map and every disc's force must not depend on the thread count (the threads of
+// a region sweep it from both ends and meet wherever their speeds take them; each does the
+// links of the discs in its rows right behind its sweep, and the discs across the meeting
+// rows or across two regions are done after it), nor on whether the links are kept from step
+// to step or found again at every step.
 TEST(Discs, ManyMovingDiscsAreDeterministicAcrossThreadCounts) {
   auto run = [](int threads, bool keep_links) {
     FluidParams p;
