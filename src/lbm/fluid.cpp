@@ -811,10 +811,12 @@ class FluidT final : public Fluid {
     const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
     for (int b = 0; b < 512; b += 64) __builtin_prefetch(p + b);
   }
-  // the same for the last band's links (going down)
-  void prefetch_links_end(std::size_t n) const {
+  // all of a disc's links (going down, its first call reads the row of every eighth link to
+  // cut them into pieces: fetched one by one, those rows had cost more than the links)
+  void prefetch_all_links(std::size_t n) const {
+    const char* p = reinterpret_cast<const char*>(links_[n].data());
     const char* e = reinterpret_cast<const char*>(links_[n].data() + links_[n].size());
-    for (int b = 64; b <= 512; b += 64) __builtin_prefetch(e - b);
+    for (; p < e; p += 64) __builtin_prefetch(p);
   }
 
   // what the sweep does behind itself: a disc's links, and a look ahead at what a disc about
@@ -845,7 +847,7 @@ class FluidT final : public Fluid {
     void prefetch_item_down(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
       if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
-      else f->prefetch_links_end(std::size_t(n));
+      else f->prefetch_all_links(std::size_t(n));
     }
   };
 
