@@ -125,20 +125,31 @@ class FluidT final : public Fluid {
     const T* src[Q];
     std::int64_t shift[Q];
     in_arrays(src, shift);
-    double mass = 0;
+    // summed in blocks of a fixed number of fluid runs, the blocks then in order: the same
+    // sum whatever the thread count (an OpenMP reduction adds the threads' parts in the order
+    // they finish, so with three threads or more the mass, and through the mass correction
+    // the whole run, changed from one run to the next)
     const auto& segs = geo_.segments();
-    const std::int64_t nseg = static_cast<std::int64_t>(segs.size());
-#pragma omp parallel for schedule(static) reduction(+ : mass) num_threads(p_.threads)
-    for (std::int64_t s = 0; s < nseg; ++s) {
-      double m = 0;
+    constexpr std::int64_t kRuns = 256;
+    const std::int64_t nseg = static_cast<std::int64_t>(segs.size()), nblock = (nseg + kRuns - 1) / kRuns;
+    std::vector<double> part(std::size_t(nblock), 0.0);
+#pragma omp parallel for schedule(static) num_threads(p_.threads)
+    for (std::int64_t b = 0; b < nblock; ++b) {
+      double sum = 0;
+      for (std::int64_t s = b * kRuns; s < std::min(nseg, (b + 1) * kRuns); ++s) {
+        double m = 0;
 #pragma omp simd reduction(+ : m)
-      for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) {
-        double rho = 1;
-        for (int k = 0; k < Q; ++k) rho += double(src[k][i - shift[k]]);
-        m += rho;
+        for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) {
+          double rho = 1;
+          for (int k = 0; k < Q; ++k) rho += double(src[k][i - shift[k]]);
+          m += rho;
+        }
+        sum += m;
       }
-      mass += m;
+      part[std::size_t(b)] = sum;
     }
+    double mass = 0;
+    for (const double m : part) mass += m;
     for (const auto& n : psm_) {
       double rho = 1;
       for (int k = 0; k < Q; ++k) rho += in_slot(k, n.node);

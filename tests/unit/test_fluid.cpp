@@ -206,6 +206,29 @@ TEST(Fluid, RestStaysAtRestAndMassIsExact) {
   }
 }
 
+// The mass sum feeds the mass correction, and with it the whole run: it must be the same bit
+// for bit whatever the thread count and from one call to the next (an OpenMP reduction adds
+// the threads' parts in the order they finish).
+TEST(Fluid, TotalMassIsTheSameForAnyThreadCount) {
+  // many fluid runs (walls across the rows cut them), densities that round differently
+  // when added in another order
+  Geometry g(300, 200);
+  for (int y = 0; y < 200; ++y)
+    for (int x = 7 + y % 5; x < 300; x += 13) g.set(x, y, Node::wall);
+  std::vector<double> masses;
+  for (int threads : {1, 2, 3, 4, 3, 3}) {
+    FluidParams p;
+    p.threads = threads;
+    auto fl = make_fluid(g, p);
+    fl->init_equilibrium([](int x, int y, double& rho, double& ux, double&) {
+      rho = 1 + 1e-3 * std::sin(0.37 * x + 0.91 * y) + 1e-9 * ((x * 7919 + y * 104729) % 1000);
+      ux = 0.01 * std::cos(0.1 * y);
+    });
+    masses.push_back(fl->total_mass());
+  }
+  for (std::size_t k = 1; k < masses.size(); ++k) EXPECT_EQ(masses[k], masses[0]) << "run " << k;
+}
+
 TEST(Fluid, UniformFlowStaysUniformInEveryOperatorAndPrecision) {
   for (auto c : {Collision::bgk, Collision::trt, Collision::mrt})
     for (bool single : {false, true}) {
