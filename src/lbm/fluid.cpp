@@ -12,9 +12,11 @@
 
 #include "lbm/boundary.hpp"
 #include "lbm/collision.hpp"
+#include "lbm/disc_links.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/links.hpp"
 #include "lbm/memory.hpp"
+#include "lbm/rings.hpp"
 #include "lbm/sweep.hpp"
 
 namespace runout::lbm {
@@ -245,7 +247,7 @@ class FluidT final : public Fluid {
       if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
-      stale_.assign(discs_.size(), 1);  // the links are found again from the restored map
+      dl_.stale.assign(discs_.size(), 1);  // the links are found again from the restored map
       edge_.clear();                    // and the edges scanned again
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
@@ -359,7 +361,7 @@ class FluidT final : public Fluid {
       if (!incremental) {
 #pragma omp for schedule(static, 32)
         for (std::int64_t n = 0; n < n_old; ++n)
-          for_box(discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p, std::int32_t(n)); });
+          detail::for_box(geo_, discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p, std::int32_t(n)); });
       } else {
 #pragma omp for schedule(static, 8)
         for (std::int64_t k = 0; k < ns; ++k) {
@@ -375,7 +377,7 @@ class FluidT final : public Fluid {
           const double w = move + 1e-6, hi = d.r + w;
           band_[std::size_t(k)] = w;
           double margin = std::min(1.0, w);  // no node lies closer to the edge outside the band
-          for_ring(d, d.r, hi, [&](std::int64_t p, double dist2) {
+          detail::for_ring(geo_, d, d.r, hi, [&](std::int64_t p, double dist2) {
             if (dist2 < d.r * d.r || dist2 > hi * hi) return;
             give_up(p, id);
             margin = std::min(margin, std::sqrt(dist2) - d.r);
@@ -392,7 +394,7 @@ class FluidT final : public Fluid {
         const Disc& d = discs[std::size_t(id)];
         const double lo = incremental ? std::max(0.0, d.r - band_[std::size_t(k)]) : 0.0;
         double margin = incremental ? edge_[std::size_t(id)].margin : 0.0;
-        for_ring(d, lo, d.r, [&](std::int64_t p, double dist2) {
+        detail::for_ring(geo_, d, lo, d.r, [&](std::int64_t p, double dist2) {
           if (dist2 < lo * lo || dist2 >= d.r * d.r) return;
           margin = std::min(margin, d.r - std::sqrt(dist2));
           const Node type = geo_.type_at(p);
@@ -408,8 +410,8 @@ class FluidT final : public Fluid {
     // 3. the node types follow the owners; nodes given up and not claimed again are refilled.
     //    The links of a disc that gave up or claimed a node, or that owns a neighbour of a
     //    node that changed type, are found again by the next sweep.
-    if (incremental) stale_.resize(discs.size(), 1);
-    else stale_.assign(discs.size(), 1);
+    if (incremental) dl_.stale.resize(discs.size(), 1);
+    else dl_.stale.assign(discs.size(), 1);
     // (a node's type also decides whether the links of the node in front of it, two cells
     // from the disc, have a second node)
     const std::int64_t stride = geo_.stride();
@@ -420,7 +422,7 @@ class FluidT final : public Fluid {
           const int xn = x + hop * cx[i], yn = y + hop * cy[i];
           if (xn < -1 || yn < -1 || xn > geo_.nx() || yn > geo_.ny()) continue;
           const std::int32_t o = owner_[std::size_t(geo_.index(xn, yn))];
-          if (o >= 0 && std::size_t(o) < stale_.size()) stale_[std::size_t(o)] = 1;
+          if (o >= 0 && std::size_t(o) < dl_.stale.size()) dl_.stale[std::size_t(o)] = 1;
         }
     };
     for (const auto& claimed : claimed_)
@@ -428,7 +430,7 @@ class FluidT final : public Fluid {
         std::int32_t& o = owner_[std::size_t(p)];
         if (o > -2) continue;  // done already (two claims of the same node)
         o = -2 - o;
-        stale_[std::size_t(o)] = 1;
+        dl_.stale[std::size_t(o)] = 1;
         if (geo_.type_at(p) != Node::object) {
           geo_.set_covered(p, true);
           retyped(p);
@@ -442,7 +444,7 @@ class FluidT final : public Fluid {
     std::vector<std::pair<std::int64_t, std::int32_t>> uncovered, taken;
     for (const auto& gone : gone_)
       for (const auto& [p, id] : gone) {
-        if (std::size_t(id) < stale_.size()) stale_[std::size_t(id)] = 1;
+        if (std::size_t(id) < dl_.stale.size()) dl_.stale[std::size_t(id)] = 1;
         if (owner_[std::size_t(p)] != -1) continue;
         const std::int32_t other = covering_owner(p, discs);
         if (other >= 0) taken.emplace_back(p, other);
@@ -450,7 +452,7 @@ class FluidT final : public Fluid {
       }
     for (const auto& [p, other] : taken) {
       owner_[std::size_t(p)] = other;
-      stale_[std::size_t(other)] = 1;
+      dl_.stale[std::size_t(other)] = 1;
     }
     for (const auto& [p, id] : uncovered) {
       geo_.set_covered(p, false);
@@ -495,7 +497,7 @@ class FluidT final : public Fluid {
   // ask for the cache lines of the solid map and the node types along the disc's edge
   void prefetch_ring(const Disc& d) const {
     const double hi = d.r + 1.5;
-    const auto [y0, y1] = ring_rows(d, hi);
+    const auto [y0, y1] = detail::ring_rows(geo_, d, hi);
     const int nx = geo_.nx();
     for (int y = y0; y <= y1; ++y) {
       const double rest = hi * hi - (y - d.y) * (y - d.y);
@@ -512,7 +514,7 @@ class FluidT final : public Fluid {
   // finding its links reads them
   void prefetch_box(const Disc& d) const {
     const double hi = d.r + 2.5;
-    const auto [y0, y1] = ring_rows(d, hi);
+    const auto [y0, y1] = detail::ring_rows(geo_, d, hi);
     const int x0 = std::max(0, int(d.x - hi)), x1 = std::min(geo_.nx() - 1, int(d.x + hi));
     for (int y = y0; y <= y1; ++y) {
       const std::int64_t row = geo_.index(0, y);
@@ -537,7 +539,7 @@ class FluidT final : public Fluid {
     const std::int64_t stride = geo_.stride();
     for (std::size_t n = 0; n < discs.size(); ++n) {
       const Disc& d = discs[n];
-      for_box(d, 1, [&](std::int64_t p, double dist2) {
+      detail::for_box(geo_, d, 1, [&](std::int64_t p, double dist2) {
         // solid fraction of the cell: linear in the distance across the edge
         const double eps = std::clamp(d.r + 0.5 - std::sqrt(dist2), 0.0, 1.0);
         if (eps <= 0 || geo_.type_at(p) != Node::fluid) return;  // walls, or another disc's node
@@ -621,244 +623,40 @@ class FluidT final : public Fluid {
     }
   }
 
-  // call fn(padded index, squared distance to the centre) for the domain nodes of the disc's
-  // bounding box grown by `margin` cells
-  template <class Fn>
-  void for_box(const Disc& d, int margin, Fn&& fn) const {
-    const int nx = geo_.nx(), ny = geo_.ny();
-    const int x0 = std::max(0, int(std::floor(d.x - d.r)) - margin), x1 = std::min(nx - 1, int(std::ceil(d.x + d.r)) + margin);
-    const int y0 = std::max(0, int(std::floor(d.y - d.r)) - margin), y1 = std::min(ny - 1, int(std::ceil(d.y + d.r)) + margin);
-    for (int y = y0; y <= y1; ++y) {
-      const double ddy = y - d.y;
-      for (int x = x0; x <= x1; ++x) {
-        const double ddx = x - d.x;
-        fn(geo_.index(x, y), ddx * ddx + ddy * ddy);
-      }
-    }
-  }
-
-  // call fn(padded index, squared distance to the centre) for the domain nodes whose distance
-  // to the disc's centre may lie in [lo, hi] (a few outside it too: fn filters exactly); rows
-  // beyond hi and the part of a row inside lo are skipped without a test
-  std::pair<int, int> ring_rows(const Disc& d, double hi) const {
-    return {std::max(0, int(std::floor(d.y - hi))), std::min(geo_.ny() - 1, int(std::ceil(d.y + hi)))};
-  }
-  template <class Fn>
-  void for_ring(const Disc& d, double lo, double hi, Fn&& fn) const {
-    const auto [y0, y1] = ring_rows(d, hi);
-    for (int y = y0; y <= y1; ++y) ring_row(d, lo, hi, y, fn);
-  }
-  // the part of for_ring in row y
-  template <class Fn>
-  void ring_row(const Disc& d, double lo, double hi, int y, Fn&& fn) const {
-    const double ddy = y - d.y, rest = hi * hi - ddy * ddy;
-    if (rest < 0) return;
-    const double wo = std::sqrt(rest) + 1e-9;
-    const int x0 = std::max(0, int(std::floor(d.x - wo))), x1 = std::min(geo_.nx() - 1, int(std::ceil(d.x + wo)));
-    // skipped: |x - d.x| < wi, strictly inside lo (the 1e-9 keeps rounding on the safe side)
-    int s0 = x1 + 1, s1 = x1;
-    const double lo2 = lo > 0 ? lo * lo : 0.0;
-    if (lo2 - ddy * ddy > 0) {
-      const double wi = std::sqrt(lo2 - ddy * ddy) - 1e-9;
-      s0 = int(std::floor(d.x - wi)) + 1;
-      s1 = int(std::ceil(d.x + wi)) - 1;
-    }
-    const std::int64_t row = geo_.index(0, y);
-    for (int x = x0; x <= x1; ++x) {
-      if (x == s0 && s1 >= s0) {
-        x = s1;
-        continue;
-      }
-      const double ddx = x - d.x;
-      fn(row + x, ddx * ddx + ddy * ddy);
-    }
-  }
-
-  // The interpolated bounce-back of disc n's rows up to `upto` after the sweep of parity Odd
-  // (Behind calls it band by band); the momentum exchanged is added to the disc's force
-  // (zeroed by plan_behind; a disc's links are done in order by one thread, so its sum is the
-  // same whatever thread does it). The wall distance q and
-  // the wall velocity come from the disc as set_discs left it.
-  // The links themselves (which node, which direction) change only when a node near the disc
-  // changes type, so they are kept from step to step (links_) and found again only when
-  // set_discs has marked them stale: then, each fluid node within r + sqrt 2 of the centre,
-  // each direction into a node the disc owns, row by row. No fluid node lies inside a disc's
-  // edge (set_discs claims every node its edge crosses, and a node another disc leaves in
-  // their overlap, less than 1.5 cells deep before the overlap check stops the run), so the
-  // ring outside the edge is enough.
-  template <bool Odd>
-  void disc_links(std::size_t n, int upto) {
-    if (find_[n]) find_links(n, upto);
-    // the links of the rows up to `upto` not done yet (kept in row order); before the disc's
-    // last row a whole number of vectors only, the rest left for the next band (a link may
-    // be done any time after the sweep has passed its rows: no later node update touches
-    // what it reads or writes), so the vector loop's scalar remainder runs once a disc
-    std::size_t& k = cursor_[n];
-    const std::size_t k0 = k;
-    k = chunk_end(n, k0, upto);
-    apply<Odd>(n, k0, k, disc_forces_[n]);
-    prefetch_links(n, k);
-  }
-  // find disc n's links in its rows up to `upto` not looked at yet: each fluid node within
-  // r + sqrt 2 of the centre, each direction into a node the disc owns, row by row
-  void find_links(std::size_t n, int upto) {
-    auto& links = links_[n];
-    const Disc d = discs_[n];
-    const std::int32_t id = std::int32_t(n);
-    const double hi = d.r + 1.42;
-    const Node* type = geo_.types().data();
-    const std::int32_t* owner = owner_.data();
-    const auto [y0, y1] = ring_rows(d, hi);
-    for (int y = std::max(y0, find_row_[n]); y <= std::min(y1, upto); ++y) {
-      const std::int64_t row = geo_.index(0, y);
-      // found without branching on the data: a node's direction is kept when the node is
-      // fluid and its neighbour that way belongs to this disc
-      constexpr int kMax = 256;
-      detail::LinkRef found[kMax];
-      int nl = 0;
-      ring_row(d, d.r, hi, y, [&](std::int64_t p, double dist2) {
-        if (nl > kMax - Q) {
-          links.insert(links.end(), found, found + nl);
-          nl = 0;
-        }
-        const bool near = dist2 <= hi * hi && type[p] == Node::fluid;
-        const std::int32_t x = std::int32_t(p - row);
-        for (int i = 1; i < Q; ++i) {
-          found[nl] = detail::LinkRef::make(x, y, i, type[p - off_[i]] == Node::fluid);
-          nl += int(near & (owner[p + off_[i]] == id));
-        }
-      });
-      links.insert(links.end(), found, found + nl);
-    }
-    find_row_[n] = std::max(find_row_[n], upto + 1);
-  }
-  // where the piece of disc n's links that starts at k0 and ends with row `upto` ends: at its
-  // last link, or before the disc's last row at the end of its last whole vector of links
-  // with rows up to `upto` (rows ascend: a block whose last link is in is in)
-  std::size_t chunk_end(std::size_t n, std::size_t k, int upto) const {
-    const auto& links = links_[n];
-    if (upto >= ring_rows(discs_[n], discs_[n].r + 1.5).second) return links.size();
-    while (k + kLinkBlock <= links.size() && links[k + kLinkBlock - 1].y() <= upto) k += kLinkBlock;
-    return k;
-  }
-  template <bool Odd>
-  void apply(std::size_t n, std::size_t k0, std::size_t k1, DiscForce& sum) {
-    detail::apply_links<T, Odd>(f_[0], std::int32_t(geo_.stride()), std::int32_t(stride_), discs_[n],
-                                links_[n].data() + k0, int(k1 - k0), sum);
-  }
-  // The same links done going down (Behind::reach_down): disc n once the rows from y - 1 up
-  // are swept, all of it when `last`. It is cut into the same pieces as going up (the rows of
-  // the band ends, whole vectors but for the last piece), done from the top piece down as
-  // their rows are swept, and their sums are added up from the first piece on, as going up:
-  // the force is the same bit for bit whichever way the links were done.
-  template <bool Odd>
-  void disc_links_down(std::size_t t, std::size_t n, int y, bool last) {
-    Down& s = down_[n];
-    if (s.count == kDone) return;
-    const int lo = items_lo_[n], hi = ring_rows(discs_[n], discs_[n].r + 1.5).second;
-    const auto pieces_up = [&](auto&& fn) {  // the pieces as going up does them
-      std::size_t k = 0;
-      for (int r = lo; r <= hi; ++r)
-        if (r == hi || (r - lo + 1) % Behind::band == 0) {
-          const std::size_t e = chunk_end(n, k, r);
-          fn(k, e);
-          k = e;
-        }
-    };
-    if (s.count == kNotStarted) {
-      if (find_[n]) find_links(n, hi);
-      if (last) {  // all at once: as going up
-        pieces_up([&](std::size_t k, std::size_t e) { apply<Odd>(n, k, e, disc_forces_[n]); });
-        s.count = kDone;
-        return;
-      }
-      // (only region t's downward thread adds to pieces_[t], and only while sweeping)
-      auto& pieces = pieces_[t];
-      s.first = std::uint32_t(pieces.size());
-      pieces_up([&](std::size_t k, std::size_t e) {
-        if (e > k) pieces.push_back({std::uint32_t(k), std::uint32_t(e), links_[n][k].y(), DiscForce{}});
-      });
-      s.count = s.next = std::int32_t(pieces.size() - s.first);
-    }
-    auto& pieces = pieces_[t];
-    for (; s.next > 0; --s.next) {
-      Piece& p = pieces[s.first + std::uint32_t(s.next) - 1];
-      if (!last && p.lowest < y) {
-        prefetch_links(n, p.k0);  // the next piece down
-        break;
-      }
-      apply<Odd>(n, p.k0, p.k1, p.sum);
-    }
-    if (s.next == 0) {
-      DiscForce& f = disc_forces_[n];
-      for (std::int32_t b = 0; b < s.count; ++b) {
-        const DiscForce& part = pieces[s.first + std::uint32_t(b)].sum;
-        f.fx += part.fx;
-        f.fy += part.fy;
-        f.torque += part.torque;
-      }
-      s.count = kDone;
-    }
-  }
-  static constexpr std::int32_t kNotStarted = -1, kDone = -2;
-  // a piece of a disc's links done going down: links [k0, k1), the row of the first
-  // (rows ascend), their sum
-  struct Piece {
-    std::uint32_t k0, k1;
-    int lowest;
-    DiscForce sum;
-  };
-  struct Down {
-    std::uint32_t first = 0;  // its first piece in pieces_ of the region
-    std::int32_t count = -1;  // its pieces (kNotStarted, kDone)
-    std::int32_t next = 0;    // the pieces from `next` on are done
-  };
-  std::vector<std::vector<Piece>> pieces_;  // per region, this sweep
-  std::vector<Down> down_;                  // per disc, this sweep
-  std::vector<int> items_lo_;               // per disc: its item's first row
-  static constexpr int kLinkBlock = detail::link_block<T>;
-  // ask for the cache lines of the next band's links (they come from memory once a step)
-  void prefetch_links(std::size_t n, std::size_t k) const {
-    const char* p = reinterpret_cast<const char*>(links_[n].data() + k);
-    for (int b = 0; b < 512; b += 64) __builtin_prefetch(p + b);
-  }
-  // all of a disc's links (going down, its first call reads the row of every eighth link to
-  // cut them into pieces: fetched one by one, those rows had cost more than the links)
-  void prefetch_all_links(std::size_t n) const {
-    const char* p = reinterpret_cast<const char*>(links_[n].data());
-    const char* e = reinterpret_cast<const char*>(links_[n].data() + links_[n].size());
-    for (; p < e; p += 64) __builtin_prefetch(p);
-  }
-
   // what the sweep does behind itself: a disc's links, and a look ahead at what a disc about
   // to start will read that the sweep does not bring in
   template <bool Odd>
   struct DiscRows {
     FluidT* f;
+    detail::Lattice<T> L;
+    explicit DiscRows(FluidT* fluid)
+        : f(fluid),
+          L{fluid->f_[0], std::int32_t(fluid->geo_.stride()), std::int32_t(fluid->stride_), &fluid->geo_,
+            fluid->owner_.data(), fluid->off_.data(), fluid->discs_.data(), fluid->disc_forces_.data()} {}
     // n >= 0: disc n; n < 0: group -1 - n of the domain's boundary links
     void operator()(std::int32_t n, int upto) const {
       if (n < 0) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
-      else f->template disc_links<Odd>(std::size_t(n), upto);
+      else f->dl_.template up<Odd>(L, std::size_t(n), upto);
     }
     // going down, in region t (a group is done whole, at its first row)
     void down(std::size_t t, std::int32_t n, int y, bool last) const {
       if (n < 0) {
         if (last) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
       } else {
-        f->template disc_links_down<Odd>(t, std::size_t(n), y, last);
+        f->dl_.template down<Odd>(L, t, std::size_t(n), y, last);
       }
     }
     // a disc about to start: its links, and when it finds them again the rows of the solid
     // map and node types they come from (the sweep does not touch those)
     void prefetch_item(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
-      f->prefetch_links(std::size_t(n), 0);
-      if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+      f->dl_.prefetch(std::size_t(n), 0);
+      if (f->dl_.find[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
     }
     void prefetch_item_down(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
-      if (f->find_[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
-      else f->prefetch_all_links(std::size_t(n));
+      if (f->dl_.find[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+      else f->dl_.prefetch_all(std::size_t(n));
     }
   };
 
@@ -943,7 +741,7 @@ class FluidT final : public Fluid {
   void boundary_pass(bool odd) { domain_.late_pass(odd, f_.data(), off_, geo_, p_.threads); }
   detail::DomainLinks domain_;  // the domain's boundary links, grouped for the sweep
 
-  // The discs' links are done by the sweep, right behind it (disc_links, Behind): disc by
+  // The discs' links are done by the sweep, right behind it (DiscLinks, Behind): disc by
   // disc, each disc's links in a fixed order by one thread, so the forces are the same
   // whatever the thread count. No two links write the same value, and none writes one that
   // the sweep or another link reads: each writes the slot its node reads from the disc next
@@ -952,22 +750,10 @@ class FluidT final : public Fluid {
     items_.clear();
     if (!p_.psm) {  // PSM has no links; its sweep gives the forces
       disc_forces_.assign(discs_.size(), DiscForce{});
-      links_.resize(discs_.size());
-      stale_.resize(discs_.size(), 1);
-      if (!p_.keep_links) stale_.assign(discs_.size(), 1);
-      find_.assign(discs_.size(), 0);
-      cursor_.assign(discs_.size(), 0);
-      find_row_.assign(discs_.size(), 0);
-      down_.assign(discs_.size(), Down{});
-      items_lo_.resize(discs_.size());
+      dl_.begin(discs_.size(), p_.keep_links);
       for (std::size_t n = 0; n < discs_.size(); ++n) {
-        if (stale_[n]) {  // found again by this sweep
-          links_[n].clear();
-          find_[n] = 1;
-          stale_[n] = 0;
-        }
-        const auto [y0, y1] = ring_rows(discs_[n], discs_[n].r + 1.5);
-        items_lo_[n] = y0;
+        const auto [y0, y1] = detail::ring_rows(geo_, discs_[n], discs_[n].r + 1.5);
+        dl_.first_row[n] = y0;
         // a disc of radius r has about 18 r links (measured)
         items_.push_back({y0, y1, std::int32_t(n), 18.0 * discs_[n].r});
       }
@@ -979,15 +765,10 @@ class FluidT final : public Fluid {
         items_.push_back({lo, hi, -1 - std::int32_t(g), double(domain_.size(g))});
       }
     behind_.plan(geo_, std::max(1, p_.threads), items_);
-    pieces_.resize(behind_.own.size());
-    for (auto& p : pieces_) p.clear();
+    dl_.regions(behind_.own.size());
   }
   std::vector<Behind::Item> items_;
-  std::vector<std::vector<detail::LinkRef>> links_;  // per disc, in row order
-  std::vector<char> stale_;                   // per disc: links_ must be found again
-  std::vector<char> find_;                    // per disc: this sweep finds them
-  std::vector<std::size_t> cursor_;           // per disc: first link not done yet
-  std::vector<int> find_row_;                 // per disc finding them: the next row to look at
+  detail::DiscLinks<T> dl_;  // the discs' links, kept from step to step
 
   std::vector<Disc> discs_;
   Behind behind_;
