@@ -41,8 +41,7 @@ class DiscLinks {
   std::vector<int> find_row;                // per disc finding them: the next row to look at
   std::vector<int> first_row;               // per disc: its item's first row
 
-  // before a sweep over n discs (keep: links kept from the last step unless stale) with
-  // `regions` regions (Behind)
+  // before a sweep over n discs (keep: links kept from the last step unless stale)
   void begin(std::size_t n, bool keep) {
     links.resize(n);
     stale.resize(n, 1);
@@ -59,6 +58,7 @@ class DiscLinks {
         stale[k] = 0;
       }
   }
+  // and once the sweep is planned: its regions (Behind), each with its pieces going down
   void regions(std::size_t count) {
     pieces.resize(count);
     for (auto& p : pieces) p.clear();
@@ -66,9 +66,9 @@ class DiscLinks {
 
   // The interpolated bounce-back of disc n's rows up to `upto` after the sweep of parity Odd
   // (Behind calls it band by band); the momentum exchanged is added to the disc's force
-  // (zeroed before each sweep; a disc's links are done in order by one thread, so its sum is the
-  // same whatever thread does it). The wall distance q and
-  // the wall velocity come from the disc as set_discs left it.
+  // (zeroed before each sweep; a disc's links are done in order by one thread, so its sum is
+  // the same whatever thread does it). The wall distance q and the wall velocity come from
+  // the disc as set_discs left it.
   // The links themselves (which node, which direction) change only when a node near the disc
   // changes type, so they are kept from step to step (links) and found again only when
   // set_discs has marked them stale: then, each fluid node within r + sqrt 2 of the centre,
@@ -189,6 +189,8 @@ class DiscLinks {
       s.count = kDone;
     }
   }
+
+ private:
   static constexpr std::int32_t kNotStarted = -1, kDone = -2;
   // a piece of a disc's links done going down: links [k0, k1), the row of the first
   // (rows ascend), their sum
@@ -198,10 +200,12 @@ class DiscLinks {
     DiscForce sum;
   };
   struct Down {
-    std::uint32_t first = 0;  // its first piece in pieces_ of the region
+    std::uint32_t first = 0;  // its first piece in `pieces` of its region
     std::int32_t count = -1;  // its pieces (kNotStarted, kDone)
     std::int32_t next = 0;    // the pieces from `next` on are done
   };
+
+ public:
   // ask for the cache lines of the next band's links (they come from memory once a step)
   void prefetch(std::size_t n, std::size_t k) const {
     const char* p = reinterpret_cast<const char*>(links[n].data() + k);
@@ -214,7 +218,6 @@ class DiscLinks {
     const char* e = reinterpret_cast<const char*>(links[n].data() + links[n].size());
     for (; p < e; p += 64) __builtin_prefetch(p);
   }
-
 
  private:
   static constexpr int kBlock = link_block<T>;
