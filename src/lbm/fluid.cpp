@@ -248,7 +248,7 @@ class FluidT final : public Fluid {
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
       dl_.stale.assign(discs_.size(), 1);  // the links are found again from the restored map
-      edge_.clear();                    // and the edges scanned again
+      edge_.clear();                       // and the edges scanned again
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
     disc_forces_.resize(discs_.size());
