@@ -231,11 +231,11 @@ struct Behind {
     return std::max(int(sg[s - 1].begin / stride - 1), int(sg[s].begin / stride - 1) - 1);
   }
 
-  // take item k of region t for one direction (1 up, 2 down): false if the other has it
+  // take item k of region t for one direction (1 up, 2 down; each looks at an item once):
+  // false if the other has it
   bool take_item(std::size_t t, std::size_t k, char way) {
     char expected = 0;
-    return std::atomic_ref<char>(taken[t][k]).compare_exchange_strong(expected, way, std::memory_order_relaxed) ||
-           expected == way;
+    return std::atomic_ref<char>(taken[t][k]).compare_exchange_strong(expected, way, std::memory_order_relaxed);
   }
   // the upward thread of region t has swept every row below y: do its items' rows up to
   // y - 2 that end a band (fn(id, last row))
