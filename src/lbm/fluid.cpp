@@ -124,42 +124,64 @@ class FluidT final : public Fluid {
   }
 
   double total_mass() const override {
+    const auto [mass, count] = fluid_mass();
+    // a correction the next sweep will add
+    double pending = 0;
+    for (int k = 0; k < Q; ++k) pending += double(add_[std::size_t(k)]) * double(count);
+    return mass + pending;
+  }
+
+  // The mass of the fluid nodes and their number. Summed over the sweep's runs (a few long
+  // ones a row, where the fluid runs through a packed column are hundreds of short ones, and
+  // need no re-segmenting after the discs moved), covered nodes left out by their type; in
+  // blocks of a fixed number of runs, the blocks then in order: the same sum whatever the
+  // thread count (an OpenMP reduction adds the threads' parts in the order they finish).
+  std::pair<double, std::int64_t> fluid_mass() const {
     const T* src[Q];
     std::int64_t shift[Q];
     in_arrays(src, shift);
-    // summed in blocks of a fixed number of fluid runs, the blocks then in order: the same
-    // sum whatever the thread count (an OpenMP reduction adds the threads' parts in the order
-    // they finish, so with three threads or more the mass, and through the mass correction
-    // the whole run, changed from one run to the next)
-    const auto& segs = geo_.segments();
-    constexpr std::int64_t kRuns = 256;
+    const T *const g0 = src[0] - shift[0], *const g1 = src[1] - shift[1], *const g2 = src[2] - shift[2],
+                   *const g3 = src[3] - shift[3], *const g4 = src[4] - shift[4], *const g5 = src[5] - shift[5],
+                   *const g6 = src[6] - shift[6], *const g7 = src[7] - shift[7], *const g8 = src[8] - shift[8];
+    const Node* type = geo_.types().data();
+    const auto& segs = geo_.sweep_segments();
+    constexpr std::int64_t kRuns = 64;
     const std::int64_t nseg = static_cast<std::int64_t>(segs.size()), nblock = (nseg + kRuns - 1) / kRuns;
     std::vector<double> part(std::size_t(nblock), 0.0);
+    std::vector<std::int64_t> count(std::size_t(nblock), 0);
 #pragma omp parallel for schedule(static) num_threads(p_.threads)
     for (std::int64_t b = 0; b < nblock; ++b) {
       double sum = 0;
+      std::int64_t n = 0;
       for (std::int64_t s = b * kRuns; s < std::min(nseg, (b + 1) * kRuns); ++s) {
         double m = 0;
-#pragma omp simd reduction(+ : m)
+        std::int64_t c = 0;
+#pragma omp simd reduction(+ : m, c)
         for (std::int64_t i = segs[s].begin; i < segs[s].end; ++i) {
-          double rho = 1;
-          for (int k = 0; k < Q; ++k) rho += double(src[k][i - shift[k]]);
-          m += rho;
+          const double rho = 1.0 + ((double(g0[i]) + double(g1[i])) + (double(g2[i]) + double(g3[i]))) +
+                             ((double(g4[i]) + double(g5[i])) + (double(g6[i]) + double(g7[i]))) + double(g8[i]);
+          const bool fluid = type[i] == Node::fluid;
+          m += fluid ? rho : 0.0;  // (a covered node holds no population, maybe no finite one)
+          c += fluid ? 1 : 0;
         }
         sum += m;
+        n += c;
       }
       part[std::size_t(b)] = sum;
+      count[std::size_t(b)] = n;
     }
     double mass = 0;
-    for (const double m : part) mass += m;
+    std::int64_t fluid = 0;
+    for (std::size_t b = 0; b < part.size(); ++b) {
+      mass += part[b];
+      fluid += count[b];
+    }
     for (const auto& n : psm_) {
       double rho = 1;
       for (int k = 0; k < Q; ++k) rho += in_slot(k, n.node);
       mass += rho;
     }
-    // a correction the next sweep will add
-    for (int k = 0; k < Q; ++k) mass += double(add_[std::size_t(k)]) * double(geo_.fluid_count());
-    return mass;
+    return {mass, fluid};
   }
 
   bool finite() const override {
@@ -282,8 +304,9 @@ class FluidT final : public Fluid {
   // (corrected(); the mass sum adds it in total), the refill of uncovered nodes leaves it
   // out of what it writes, and a checkpoint keeps it; the state itself does not change.
   void correct_mass() {
-    const double deficit = mass_target_ - total_mass();
-    const double drho = deficit / double(geo_.fluid_count());
+    const auto [mass, count] = fluid_mass();  // (no correction is pending: the sweep added it)
+    const double deficit = mass_target_ - mass;
+    const double drho = deficit / double(count);
     mass_corrected_ += deficit;
     for (int k = 0; k < Q; ++k) add_[std::size_t(k)] = T(w[k] * drho);
   }
