@@ -45,54 +45,10 @@ inline constexpr int link_block = int(32 / sizeof(T));
 // arithmetic is in the storage's precision (8 links a 256-bit vector in float); positions
 // are taken relative to the disc's centre in whole cells first, so the float differences
 // keep the double's digits.
-// the slots a link reads and writes, relative to the start of the array of all nine: post-
-// collision f_i and f_opp(i) of its node, f_i of the node behind it (of the node itself when
-// that one is not fluid: simple bounce-back), and where the next sweep reads f_opp(i) of the
-// node (what the link writes). After an odd sweep population k of node n is at f_k[n + c_k],
-// after an even one at f_opp(k)[n].
-struct LinkSlots {
-  std::int32_t out, out_j, behind, in;
-};
-template <bool Odd>
-[[gnu::always_inline]] inline LinkSlots link_slots(const LinkRef& l, std::int32_t stride, std::int32_t S) {
-  const std::int32_t i = l.dir(), o = l.opp_dir(), cxi = l.ex(), cyi = l.ey();
-  const std::int32_t p = (l.y() + 1) * stride + (l.x + 1);  // the padded index of (x, y)
-  const std::int32_t off = cxi + cyi * stride, iS = i * S, oS = o * S;
-  const std::int32_t out = Odd ? iS + off : oS, out_j = Odd ? oS - off : iS;
-  const std::int32_t behind_slot = Odd ? iS : oS - off, in = Odd ? oS : iS + off;
-  // (chosen by arithmetic on the offsets, not by a select that GCC would turn into a branch
-  // around the load)
-  const std::int32_t behind = out + (-l.second() & (behind_slot - out));
-  return {p + out, p + out_j, p + behind, p + in};
-}
-
-// The bounce-back of `count` links (at most kPiece) of disc d after the sweep of parity Odd,
-// with the branches of Bouzidi's rule blended; their momentum is added to `sum`. `base` is
-// the start of the one array that holds all nine populations, S the distance from one
-// population's part to the next, `stride` a padded row. Written for the vectorizer: every
-// population is addressed from `base` (gathers and scatters, 32-bit indices: the nine arrays
-// hold < 2^31 values, set_discs checks), the directions' constants and slots are arithmetic
-// on the link's fields, and no two links write the same value or one that another link
-// reads. The arithmetic is in the storage's precision (8 links a 256-bit vector in float);
-// positions are taken relative to the disc's centre in whole cells first, so the float
-// differences keep the double's digits.
-// Two passes: the first only gathers what the links read, so that the gathers of many links
-// are under way at once; in one loop the compute of each vector of links waited for its own
-// gathers, and a disc's piece of ~25 links is three vectors, too few for the out-of-order
-// window to overlap. (No link writes what another reads: all the reads may come first.)
-inline constexpr int kPiece = 256;
 template <class T, bool Odd>
-void apply_piece(T* const base, std::int32_t stride, std::int32_t S, const Disc& d, const LinkRef* L, int count,
+void apply_links(T* const base, std::int32_t stride, std::int32_t S, const Disc& d, const LinkRef* L, int count,
                  DiscForce& sum) {
   using R = T;
-  R Fi[kPiece], Fj[kPiece], Fb[kPiece];
-#pragma omp simd
-  for (int k = 0; k < count; ++k) {
-    const LinkSlots sl = link_slots<Odd>(L[k], stride, S);
-    Fi[k] = base[sl.out];
-    Fj[k] = base[sl.out_j];
-    Fb[k] = base[sl.behind];
-  }
   const double fx0 = std::floor(d.x), fy0 = std::floor(d.y);
   const std::int32_t x0 = std::int32_t(fx0), y0 = std::int32_t(fy0);
   const R dxf = R(d.x - fx0), dyf = R(d.y - fy0), r2 = R(d.r * d.r);
@@ -100,12 +56,20 @@ void apply_piece(T* const base, std::int32_t stride, std::int32_t S, const Disc&
   R fx_sum = 0, fy_sum = 0, t_sum = 0;
 #pragma omp simd reduction(+ : fx_sum, fy_sum, t_sum)
   for (int k = 0; k < count; ++k) {
-    const std::int32_t cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y(), x = L[k].x;
-    const std::int32_t in = link_slots<Odd>(L[k], stride, S).in;
+    const std::int32_t i = L[k].dir(), o = L[k].opp_dir(), cxi = L[k].ex(), cyi = L[k].ey(), y = L[k].y(),
+                       x = L[k].x;
+    const std::int32_t p = (y + 1) * stride + (x + 1);  // the padded index of (x, y)
     const R ex = R(cxi), ey = R(cyi);
     // the direction's constants: |c|^2 = 1 + diag, 6 w_i (blends: exact)
     const R diag = R(cxi * cxi + cyi * cyi - 1), len2 = 1 + diag;
     const R w6 = R(6 * w[1]) - diag * R(6 * w[1] - 6 * w[5]);
+    // the slots, relative to the node's index in the array of all nine: post-collision f_i
+    // and f_opp(i) of the node, f_i of the node behind it, and where the next sweep reads
+    // f_opp(i) of the node (what the link writes); after an odd sweep population k of node
+    // n is at f_k[n + c_k], after an even one at f_opp(k)[n]
+    const std::int32_t off = cxi + cyi * stride, iS = i * S, oS = o * S;
+    const std::int32_t out = Odd ? iS + off : oS, out_j = Odd ? oS - off : iS;
+    const std::int32_t behind_slot = Odd ? iS : oS - off, in = Odd ? oS : iS + off;
     const R ddx = R(x - x0) - dxf, ddy = R(y - y0) - dyf;
     // first crossing of x + t c_i with the circle, t in (0, 1], in the form without
     // cancellation: t = 2 c / (-b + sqrt(b^2 - 4 |c_i|^2 c))
@@ -114,7 +78,11 @@ void apply_piece(T* const base, std::int32_t stride, std::int32_t S, const Disc&
     const R t = 2 * c / (std::sqrt(disc) - b), q = t < R(1e-6) ? R(1e-6) : t < 1 ? t : R(1);
     const R bx = ddx + q * ex, by = ddy + q * ey;
     const R uwx = ux - om * by, uwy = uy + om * bx;
-    const R fi = Fi[k], fj = Fj[k], fb = Fb[k];
+    // f_i at the node behind it when that is fluid, else f_i at the node (simple
+    // bounce-back): chosen by arithmetic on the offsets, not by a select that GCC would
+    // turn into a branch around the load
+    const std::int32_t behind = out + (-L[k].second() & (behind_slot - out));
+    const R fi = base[p + out], fj = base[p + out_j], fb = base[p + behind];
     // moving-wall term with the reference density (Ladd 1994)
     const R cu6 = w6 * (ex * uwx + ey * uwy);
     // interpolated bounce-back (Bouzidi et al. 2001) with the moving-wall term
@@ -125,7 +93,7 @@ void apply_piece(T* const base, std::int32_t stride, std::int32_t S, const Disc&
     const R g_far = (fi + (q2 - 1) * fj - cu6) / q2;
     const R g_near = q2 * fi + (1 - q2) * fb - cu6;
     const T value = T(far * g_far + (1 - far) * g_near);
-    base[in] = value;
+    base[p + in] = value;
     // momentum given to the disc: f_out (c_i - u_w) - f_in (c_j - u_w), on the shifted
     // populations: the rest state's 2 w_i c_i drops out, so a disc pressed against another
     // disc or a wall (where its surface has no links) feels the excess pressure only, not
@@ -140,16 +108,6 @@ void apply_piece(T* const base, std::int32_t stride, std::int32_t S, const Disc&
   sum.fx += double(fx_sum);
   sum.fy += double(fy_sum);
   sum.torque += double(t_sum);
-}
-
-// any number of links, in pieces of kPiece
-template <class T, bool Odd>
-void apply_links(T* const base, std::int32_t stride, std::int32_t S, const Disc& d, const LinkRef* L, int count,
-                 DiscForce& sum) {
-  for (int k0 = 0; k0 < count; k0 += kPiece) {
-    const int n = count - k0 < kPiece ? count - k0 : kPiece;
-    apply_piece<T, Odd>(base, stride, S, d, L + k0, n, sum);
-  }
 }
 
 }  // namespace runout::lbm::detail
