@@ -13,7 +13,7 @@ runout_module(core
   LIBS tomlplusplus::tomlplusplus Eigen3::Eigen)
 add_dependencies(runout_core runout_version)
 runout_module(lbm
-  SOURCES lbm/fluid.cpp lbm/geometry.cpp
+  SOURCES lbm/fluid.cpp lbm/geometry.cpp lbm/solid_map.cpp
   DEPS core
   LIBS OpenMP::OpenMP_CXX)
 runout_module(dem

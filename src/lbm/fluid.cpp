@@ -1,7 +1,6 @@
 #include "lbm/fluid.hpp"
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +16,7 @@
 #include "lbm/links.hpp"
 #include "lbm/memory.hpp"
 #include "lbm/rings.hpp"
+#include "lbm/solid_map.hpp"
 #include "lbm/sweep.hpp"
 
 namespace runout::lbm {
@@ -215,7 +215,7 @@ class FluidT final : public Fluid {
     std::vector<std::uint8_t> types(geo_.types().size());
     for (std::size_t p = 0; p < types.size(); ++p) types[p] = std::uint8_t(geo_.types()[p]);
     a.put(pre + "types", types);
-    a.put(pre + "owner", std::vector<std::int32_t>(owner_.begin(), owner_.end()));
+    a.put(pre + "owner", std::vector<std::int32_t>(solid_.owners().begin(), solid_.owners().end()));
     std::vector<double> discs;
     discs.reserve(6 * discs_.size());
     for (const Disc& d : discs_) discs.insert(discs.end(), {d.x, d.y, d.r, d.ux, d.uy, d.omega});
@@ -265,12 +265,13 @@ class FluidT final : public Fluid {
       set_discs_psm(discs);
     } else {
       const auto owner = a.get<std::int32_t>(pre + "owner");
-      owner_.assign(owner.begin(), owner.end());
-      if (!owner_.empty() && owner_.size() != std::size_t(geo_.padded_size()))
+      auto& owners = solid_.owners();
+      owners.assign(owner.begin(), owner.end());
+      if (!owners.empty() && owners.size() != std::size_t(geo_.padded_size()))
         throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
       discs_ = std::move(discs);
       dl_.stale.assign(discs_.size(), 1);  // the links are found again from the restored map
-      edge_.clear();                       // and the edges scanned again
+      solid_.forget_edges();               // and the edges scanned again
     }
     const auto fv = a.get<double>(pre + "disc_forces", 3 * discs_.size());
     disc_forces_.resize(discs_.size());
@@ -337,219 +338,22 @@ class FluidT final : public Fluid {
       set_discs_psm(discs);
       return;
     }
-    if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
+    solid_.ensure();
     if (geo_.ny() > 0xffff)  // a link keeps its row in 16 bits (LinkRef)
       throw std::invalid_argument("lbm: moving discs need a lattice of at most 65535 rows (ny = " +
                                   std::to_string(geo_.ny()) + ")");
     if (Q * stride_ > std::int64_t(INT32_MAX))  // the links address the nine arrays with 32-bit indices
       throw std::invalid_argument("lbm: moving discs need a lattice of at most " + std::to_string(INT32_MAX / Q) +
                                   " nodes with its ghost layer (has " + std::to_string(stride_) + ")");
-    // incremental when every disc is still there and moved less than a cell along each axis:
-    // only the nodes near its edge can change; otherwise start over
-    bool incremental = discs.size() == discs_.size();
-    for (std::size_t n = 0; incremental && n < discs.size(); ++n)
-      incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
-                    std::abs(discs[n].r - discs_[n].r) < 0.5;
-    // Three phases, the first two in parallel over the discs. The result does not depend on
-    // the thread count: a disc writes only the nodes it owns in phase 1, and a node two discs
-    // claim in phase 2 goes to the lower index.
+    // the solid map follows the discs (SolidMap); the nodes they left are refilled
     const int nt = std::max(1, p_.threads);
-    // (no edges known after a restore: every disc is scanned once)
-    if (!incremental || edge_.size() != discs.size()) edge_.assign(discs.size(), Edge{});
-    // the discs whose edge may have crossed a node since their last scan (all of them when
-    // starting over); most grains barely move from one step to the next
-    scanned_.clear();
-    for (std::size_t n = 0; n < discs.size(); ++n)
-      if (!incremental || !unchanged(edge_[n], discs[n])) scanned_.push_back(std::int32_t(n));
-    const std::int64_t ns = std::int64_t(scanned_.size());
-    band_.resize(scanned_.size());
-    gone_.resize(std::size_t(nt));
-    claimed_.resize(std::size_t(nt));
-    const auto owner = [this](std::int64_t p) { return std::atomic_ref<std::int32_t>(owner_[std::size_t(p)]); };
-    const std::int64_t n_old = std::int64_t(discs_.size());
-#pragma omp parallel num_threads(nt)
-    {
-      auto& gone = gone_[std::size_t(omp_get_thread_num())];
-      auto& claimed = claimed_[std::size_t(omp_get_thread_num())];
-      gone.clear();
-      claimed.clear();
-      const auto give_up = [&](std::int64_t p, std::int32_t id) {
-        if (owner(p).load(std::memory_order_relaxed) != id) return;
-        owner(p).store(-1, std::memory_order_relaxed);
-        gone.emplace_back(p, id);
-      };
-      // 1. each disc gives up the nodes it owns and no longer covers (all of them when
-      //    starting over). The solid map is large and was last touched a step ago: the
-      //    rings of the discs two places ahead in the list are fetched meanwhile.
-      if (!incremental) {
-#pragma omp for schedule(static, 32)
-        for (std::int64_t n = 0; n < n_old; ++n)
-          detail::for_box(geo_, discs_[std::size_t(n)], 1, [&](std::int64_t p, double) { give_up(p, std::int32_t(n)); });
-      } else {
-#pragma omp for schedule(static, 8)
-        for (std::int64_t k = 0; k < ns; ++k) {
-          if (k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
-          const std::int32_t id = scanned_[std::size_t(k)];
-          const Disc& d = discs[std::size_t(id)];
-          // a node's distance to the centre has changed by at most the distance the disc
-          // moved since its last scan, so only the nodes within that of the edge can have
-          // crossed it (the coupling keeps a grain under half a cell a step and the margin
-          // is under one cell, so this is mostly a small fraction of a cell)
-          const Edge& e = edge_[std::size_t(id)];
-          const double move = e.r == d.r ? std::hypot(d.x - e.x, d.y - e.y) : 1.5;
-          const double w = move + 1e-6, hi = d.r + w;
-          band_[std::size_t(k)] = w;
-          double margin = std::min(1.0, w);  // no node lies closer to the edge outside the band
-          detail::for_ring(geo_, d, d.r, hi, [&](std::int64_t p, double dist2) {
-            if (dist2 < d.r * d.r || dist2 > hi * hi) return;
-            give_up(p, id);
-            margin = std::min(margin, std::sqrt(dist2) - d.r);
-          });
-          edge_[std::size_t(id)] = {d.x, d.y, d.r, margin};
-        }
-      }
-      // 2. each disc claims the free nodes it now covers (all of them when new); a claim is
-      //    marked -2 - id until phase 3, and a lower index takes over a higher one's claim
-#pragma omp for schedule(static, 8)  // as phase 1: a thread finds its discs' rings in its cache
-      for (std::int64_t k = 0; k < ns; ++k) {
-        if (incremental && k + 2 < ns) prefetch_ring(discs[std::size_t(scanned_[std::size_t(k + 2)])]);
-        const std::int32_t id = scanned_[std::size_t(k)], mark = -2 - id;
-        const Disc& d = discs[std::size_t(id)];
-        const double lo = incremental ? std::max(0.0, d.r - band_[std::size_t(k)]) : 0.0;
-        double margin = incremental ? edge_[std::size_t(id)].margin : 0.0;
-        detail::for_ring(geo_, d, lo, d.r, [&](std::int64_t p, double dist2) {
-          if (dist2 < lo * lo || dist2 >= d.r * d.r) return;
-          margin = std::min(margin, d.r - std::sqrt(dist2));
-          const Node type = geo_.type_at(p);
-          if (type != Node::fluid && type != Node::object) return;  // walls stay walls
-          std::int32_t cur = owner(p).load(std::memory_order_relaxed);
-          while ((cur == -1 || cur < mark) && !owner(p).compare_exchange_weak(cur, mark, std::memory_order_relaxed)) {
-          }
-          if (cur == -1 || cur < mark) claimed.push_back(p);
-        });
-        edge_[std::size_t(id)] = {d.x, d.y, d.r, margin};
-      }
-    }
-    // 3. the node types follow the owners; nodes given up and not claimed again are refilled.
-    //    The links of a disc that gave up or claimed a node, or that owns a neighbour of a
-    //    node that changed type, are found again by the next sweep.
-    if (incremental) dl_.stale.resize(discs.size(), 1);
-    else dl_.stale.assign(discs.size(), 1);
-    // (a node's type also decides whether the links of the node in front of it, two cells
-    // from the disc, have a second node)
-    const std::int64_t stride = geo_.stride();
-    const auto retyped = [&](std::int64_t p) {
-      const int x = int(p % stride) - 1, y = int(p / stride) - 1;
-      for (int i = 1; i < Q; ++i)
-        for (int hop = 1; hop <= 2; ++hop) {
-          const int xn = x + hop * cx[i], yn = y + hop * cy[i];
-          if (xn < -1 || yn < -1 || xn > geo_.nx() || yn > geo_.ny()) continue;
-          const std::int32_t o = owner_[std::size_t(geo_.index(xn, yn))];
-          if (o >= 0 && std::size_t(o) < dl_.stale.size()) dl_.stale[std::size_t(o)] = 1;
-        }
-    };
-    for (const auto& claimed : claimed_)
-      for (const std::int64_t p : claimed) {
-        std::int32_t& o = owner_[std::size_t(p)];
-        if (o > -2) continue;  // done already (two claims of the same node)
-        o = -2 - o;
-        dl_.stale[std::size_t(o)] = 1;
-        if (geo_.type_at(p) != Node::object) {
-          geo_.set_covered(p, true);
-          retyped(p);
-        }
-      }
-    // A node one disc gave up may lie where it overlapped another: that one takes it (the
-    // lowest index of those covering it). Its scan looked only near its own edge, or not at
-    // all if it stood still; an overlap is less than 1.5 cells deep, so the node two cells
-    // further into the other disc is that disc's, and the owners within two hops name it.
-    // (all found before any is taken, so the outcome does not depend on the order)
-    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered, taken;
-    for (const auto& gone : gone_)
-      for (const auto& [p, id] : gone) {
-        if (std::size_t(id) < dl_.stale.size()) dl_.stale[std::size_t(id)] = 1;
-        if (owner_[std::size_t(p)] != -1) continue;
-        const std::int32_t other = covering_owner(p, discs);
-        if (other >= 0) taken.emplace_back(p, other);
-        else uncovered.emplace_back(p, id);
-      }
-    for (const auto& [p, other] : taken) {
-      owner_[std::size_t(p)] = other;
-      dl_.stale[std::size_t(other)] = 1;
-    }
-    for (const auto& [p, id] : uncovered) {
-      geo_.set_covered(p, false);
-      retyped(p);
-    }
+    std::vector<std::pair<std::int64_t, std::int32_t>> uncovered;
+    solid_.move(discs_, discs, nt, dl_.stale, uncovered);
     geo_.refresh(nt);
     discs_ = discs;
     refill(uncovered);
     disc_forces_.assign(discs_.size(), DiscForce{});
   }
-  // the lowest index of the discs that own a node within two hops of p and cover p, or -1
-  std::int32_t covering_owner(std::int64_t p, const std::vector<Disc>& discs) const {
-    const std::int64_t stride = geo_.stride();
-    const int x = int(p % stride) - 1, y = int(p / stride) - 1;
-    std::int32_t best = -1;
-    for (int i = 1; i < Q; ++i)
-      for (int hop = 1; hop <= 2; ++hop) {
-        const int xn = x + hop * cx[i], yn = y + hop * cy[i];
-        if (xn < -1 || yn < -1 || xn > geo_.nx() || yn > geo_.ny()) continue;
-        const std::int32_t o = owner_[std::size_t(geo_.index(xn, yn))];
-        if (o < 0 || std::size_t(o) >= discs.size() || (best >= 0 && o >= best)) continue;
-        const Disc& d = discs[std::size_t(o)];
-        if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r * d.r) best = o;
-      }
-    return best;
-  }
-  // Where each disc was when its edge was last scanned, and the distance from that edge to
-  // the nearest node in the band scanned (at most 1): while the disc stays closer than
-  // that to where it was (and keeps its radius), no node can have crossed its edge, so
-  // phases 1 and 2 of set_discs skip it. Most grains barely move from one step to the next.
-  struct Edge {
-    double x = 0, y = 0, r = -1, margin = 0;
-  };
-  std::vector<Edge> edge_;
-  std::vector<std::int32_t> scanned_;  // the discs set_discs scans this time
-  std::vector<double> band_;           // and for each, how far from its edge a node can have crossed it
-  // true when a disc at d covers the nodes it covered at the scan that left e
-  static bool unchanged(const Edge& e, const Disc& d) {
-    const double move2 = (d.x - e.x) * (d.x - e.x) + (d.y - e.y) * (d.y - e.y), m = e.margin - 1e-9;
-    return d.r == e.r && m > 0 && move2 < m * m;
-  }
-  // ask for the cache lines of the solid map and the node types along the disc's edge
-  void prefetch_ring(const Disc& d) const {
-    const double hi = d.r + 1.5;
-    const auto [y0, y1] = detail::ring_rows(geo_, d, hi);
-    const int nx = geo_.nx();
-    for (int y = y0; y <= y1; ++y) {
-      const double rest = hi * hi - (y - d.y) * (y - d.y);
-      if (rest < 0) continue;
-      const double wo = std::sqrt(rest);
-      const std::int64_t row = geo_.index(0, y);
-      for (const int x : {std::max(0, int(d.x - wo)), std::min(nx - 1, int(d.x + wo))}) {
-        __builtin_prefetch(owner_.data() + row + x);
-        __builtin_prefetch(geo_.types().data() + row + x);
-      }
-    }
-  }
-  // ask for the cache lines of the solid map and the node types over the disc's box, as
-  // finding its links reads them
-  void prefetch_box(const Disc& d) const {
-    const double hi = d.r + 2.5;
-    const auto [y0, y1] = detail::ring_rows(geo_, d, hi);
-    const int x0 = std::max(0, int(d.x - hi)), x1 = std::min(geo_.nx() - 1, int(d.x + hi));
-    for (int y = y0; y <= y1; ++y) {
-      const std::int64_t row = geo_.index(0, y);
-      for (int x = x0; x <= x1 + 15; x += 16) __builtin_prefetch(owner_.data() + row + std::min(x, x1));
-      __builtin_prefetch(geo_.types().data() + row + x0);
-      __builtin_prefetch(geo_.types().data() + row + x1);
-    }
-  }
-  // per thread: nodes given up (node, disc) and nodes claimed in set_discs
-  std::vector<std::vector<std::pair<std::int64_t, std::int32_t>>> gone_;
-  std::vector<std::vector<std::int64_t>> claimed_;
-
   const std::vector<DiscForce>& disc_forces() const override { return disc_forces_; }
 
   // PSM: the nodes each disc overlaps, with their weight B and the solid's velocity there
@@ -557,7 +361,7 @@ class FluidT final : public Fluid {
     settle();  // PSM's nodes read and write populations here
     for (const auto& n : psm_) geo_.set_partial(n.node, false);
     psm_.clear();
-    if (owner_.empty()) owner_.assign(std::size_t(geo_.padded_size()), -1);
+    solid_.ensure();
     const double tau = p_.tau;
     const std::int64_t stride = geo_.stride();
     for (std::size_t n = 0; n < discs.size(); ++n) {
@@ -655,7 +459,7 @@ class FluidT final : public Fluid {
     explicit DiscRows(FluidT* fluid)
         : f(fluid),
           L{fluid->f_[0], std::int32_t(fluid->geo_.stride()), std::int32_t(fluid->stride_), &fluid->geo_,
-            fluid->owner_.data(), fluid->off_.data(), fluid->discs_.data(), fluid->disc_forces_.data()} {}
+            fluid->solid_.owners().data(), fluid->off_.data(), fluid->discs_.data(), fluid->disc_forces_.data()} {}
     // n >= 0: disc n; n < 0: group -1 - n of the domain's boundary links
     void operator()(std::int32_t n, int upto) const {
       if (n < 0) f->domain_.group(-1 - n, Odd, f->f_.data(), f->off_, f->geo_);
@@ -674,11 +478,11 @@ class FluidT final : public Fluid {
     void prefetch_item(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
       f->dl_.prefetch(std::size_t(n), 0);
-      if (f->dl_.find[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+      if (f->dl_.find[std::size_t(n)]) f->solid_.prefetch_box(f->discs_[std::size_t(n)]);
     }
     void prefetch_item_down(std::int32_t n) const {
       if (n < 0) return f->domain_.prefetch(-1 - n, f->geo_);
-      if (f->dl_.find[std::size_t(n)]) f->prefetch_box(f->discs_[std::size_t(n)]);
+      if (f->dl_.find[std::size_t(n)]) f->solid_.prefetch_box(f->discs_[std::size_t(n)]);
       else f->dl_.prefetch_all(std::size_t(n));
     }
   };
@@ -805,9 +609,9 @@ class FluidT final : public Fluid {
   std::vector<PsmNode> psm_;                       // grouped by disc
   std::vector<std::array<double, 3>> psm_force_;   // force and torque from each node
   std::vector<DiscForce> disc_forces_;
-  std::vector<std::int32_t, detail::HugePages<std::int32_t>> owner_;  // padded: index of the disc covering the node, or -1
 
   Geometry geo_;
+  detail::SolidMap solid_{geo_};  // which disc covers each node
   FluidParams p_;
   std::int64_t stride_ = 0;
   std::unique_ptr<void, FreeDeleter> mem_;
