@@ -35,25 +35,33 @@ double median(std::vector<double> v) {
 }
 
 // pure fluid, fully periodic, a decaying shear wave so every node does real work
-int bench_lbm(const BenchArgs& a) {
-  const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
+std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, lbm::Collision collision, bool single, int threads) {
   lbm::FluidParams p;
   p.tau = 0.6;
-  p.collision = lbm::parse_collision(a.collision);
-  p.single_precision = a.single;
-  p.threads = a.threads;
+  p.collision = collision;
+  p.single_precision = single;
+  p.threads = threads;
   auto fluid = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
   const double k = 2.0 * std::numbers::pi / ny;
   fluid->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = 0.05 * std::sin(k * y); });
   fluid->step(4);  // warm up
+  return fluid;
+}
+// million lattice updates per second of `steps` steps of a fluid over `cells` nodes
+template <class Step>
+double timed_mlups(double cells, long steps, Step&& step) {
+  const auto t0 = std::chrono::steady_clock::now();
+  step(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return cells * double(steps) / s / 1e6;
+}
+
+int bench_lbm(const BenchArgs& a) {
+  const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
+  auto fluid = shear_wave(nx, ny, lbm::parse_collision(a.collision), a.single, a.threads);
   const double cells = double(fluid->geometry().fluid_count());
   std::vector<double> mlups;
-  for (int r = 0; r < a.repeat; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    fluid->step(a.steps);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    mlups.push_back(cells * double(a.steps) / s / 1e6);
-  }
+  for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid->step(n); }));
   if (!fluid->finite()) throw unstable_error("bench lbm: the lattice went non-finite");
   const double m = median(mlups);
   const double bytes = 2.0 * lbm::Q * (a.single ? 4.0 : 8.0);  // AA pattern: read + write 9 values
@@ -160,26 +168,33 @@ int bench_coupled(const BenchArgs& a) {
   dem::set_wall_active(sys.model, sys.grains, "gate", false);
   sys.coupled->step(20);  // warm up
   const double cells = double(sys.domain.nx) * sys.domain.ny;
-  std::vector<double> mlups;
+  // After each repetition the fluid alone on a lattice of the same size, for as many steps:
+  // this machine's speed moves by 2x within minutes (other work on the host), and the ratio
+  // of the two says what the grains and the coupling cost whatever the machine gives now.
+  auto alone = shear_wave(sys.domain.nx, sys.domain.ny, sys.fluid->params().collision, a.single, a.threads);
+  std::vector<double> mlups, alone_mlups, ratio;
   for (int k = 0; k < a.repeat; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sys.coupled->step(a.steps);
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    mlups.push_back(cells * double(a.steps) / sec / 1e6);
+    mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { sys.coupled->step(n); }));
+    alone_mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { alone->step(n); }));
+    ratio.push_back(mlups.back() / alone_mlups.back());
   }
   if (!sys.fluid->finite()) throw unstable_error("bench coupled: the fluid went non-finite");
-  const double m = median(mlups);
+  if (!alone->finite()) throw unstable_error("bench coupled: the fluid alone went non-finite");
+  const double m = median(mlups), m_alone = median(alone_mlups), m_ratio = median(ratio);
   const long n = long(d.x.size());
   if (a.json) {
     nlohmann::json j = {{"bench", "coupled"}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
                         {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
-                        {"precision", c.fluid.precision}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups}};
+                        {"precision", c.fluid.precision}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups},
+                        {"fluid_alone_mlups", m_alone}, {"fluid_alone_mlups_runs", alone_mlups}, {"ratio_to_fluid_alone", m_ratio}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
                 sys.domain.nx, sys.domain.ny, n, c.fluid.precision.c_str(), sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
-    std::printf(")\n");
+    std::printf(")\n  the fluid alone on a lattice of that size, after each: median %.1f MLUPS (runs:", m_alone);
+    for (double v : alone_mlups) std::printf(" %.1f", v);
+    std::printf("); coupled / fluid alone: median %.3f\n", m_ratio);
   }
   return 0;
 }
