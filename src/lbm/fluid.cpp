@@ -338,7 +338,6 @@ class FluidT final : public Fluid {
       set_discs_psm(discs);
       return;
     }
-    solid_.ensure();
     if (geo_.ny() > 0xffff)  // a link keeps its row in 16 bits (LinkRef)
       throw std::invalid_argument("lbm: moving discs need a lattice of at most 65535 rows (ny = " +
                                   std::to_string(geo_.ny()) + ")");
