@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <omp.h>
@@ -488,8 +487,16 @@ class FluidT final : public Fluid {
 
   // population k of node i with the pending mass correction, as the next sweep will read it
   T corrected(int k, std::int64_t i) const { return T(in_slot(k, i) + add_[std::size_t(k)]); }
-  // nodes a disc has left: equilibrium at the disc's wall velocity plus the non-equilibrium
-  // part of the fluid neighbour furthest from the disc
+  // Nodes a disc has left: equilibrium at the disc's wall velocity and the mean density of
+  // their fluid neighbours, plus the non-equilibrium part of the fluid neighbour furthest from
+  // the disc, regularized: only its viscous stress Pi^neq is carried over,
+  // f^neq_i = w_i / (2 c_s^4) (c_i c_i - c_s^2 I) : Pi^neq (Latt & Chopard, Math. Comput.
+  // Simul. 72 (2006) 165). Near tau = 1/2 the neighbour's full non-equilibrium part is
+  // mostly its ghost modes, which TRT barely damps there (the even ones flip sign each step
+  // at omega+ ~ 2): copied into every node a moving disc uncovers, they pile up in front of
+  // its trailing edge until the fluid blows up (a disc moving at 0.05 lattice units through
+  // still fluid at tau = 0.504 did within ~1000 steps, where the same disc held fixed in the
+  // same flow did not; MovingDiscsNearTauOneHalf.StayQuiet).
   void refill(const std::vector<std::pair<std::int64_t, std::int32_t>>& old) {
     if (old.empty()) return;
     std::unordered_set<std::int64_t> uncovered;
@@ -522,7 +529,15 @@ class FluidT final : public Fluid {
       if (nb >= 0) {
         double r, jx, jy;
         sum_moments([&](int m) { return double(corrected(m, nb)); }, r, jx, jy);
-        for (int m = 0; m < Q; ++m) neq[m] = corrected(m, nb) + w[m] - equilibrium(m, r, jx / r, jy / r);
+        double pxx = 0, pyy = 0, pxy = 0;  // Pi^neq of the neighbour
+        for (int m = 0; m < Q; ++m) {
+          const double f = corrected(m, nb) + w[m] - equilibrium(m, r, jx / r, jy / r);
+          pxx += f * cx[m] * cx[m];
+          pyy += f * cy[m] * cy[m];
+          pxy += f * cx[m] * cy[m];
+        }
+        for (int m = 0; m < Q; ++m)
+          neq[m] = 4.5 * w[m] * ((cx[m] * cx[m] - cs2) * pxx + (cy[m] * cy[m] - cs2) * pyy + 2.0 * cx[m] * cy[m] * pxy);
       }
       // (less the correction the next sweep will add to it)
       for (int m = 0; m < Q; ++m)

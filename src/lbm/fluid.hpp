@@ -91,8 +91,9 @@ class Fluid {
   // takes out of the fluid. Otherwise: nodes whose centre lies inside a disc become solid; the links from
   // fluid nodes into them use interpolated bounce-back (Bouzidi, Firdaouss & Lallemand,
   // Phys. Fluids 13 (2001) 3452) with the moving-wall term, and nodes a disc uncovers are
-  // refilled (equilibrium at the wall velocity plus the non-equilibrium part of a fluid
-  // neighbour; Caiazzo, Prog. Comput. Fluid Dyn. 8 (2008) 3). Walls are left alone.
+  // refilled (equilibrium at the wall velocity plus the viscous stress of a fluid
+  // neighbour's non-equilibrium part; Caiazzo, Prog. Comput. Fluid Dyn. 8 (2008) 3, with
+  // the neighbour's part regularized, see FluidT::refill). Walls are left alone.
   virtual void set_discs(const std::vector<Disc>& discs) = 0;
   // force and torque on each disc from the last step (momentum exchange over its links in
   // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303), from the

@@ -1,6 +1,7 @@
 // Discs in the fluid: interpolated moving-boundary links, momentum exchange, refill.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -297,6 +298,45 @@ TEST(Discs, MovingDiscKeepsMassWithinABound) {
   std::printf("moving disc: relative mass drift %.3g\n", (fl->total_mass() - m0) / m0);
   EXPECT_LT(std::abs(fl->total_mass() - m0) / m0, 1e-3);
 }
+
+// The situation that stopped the paper's 7.5 deg submerged case (two front grains of hydro
+// radius 7.04 and 6.67 cells, 5.4 cells apart, at 0.38 m/s = 0.05 lattice units, water at
+// tau = 0.504), reduced to the two discs moving through still fluid. With the neighbour's
+// whole non-equilibrium part copied into the nodes they uncover, the noise at their
+// trailing edges grew until the fluid blew up (after ~1600 steps; a single disc after ~970),
+// and the force on a disc with it (up to 10^4 N/m in the paper's case, 5 m/s in 0.3 tau_c);
+// held fixed in the same flow (-0.05 past the disc) the same disc stays quiet. The pressure
+// noise of a disc moving this fast is a few percent of rho_0 c_s^2.
+class MovingDiscsNearTauOneHalf : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MovingDiscsNearTauOneHalf, StayQuiet) {
+  const int nx = 400, ny = 100;
+  FluidParams p;
+  p.tau = 0.504;
+  p.single_precision = GetParam();
+  auto fl = make_fluid(Geometry(nx, ny, true, true), p);
+  fl->init_equilibrium([](int, int, double&, double&, double&) {});
+  std::vector<Disc> discs = {{50.3, 50.2, 7.04, 0.05, -0.007, 0.0}, {50.3 + 7.04 + 6.67 + 5.4, 50.6, 6.67, 0.05, -0.007, 0.0}};
+  double fmax = 0;
+  for (int s = 0; s < 3000; ++s) {
+    for (auto& d : discs) d.x += d.ux, d.y += d.uy;
+    fl->set_discs(discs);
+    fl->step(1);
+    if (s >= 200)  // past the start from rest
+      for (const auto& f : fl->disc_forces()) fmax = std::max(fmax, std::hypot(f.fx, f.fy));
+  }
+  ASSERT_TRUE(fl->finite());
+  Moments m;
+  fl->moments(m);
+  double dev = 0;
+  for (double r : m.rho) dev = std::max(dev, std::abs(r - 1));
+  std::printf("moving discs at tau 0.504: max |rho - 1| %.4f, largest force after the start %.4f (lattice units)\n", dev, fmax);
+  EXPECT_LT(dev, 0.05);
+  // the drag of a disc this size at this speed is ~0.03; the blow-up reached 10^3
+  EXPECT_LT(fmax, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Precision, MovingDiscsNearTauOneHalf, ::testing::Values(false, true));
 
 // a fixed disc in a periodic box of fluid driven by a body force: at steady state the disc
 // holds the whole force on the fluid, F = g * (fluid mass), whatever the coupling scheme
