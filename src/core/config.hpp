@@ -59,7 +59,8 @@ struct FluidConfig {
   std::string coupling = "ibb";       // grains in the fluid: "ibb" (interpolated bounce-back) or "psm"
   std::string collision = "trt";      // "trt", "mrt" or "bgk"
   double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
-  double smagorinsky = 0.0;           // Smagorinsky constant C_s (0 = no LES)
+  double smagorinsky = 0.15;          // Smagorinsky constant C_s (0 = no LES); the laminar
+                                      // validation flows run without it
   std::string precision = "double";   // storage of the distributions: "double" or "float"
   double max_mach = 0.3;              // largest expected lattice Mach number accepted
   double domain_length = 2.0;         // submerged collapse: fluid domain length, in L_i
@@ -255,7 +256,8 @@ void describe(Config& c, V& v) {
   v("fluid.collision", c.fluid.collision, choice("collision operator", {"trt", "mrt", "bgk"}));
   v("fluid.magic", c.fluid.magic, pos("", "TRT magic parameter Lambda (3/16: exact walls for Poiseuille)"));
   v("fluid.smagorinsky", c.fluid.smagorinsky,
-    range("", "Smagorinsky constant C_s (0: no LES)", 0.0, 1.0, false, false));
+    range("", "Smagorinsky constant C_s of the collapse's fluid (0: no LES; the laminar validation flows never use it)",
+          0.0, 1.0, false, false));
   v("fluid.precision", c.fluid.precision, choice("storage of the distributions", {"double", "float"}));
   v("fluid.max_mach", c.fluid.max_mach,
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));

@@ -5,12 +5,16 @@
 
 namespace runout::scenario {
 
-inline lbm::FluidParams fluid_params(const Config& c, double tau) {
+// The fluid's parameters from the config at relaxation time tau. `laminar`: a validation flow
+// compared with a laminar reference (cavity, Poiseuille, Taylor-Green, cylinder), run without
+// the Smagorinsky model whatever fluid.smagorinsky says: that key is the collapse's sub-grid
+// model, as each case's own tau replaces fluid.tau.
+inline lbm::FluidParams fluid_params(const Config& c, double tau, bool laminar = false) {
   lbm::FluidParams p;
   p.tau = tau;
   p.collision = lbm::parse_collision(c.fluid.collision);
   p.magic = c.fluid.magic;
-  p.smagorinsky = c.fluid.smagorinsky;
+  p.smagorinsky = laminar ? 0.0 : c.fluid.smagorinsky;
   p.single_precision = c.fluid.precision == "float";
   p.threads = c.run.threads;
   p.psm = c.fluid.coupling == "psm";

@@ -18,7 +18,7 @@ CaseResult run_poiseuille(const Config& c, const ProgressFn& progress) {
   const double nu = (pc.tau - 0.5) / 3.0;
   const double g = 8.0 * nu * pc.u_max / (double(h) * h);
   lbm::Geometry geo(len, h, /*periodic_x=*/true, false);
-  auto p = fluid_params(c, pc.tau);
+  auto p = fluid_params(c, pc.tau, true);
   p.force_x = g;  // density 1: force density = acceleration
   auto fluid = lbm::make_fluid(geo, p);
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
