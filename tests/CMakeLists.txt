@@ -150,6 +150,13 @@ add_test(NAME smoke_resume
                  ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_resume ${RUNOUT_PYTHON})
 set_tests_properties(smoke_resume PROPERTIES LABELS smoke TIMEOUT 900)
 
+# a run that stops at an instability: series kept, diagnostic.h5, --resume refused,
+# --resume --from-diagnostic (label `smoke`)
+add_test(NAME smoke_unstable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/unstable.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/smoke_unstable ${RUNOUT_PYTHON})
+set_tests_properties(smoke_unstable PROPERTIES LABELS smoke TIMEOUT 600)
+
 # configs/tiny.toml end to end, then `runout analyze` on it (text and JSON) and on broken
 # run directories (exit 4)
 add_test(NAME analyze_tiny COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>

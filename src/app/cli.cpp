@@ -24,6 +24,10 @@ int main_cli(int argc, char** argv) {
   r->add_option("--threads", run.threads, "OpenMP threads (default: run.threads)")->check(CLI::Range(1, 1024));
   r->add_flag("--force", run.force, "overwrite an existing run directory");
   r->add_flag("--resume", run.resume, "continue the run in --out from its checkpoint.h5 (a finished run: nothing to do)");
+  r->add_flag("--from-diagnostic", run.from_diagnostic,
+              "with --resume: continue a run that stopped at an instability from its diagnostic.h5 (its last good "
+              "state), with a config that may differ from the run's (the differences are listed)")
+      ->needs("--resume");
   r->add_flag("--frames", run.frames, "write frames/<field>_NNNNNN.png every output.frame_every tau_c");
   r->add_flag("--video", run.video, "write <field>.mp4 (needs the ffmpeg program)");
   r->add_flag("--check", run.check, "check the config, print what the run would do and its expected time, run nothing");

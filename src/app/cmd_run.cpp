@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -26,6 +27,7 @@
 #include "scenario/submerged.hpp"
 #include "snapshot/channels.hpp"
 #include "scenario/validation.hpp"
+#include "setup/column.hpp"
 
 namespace runout::app {
 
@@ -97,9 +99,19 @@ class H5Writer {
   std::thread thread_;
 };
 
+// the time of a saved state (its last series row), tau_c
+double saved_t_tau(const Archive& a) {
+  const auto rows = a.get<double>("observer/series");
+  const auto cols = std::size_t(a.get_int("observer/columns"));
+  return cols > 1 && rows.size() >= cols ? rows[rows.size() - cols + 1] : 0.0;
+}
+
 // the collapse, dry or submerged: series.csv, summary.json, run.h5 + run.xdmf and
 // checkpoint.h5, and frames or video rendered on the recorder's thread
-int run_collapse(const Config& c, const std::string& out, const RunArgs& a, const Archive* resume) {
+// started: called once the run has taken its first series row (a continuation from a
+// diagnostic state writes its new config.toml then, not before it is known to fit)
+int run_collapse(const Config& c, const std::string& out, const RunArgs& a, const Archive* resume,
+                 const std::function<void()>& started = nullptr) {
   const std::string config_text = to_toml(c);
   // where the previous part of a resumed run stopped
   std::uint64_t rows0 = 0;
@@ -177,12 +189,84 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
     if (!series.rows.empty()) last_tau = series.rows.back()[1];
   };
   hooks.stop_requested = [] { return g_signal.load() != 0; };
+  // series.csv as the rows come (a run that stops keeps what it measured), and a copy of
+  // them for run.h5 should the run stop on an error
+  scenario::Table kept;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, &std::fclose);
+  hooks.series_row = [&](const scenario::Table& series) {
+    if (kept.columns != series.columns) {  // the first row of this process: all rows so far
+      if (started) started();
+      kept = scenario::Table{series.file, series.columns, {}};
+      csv.reset(std::fopen((out + "/" + series.file).c_str(), "w"));
+      if (!csv) throw io_error("cannot write '" + out + "/" + series.file + "'");
+      std::string head;
+      for (std::size_t i = 0; i < series.columns.size(); ++i) {
+        if (i) head += ',';
+        head += series.columns[i];
+      }
+      std::fprintf(csv.get(), "%s\n", head.c_str());
+    }
+    for (std::size_t k = kept.rows.size(); k < series.rows.size(); ++k) {
+      std::string line;
+      for (std::size_t i = 0; i < series.rows[k].size(); ++i) {
+        if (i) line += ',';
+        line += fmt(series.rows[k][i]);
+      }
+      std::fprintf(csv.get(), "%s\n", line.c_str());
+      kept.rows.push_back(series.rows[k]);
+    }
+    std::fflush(csv.get());
+  };
+  // an instability: the series into run.h5, the failing grain's report, the last good state
+  hooks.unstable = [&](const Archive* good, const scenario::Table& report, const std::string& what) {
+    if (h5) {
+      try {
+        sync_h5(kept);
+      } catch (const std::exception& e) {
+        log::info(std::string("run.h5: the series could not be written: ") + e.what());
+      }
+    }
+    std::string files;
+    if (!report.rows.empty()) {
+      io::write_csv(out + "/" + report.file, report.columns, report.rows);
+      files += "; " + report.file + " has the failing grain and its neighbours, step by step";
+    }
+    std::filesystem::remove(out + "/diagnostic.h5");
+    if (good) {
+      Archive diag = *good;
+      diag.put_text("run/stopped_by", what);
+      io::write_archive(out + "/diagnostic.h5", diag,
+                        {{"config", config_text}, {"version", version()}, {"git_hash", git_hash()}});
+      files += "; diagnostic.h5 has the last good state, t = ";
+      files += fmt(std::round(saved_t_tau(*good) * 1000) / 1000);
+      files += " tau_c (change what caused the stop, then continue from it with --resume --from-diagnostic)";
+    }
+    std::string msg = "the run stopped at an instability";
+    if (!kept.rows.empty()) {
+      msg += "; series.csv";
+      msg += h5 ? " and run.h5 hold" : " holds";
+      msg += " the series up to t = ";
+      msg += fmt(std::round(kept.rows.back()[1] * 1000) / 1000);
+      msg += " tau_c";
+    }
+    log::info(msg + files);
+  };
   hooks.resume = resume;
   std::signal(SIGINT, run_on_signal);
   std::signal(SIGTERM, run_on_signal);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, hooks);
+  scenario::CollapseResult r;
+  try {
+    r = scenario::run_collapse(c, [](const std::string& s) { log::info(s); }, hooks);
+  } catch (...) {
+    // whatever stopped it: run.h5 holds the series so far too (series.csv has it already)
+    if (h5) try {
+        sync_h5(kept);
+      } catch (...) {
+      }
+    throw;
+  }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (recorder) {
@@ -249,7 +333,13 @@ std::string first_difference(const std::string& a, const std::string& b) {
   while (true) {
     const bool ga = bool(std::getline(sa, la)), gb = bool(std::getline(sb, lb));
     if (!ga && !gb) return "";
-    if (!ga || !gb || la != lb) return "'" + (ga ? la : std::string("(end)")) + "' vs '" + (gb ? lb : std::string("(end)")) + "'";
+    if (!ga || !gb || la != lb) {
+      std::string d = "'";
+      d += ga ? la : "(end)";
+      d += "' vs '";
+      d += gb ? lb : "(end)";
+      return d + "'";
+    }
   }
 }
 
@@ -278,6 +368,48 @@ int cmd_run(const RunArgs& a) {
       std::printf("%s: the run is finished (summary.json is there); nothing to resume\n", out.c_str());
       return 0;
     }
+    const std::string diag = out + "/diagnostic.h5";
+    if (fs::exists(diag)) {
+      // a run that stopped at an instability: continuing it as it was replays the same steps
+      // into the same stop, so only on request, and then with the config changed as given
+      const Archive ar = io::read_archive(diag);
+      const std::string why = ar.has("run/stopped_by") ? ar.get_text("run/stopped_by") : "an instability";
+      const std::string at = fmt(std::round(saved_t_tau(ar) * 1000) / 1000);
+      if (!a.from_diagnostic)
+        throw config_error("--resume: the run in '" + out + "' stopped at an instability (" + why + "); resuming it " +
+                           "as it was would replay the same steps into the same stop. Its last good state (t = " + at +
+                           " tau_c) is in diagnostic.h5: change what caused the stop (a --set or the config) and " +
+                           "continue from it with --resume --from-diagnostic, or start anew with --force");
+      const std::string saved = io::read_text(out + "/config.toml");
+      const std::string now = to_toml(c);
+      std::function<void()> started;
+      if (saved != now) {
+        // the saved state belongs to the run's deposit (its grains, walls, initial layers)
+        if (setup::deposit_key(load_config(out + "/config.toml")) != setup::deposit_key(c))
+          throw config_error("--from-diagnostic: the config differs from the run's (" + first_difference(now, saved) +
+                             ") in a key that shapes the deposit (column.*, grains.* or setup.*), and the saved state "
+                             "holds the run's own grains; change other keys, or start anew with --force");
+        log::info("--from-diagnostic: the config differs from the run's (" + first_difference(now, saved) +
+                  "); continuing with the new one (the old one is kept as config.before-diagnostic.toml)");
+        started = [&, written = false]() mutable {
+          if (written) return;
+          io::write_text(out + "/config.before-diagnostic.toml", saved);
+          io::write_text(out + "/config.toml", now);
+          written = true;
+        };
+      } else {
+        log::info("--from-diagnostic: the config is the run's own: expect the same stop");
+      }
+      log::info("resuming from " + diag + " (t = " + at + " tau_c; the checkpoint.h5 of the stopped steps is dropped)");
+      fs::remove(out + "/checkpoint.h5");
+      const int rc = run_collapse(c, out, a, &ar, started);
+      if (started) started();  // (a run that took no row: it was past its new t_end)
+      fs::remove(diag);
+      return rc;
+    }
+    if (a.from_diagnostic)
+      throw config_error("--from-diagnostic: '" + out + "' has no diagnostic.h5 (only a run that stopped at an "
+                         "instability has one); continue it with --resume alone");
     const std::string ck = out + "/checkpoint.h5";
     if (fs::exists(ck)) {
       // the same config, or the continuation would not be the same run
@@ -297,7 +429,8 @@ int cmd_run(const RunArgs& a) {
   }
   io::make_dir(out);
   if (a.force || a.resume)
-    for (const char* f : {"checkpoint.h5", "summary.json", "run.h5", "run.xdmf"}) fs::remove(out + "/" + f);
+    for (const char* f : {"checkpoint.h5", "summary.json", "run.h5", "run.xdmf", "diagnostic.h5", "instability.csv"})
+      fs::remove(out + "/" + f);
   io::write_text(out + "/config.toml", to_toml(c));
   if (c.run.scenario == "collapse") return run_collapse(c, out, a, nullptr);
   const auto t0 = std::chrono::steady_clock::now();

@@ -12,6 +12,7 @@ struct RunArgs {
   int threads = 0;  // 0: from the config
   bool force = false;
   bool resume = false;  // continue from <out>/checkpoint.h5
+  bool from_diagnostic = false;  // with resume: from <out>/diagnostic.h5, the config may differ
   bool frames = false;  // frames/<field>_NNNNNN.png
   bool video = false;   // <field>.mp4
   bool check = false;   // check the config and print the plan, run nothing

@@ -81,6 +81,8 @@ struct RunConfig {
   long max_steps = 0;               // hard cap on LBM steps (0 = none)
   double checkpoint_every = 600.0;  // interval of checkpoint.h5 (0 = only when interrupted)
   std::string checkpoint_clock = "wall";  // checkpoint_every counts "wall" seconds or "sim" tau_c
+  double keep_good_every = 0.1;     // tau_c between in-memory copies of the state, the last of
+                                    // which goes to diagnostic.h5 if the run goes unstable (0: none)
 };
 
 struct OutputConfig {
@@ -284,6 +286,9 @@ void describe(Config& c, V& v) {
     nonneg("s or tau_c", "interval of checkpoint.h5, in run.checkpoint_clock units (0: only on SIGINT/SIGTERM)"));
   v("run.checkpoint_clock", c.run.checkpoint_clock,
     choice("what run.checkpoint_every counts: wall-clock seconds or simulated tau_c", {"wall", "sim"}));
+  v("run.keep_good_every", c.run.keep_good_every,
+    nonneg("tau_c", "interval of the in-memory copies of the state; the last goes to diagnostic.h5 if the run goes "
+                    "unstable (0: none)"));
 
   v("output.frame_every", c.output.frame_every, pos("tau_c", "frame interval"));
   v("output.fields", c.output.fields,

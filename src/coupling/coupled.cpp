@@ -43,13 +43,85 @@ void Coupled::step(long n) {
       move2 = std::max(move2, ddx * ddx + ddy * ddy);
     }
     max_move_ = std::sqrt(move2) / dx;
-    if (max_move_ > 0.5)
-      throw unstable_error("coupling: a grain moved " + fmt(max_move_) + " lattice cells in one LBM step (step " +
-                           std::to_string(steps_) + "); the moving-boundary scheme needs < 0.5: use a smaller fluid.tau or fluid.dx");
+    record();
+    if (max_move_ > 0.5) {
+      std::size_t worst = 0;
+      double w2 = -1;
+      for (std::size_t i = 0; i < x0.size(); ++i) {
+        const double ddx = state_.x[i] - x0[i], ddy = state_.y[i] - y0[i];
+        if (ddx * ddx + ddy * ddy > w2) {
+          w2 = ddx * ddx + ddy * ddy;
+          worst = i;
+        }
+      }
+      report(worst, max_move_);
+      throw unstable_error("coupling: grain " + std::to_string(worst) + " moved " +
+                           fmt(std::round(max_move_ * 1000) / 1000) + " lattice cells in one LBM step (step " +
+                           std::to_string(steps_) + "); the moving-boundary scheme needs < 0.5");
+    }
     // 4. solid map at the new positions
     place_discs();
     ++steps_;
   }
+}
+
+void Coupled::record() {
+  const std::size_t n = dem::size(state_);
+  constexpr std::size_t W = 10;
+  if (ring_.size() != std::size_t(kHistory) * W * n) {
+    ring_.assign(std::size_t(kHistory) * W * n, 0.0);
+    ring_step_.assign(kHistory, -1);
+    recorded_ = 0;
+  }
+  const std::size_t slot = std::size_t(recorded_ % kHistory);
+  const double buoy = model_.fluid_density_si > 0 ? 1.0 - model_.fluid_density_si / model_.material.density_si : 1.0;
+  double* r = ring_.data() + slot * W * n;
+  for (std::size_t i = 0; i < n; ++i, r += W) {
+    const double wx = state_.mass[i] * model_.gx_si * buoy, wy = state_.mass[i] * model_.gy_si * buoy;
+    r[0] = state_.x[i];
+    r[1] = state_.y[i];
+    r[2] = state_.vx[i];
+    r[3] = state_.vy[i];
+    r[4] = state_.fx_ext[i];
+    r[5] = state_.fy_ext[i];
+    // the total of the last substep less what is not contact
+    r[6] = state_.fx[i] - wx - state_.fx_ext[i];
+    r[7] = state_.fy[i] - wy - state_.fy_ext[i];
+    r[8] = wx;
+    r[9] = wy;
+  }
+  ring_step_[slot] = steps_;
+  ++recorded_;
+}
+
+void Coupled::report(std::size_t grain, double cells) {
+  const std::size_t n = dem::size(state_);
+  constexpr std::size_t W = 10;
+  Instability& in = instability_;
+  in = Instability{};
+  in.grain = int(grain);
+  in.step = steps_;
+  in.cells = cells;
+  in.x = state_.x[grain];
+  in.y = state_.y[grain];
+  in.radius = state_.radius[grain];
+  double r_max = 0;
+  for (double r : state_.radius) r_max = std::max(r_max, r);
+  std::vector<int> who{int(grain)};
+  for (std::size_t j = 0; j < n; ++j) {
+    const double gap = std::hypot(state_.x[j] - in.x, state_.y[j] - in.y) - state_.radius[j] - in.radius;
+    if (j != grain && gap < 2 * r_max) {
+      in.neighbours.push_back(int(j));
+      who.push_back(int(j));
+    }
+  }
+  const long kept = std::min<long>(recorded_, kHistory);
+  for (const int g : who)
+    for (long k = recorded_ - kept; k < recorded_; ++k) {
+      const std::size_t slot = std::size_t(k % kHistory);
+      const double* r = ring_.data() + (slot * n + std::size_t(g)) * W;
+      in.history.push_back({ring_step_[slot], g, r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9]});
+    }
 }
 
 void Coupled::place_discs() {

@@ -39,6 +39,28 @@ struct Params {
 // DEM substeps per LBM step so that the DEM step stays at or below dt_dem_max.
 int substeps(double dt_lbm_si, double dt_dem_max_si);
 
+// One grain at the end of one LBM step, SI: where it was, how fast, and the forces on it by
+// kind (the hydrodynamic force held over the step's substeps; the contact force and the
+// submerged weight of the step's last substep).
+struct GrainRecord {
+  long step = 0;  // coupled steps since the start (settling included)
+  int grain = -1;
+  double x = 0, y = 0, vx = 0, vy = 0;
+  double fx_hydro = 0, fy_hydro = 0, fx_contact = 0, fy_contact = 0, fx_weight = 0, fy_weight = 0;
+};
+
+// What the coupling saw when a grain moved too far in one LBM step: the grain, how far, and
+// the last Coupled::kHistory steps of it and of the grains around it.
+struct Instability {
+  int grain = -1;
+  long step = 0;         // the coupled step that moved it
+  double cells = 0;      // how far it moved in that step, lattice cells
+  double x = 0, y = 0;   // where it got to, m
+  double radius = 0;     // m
+  std::vector<int> neighbours;        // grains whose surfaces are within 2 r_max of its surface
+  std::vector<GrainRecord> history;   // by grain (the failing one first), then by step
+};
+
 class Coupled {
  public:
   // The DEM model's dt must be dt_lbm / substeps; the grains are put into the fluid at once.
@@ -51,6 +73,10 @@ class Coupled {
   long steps() const { return steps_; }
   // largest grain displacement during the last LBM step, in lattice cells
   double max_displacement_cells() const { return max_move_; }
+  // steps of every grain kept for an Instability report (the cost: 10 doubles a grain a step)
+  static constexpr int kHistory = 64;
+  // after step() threw (a grain moved half a cell or more in one step): what it saw
+  const Instability& instability() const { return instability_; }
   // the coupling's own state (step count, forces of the previous step) into `a` under
   // `prefix`; the fluid and the grains save themselves
   void save(Archive& a, const std::string& prefix) const;
@@ -62,6 +88,8 @@ class Coupled {
  private:
   void place_discs();
   void take_forces();
+  void record();  // this step's GrainRecords into the ring of the last kHistory steps
+  void report(std::size_t grain, double cells);  // fill instability_
 
   lbm::Fluid& fluid_;
   const dem::Model& model_;
@@ -72,6 +100,12 @@ class Coupled {
   double max_move_ = 0;
   std::vector<lbm::Disc> discs_;
   std::vector<lbm::DiscForce> prev_;  // forces of the previous step
+  // the last kHistory steps of every grain: slot k % kHistory holds step k, 10 doubles a
+  // grain (x, y, vx, vy, hydrodynamic, contact and weight force)
+  std::vector<double> ring_;
+  std::vector<long> ring_step_;
+  long recorded_ = 0;
+  Instability instability_;
 };
 
 }  // namespace runout::coupling

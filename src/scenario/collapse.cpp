@@ -70,6 +70,12 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
   // grains only, in a window of 3 L_i x 2 H_i
   Observer obs(c, dep, model, res, hooks.frames, false);
+  obs.set_row_sink(hooks.series_row);
+  LastGood good(c);
+  const auto save_state = [&](Archive& a) {
+    dem::save(s, a, "grains/");
+    obs.save(a);
+  };
   const snapshot::Extent window{0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
   if (hooks.resume) {
     // continue where the checkpoint left off
@@ -85,28 +91,30 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
     obs.sample(s, s.t_si);
     obs.frame(s, s.t_si, res.steps, window);
   }
-  double next_report = std::floor(s.t_si / res.tau_c * 2 + 1) / 2;
-  while (s.t_si < t_end - 0.5 * model.dt_si) {
-    const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
-    dem::step(model, s, n);
-    res.steps += n;
-    obs.sample(s, s.t_si);
-    obs.frame(s, s.t_si, res.steps, window);
-    check_grains(s, res.steps, s.t_si / res.tau_c);
-    if (progress && s.t_si / res.tau_c >= next_report) {
-      progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
-               fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");
-      next_report += 0.5;
+  try {
+    double next_report = std::floor(s.t_si / res.tau_c * 2 + 1) / 2;
+    while (s.t_si < t_end - 0.5 * model.dt_si) {
+      const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
+      dem::step(model, s, n);
+      res.steps += n;
+      obs.sample(s, s.t_si);
+      obs.frame(s, s.t_si, res.steps, window);
+      check_grains(s, res.steps, s.t_si / res.tau_c);
+      if (progress && s.t_si / res.tau_c >= next_report) {
+        progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
+                 fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");
+        next_report += 0.5;
+      }
+      if (obs.at_rest(s.t_si)) {
+        res.at_rest = true;
+        break;
+      }
+      good.offer(s.t_si / res.tau_c, res, save_state);
+      if (checkpoint_point(hooks, res, save_state)) break;
     }
-    if (obs.at_rest(s.t_si)) {
-      res.at_rest = true;
-      break;
-    }
-    if (checkpoint_point(hooks, res, [&](Archive& a) {
-          dem::save(s, a, "grains/");
-          obs.save(a);
-        }))
-      break;
+  } catch (const Error& e) {
+    if (e.code() != Exit::unstable) throw;
+    stop_unstable(hooks, good, Table{}, e.what());
   }
   res.t_end_tau_c = s.t_si / res.tau_c;
   res.final_height_si = analysis::top(s.y, s.radius);

@@ -52,6 +52,14 @@ struct RunHooks {
   std::function<void(const Archive&, const Table& series)> checkpoint;
   // asked after every series row: true when the run should save a checkpoint and stop
   std::function<bool()> stop_requested;
+  // after every series row, with the series so far (rows are only ever appended), so that
+  // a run that stops keeps what it measured
+  std::function<void(const Table& series)> series_row;
+  // the run is stopping at an instability (exit 3, `what` the message it stops with): the
+  // last good state (a checkpoint of the last series row at least run.keep_good_every tau_c
+  // back; null when none was kept), and a table of what went wrong (the failing grain and
+  // its neighbours over the last steps, when the coupling saw it)
+  std::function<void(const Archive* last_good, const Table& report, const std::string& what)> unstable;
   const Archive* resume = nullptr;                   // continue from this saved state
 };
 

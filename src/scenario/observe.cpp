@@ -74,6 +74,7 @@ void Observer::sample(dem::State& s, double t, const std::vector<double>& extra)
   row.insert(row.end(), measured.begin(), measured.end());
   res_.series.rows.push_back(std::move(row));
   res_.metrics = tracker_.metrics(at_rest(t));
+  if (row_sink_) row_sink_(res_.series);
 }
 
 std::shared_ptr<snapshot::Snapshot> Observer::snapshot_at(const dem::State& s, double t, long step) const {
@@ -120,6 +121,24 @@ void check_grains(const dem::State& s, long step, double t_tau) {
                          fmt(kMaxOverlap * 100) + " %) at " + at(o.i) + ", step " + std::to_string(step) + ", t = " +
                          fmt(t_tau) + " tau_c: the contacts are too soft for the load (grains.stiffness) or the time "
                          "step too long (grains.steps_per_contact)");
+}
+
+void LastGood::offer(double t_tau, const CollapseResult& res, const std::function<void(Archive&)>& fill) {
+  if (every_ <= 0 || (has_ && t_tau - t_ < every_ - 1e-9)) return;
+  Archive a;
+  a.put_int("run/steps", res.steps);
+  a.put_int("run/fluid_steps", res.fluid_steps);
+  a.put_int("run/grains", res.grains);
+  fill(a);
+  a_ = Archive{};  // (one copy of the distributions at a time)
+  a_ = a.owned();
+  t_ = t_tau;
+  has_ = true;
+}
+
+void stop_unstable(const RunHooks& hooks, const LastGood& good, const Table& report, const std::string& what) {
+  if (hooks.unstable) hooks.unstable(good.get(), report, what);
+  throw unstable_error(what);
 }
 
 bool checkpoint_point(const RunHooks& hooks, CollapseResult& res, const std::function<void(Archive&)>& fill) {

@@ -34,6 +34,8 @@ class Observer {
   void sample(dem::State& s, double t, const std::vector<double>& extra = {});
   // how to fill the fluid fields of the samples the tracker wants them for (submerged)
   void set_fields(std::function<void(snapshot::FieldGrid&)> fields) { fields_ = std::move(fields); }
+  // handed the series after each row (RunHooks::series_row)
+  void set_row_sink(std::function<void(const Table&)> sink) { row_sink_ = std::move(sink); }
   // the measurements so far (its state is plain data, for checkpoints)
   analysis::Tracker& tracker() { return tracker_; }
   // after 1 tau_c: the main mass's mean kinetic energy per grain below run.rest_ke m g d
@@ -62,6 +64,7 @@ class Observer {
   std::vector<int> sizes_;
   analysis::Tracker tracker_;
   std::function<void(snapshot::FieldGrid&)> fields_;
+  std::function<void(const Table&)> row_sink_;
 
   // a snapshot of the grains and the run's numbers at time t (no fields, no domain)
   std::shared_ptr<snapshot::Snapshot> snapshot_at(const dem::State& s, double t, long step) const;
@@ -76,6 +79,29 @@ inline constexpr double kMaxLatticeVelocity = 0.4;
 // After a series row: exit 3 (runout::unstable_error) naming the step, the time, what blew
 // up and where, when a grain is not finite or two overlap past kMaxOverlap.
 void check_grains(const dem::State& s, long step, double t_tau);
+
+// The last good state of a run, kept in memory for a diagnostic checkpoint should the run go
+// unstable: after a series row whose checks passed, a copy (the distributions too) every
+// run.keep_good_every tau_c (0: none; the copy of a float lattice at 4000 x 1000 costs about
+// 0.2 % of the steps between two copies at 0.1 tau_c).
+class LastGood {
+ public:
+  explicit LastGood(const Config& c) : every_(c.run.keep_good_every) {}
+  // after a row at time t_tau (tau_c) whose checks passed: a copy of the state when due
+  void offer(double t_tau, const CollapseResult& res, const std::function<void(Archive&)>& fill);
+  const Archive* get() const { return has_ ? &a_ : nullptr; }
+  double t_tau() const { return t_; }
+
+ private:
+  double every_, t_ = 0;
+  bool has_ = false;
+  Archive a_;
+};
+
+// Stop the run at an instability: hand hooks.unstable the last good state and the report
+// (when it wants them), then throw runout::unstable_error(what).
+[[noreturn]] void stop_unstable(const RunHooks& hooks, const LastGood& good, const Table& report,
+                                const std::string& what);
 
 // After a series row: a checkpoint (filled by `fill`) when the hooks say one is due or the
 // run is asked to stop. Returns true when the run should stop now (res.interrupted is set).

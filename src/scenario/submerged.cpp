@@ -208,76 +208,108 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   if (progress) progress(res.notes.back());
 
   Observer obs(c, dep, model, res, hooks.frames, true, {"mass_corrected"});
+  obs.set_row_sink(hooks.series_row);
+  LastGood good(c);
   double t0 = 0;
   long done = 0;
-  if (hooks.resume) {
-    // continue where the checkpoint left off (settled, gate gone)
-    const Archive& a = *hooks.resume;
-    if (a.get_int("run/grains") != res.grains || !a.has("fluid/f"))
-      throw io_error("checkpoint: it holds another run (a dry one, or other grains)");
-    fluid->load(a, "fluid/");
-    dem::load(s, a, "grains/");
-    coupled.load(a, "coupling/");
-    obs.load(a);
-    t0 = a.get_double("run/t0");
-    mass0 = a.get_double("run/mass0");
-    done = long(a.get_int("run/fluid_steps"));
-    res.steps = long(a.get_int("run/steps"));
-    res.resumed = true;
-    if (progress) progress("resumed at t = " + fmt(std::round((s.t_si - t0) / tau_c * 100) / 100) + " tau_c");
-  } else {
-    // settle with the gate in place (the grains now carry their submerged weight)
-    const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
-    coupled.step(settle);
-    dem::set_wall_active(model, s, "gate", false);
-    t0 = s.t_si;
-  }
+  const auto save_state = [&](Archive& a) {
+    fluid->save(a, "fluid/");
+    dem::save(s, a, "grains/");
+    coupled.save(a, "coupling/");
+    obs.save(a);
+    a.put("run/t0", t0);
+    a.put("run/mass0", mass0);
+  };
+  try {
+    if (hooks.resume) {
+      // continue where the checkpoint left off (settled, gate gone)
+      const Archive& a = *hooks.resume;
+      if (a.get_int("run/grains") != res.grains || !a.has("fluid/f"))
+        throw io_error("checkpoint: it holds another run (a dry one, or other grains)");
+      fluid->load(a, "fluid/");
+      dem::load(s, a, "grains/");
+      coupled.load(a, "coupling/");
+      obs.load(a);
+      t0 = a.get_double("run/t0");
+      mass0 = a.get_double("run/mass0");
+      done = long(a.get_int("run/fluid_steps"));
+      res.steps = long(a.get_int("run/steps"));
+      res.resumed = true;
+      if (progress) progress("resumed at t = " + fmt(std::round((s.t_si - t0) / tau_c * 100) / 100) + " tau_c");
+    } else {
+      // settle with the gate in place (the grains now carry their submerged weight)
+      const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
+      coupled.step(settle);
+      dem::set_wall_active(model, s, "gate", false);
+      t0 = s.t_si;
+    }
 
-  const snapshot::Extent window{0.0, 0.0, fd.length_si, fd.height_si};
-  // the fluid fields of the snapshots: at most ~2000 nodes across
-  const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
-  const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
-  obs.set_fields(fields);
-  if (!hooks.resume) {
-    obs.sample(s, 0.0, {0.0});
-    obs.frame(s, 0.0, 0, window, fields);
-  }
-  const auto wall0 = std::chrono::steady_clock::now();
-  const long done0 = done;
-  double next_report = std::floor((s.t_si - t0) / tau_c * 2 + 1) / 2;
-  while (done < total && (c.run.max_steps == 0 || done < c.run.max_steps)) {
-    const long n = std::min(per_row, total - done);
-    coupled.step(n);
-    done += n;
-    res.steps += n * fd.substeps;
-    const double t = s.t_si - t0;
-    obs.sample(s, t, {fluid->mass_corrected() / mass0});
-    obs.frame(s, t, done, window, fields);
-    check_fluid(*fluid, fd.units.dx, done, t / tau_c, {fd.units.u_expected, c.fluid.tau, c.fluid.smagorinsky});
-    check_grains(s, done, t / tau_c);
-    if (progress && t / tau_c >= next_report) {
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      const double mlups = double(fd.nx) * fd.ny * (done - done0) / wall / 1e6;
-      progress("submerged collapse: t = " + fmt(std::round(t / tau_c * 100) / 100) + " tau_c, runout " +
-               fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
-               fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
-               fmt(std::round(wall / double(done - done0) * (total - done))) + " s");
-      next_report += 0.5;
+    const snapshot::Extent window{0.0, 0.0, fd.length_si, fd.height_si};
+    // the fluid fields of the snapshots: at most ~2000 nodes across
+    const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
+    const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
+    obs.set_fields(fields);
+    if (!hooks.resume) {
+      obs.sample(s, 0.0, {0.0});
+      obs.frame(s, 0.0, 0, window, fields);
     }
-    if (obs.at_rest(t)) {
-      res.at_rest = true;
-      break;
+    const auto wall0 = std::chrono::steady_clock::now();
+    const long done0 = done;
+    double next_report = std::floor((s.t_si - t0) / tau_c * 2 + 1) / 2;
+    while (done < total && (c.run.max_steps == 0 || done < c.run.max_steps)) {
+      const long n = std::min(per_row, total - done);
+      coupled.step(n);
+      done += n;
+      res.steps += n * fd.substeps;
+      const double t = s.t_si - t0;
+      obs.sample(s, t, {fluid->mass_corrected() / mass0});
+      obs.frame(s, t, done, window, fields);
+      check_fluid(*fluid, fd.units.dx, done, t / tau_c, {fd.units.u_expected, c.fluid.tau, c.fluid.smagorinsky});
+      check_grains(s, done, t / tau_c);
+      if (progress && t / tau_c >= next_report) {
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        const double mlups = double(fd.nx) * fd.ny * (done - done0) / wall / 1e6;
+        progress("submerged collapse: t = " + fmt(std::round(t / tau_c * 100) / 100) + " tau_c, runout " +
+                 fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
+                 fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
+                 fmt(std::round(wall / double(done - done0) * (total - done))) + " s");
+        next_report += 0.5;
+      }
+      if (obs.at_rest(t)) {
+        res.at_rest = true;
+        break;
+      }
+      res.fluid_steps = done;
+      good.offer(t / tau_c, res, save_state);
+      if (checkpoint_point(hooks, res, save_state)) break;
     }
-    res.fluid_steps = done;
-    if (checkpoint_point(hooks, res, [&](Archive& a) {
-          fluid->save(a, "fluid/");
-          dem::save(s, a, "grains/");
-          coupled.save(a, "coupling/");
-          obs.save(a);
-          a.put("run/t0", t0);
-          a.put("run/mass0", mass0);
-        }))
-      break;
+  } catch (const Error& e) {
+    if (e.code() != Exit::unstable) throw;
+    const double t_tau = (s.t_si - t0) / tau_c;
+    const coupling::Instability& in = coupled.instability();
+    Table report;
+    report.file = "instability.csv";
+    std::string what = e.what();
+    if (in.grain >= 0 && in.step == coupled.steps()) {
+      // the grain that moved too far: where, when, how fast, and its last steps
+      const double L = dep.length_si, dt = fd.units.dt;
+      const double speed = in.cells * fd.units.dx / dt, limit = 0.5 * fd.units.dx / dt;
+      what = "coupling: grain " + std::to_string(in.grain) + " (r = " + fmt(std::round(in.radius * 1e6) / 1e3) +
+             " mm) moved " + fmt(std::round(in.cells * 1000) / 1000) + " lattice cells in one LBM step (" +
+             fmt(std::round(speed * 100) / 100) + " m/s; the moving-boundary scheme needs < 0.5, " +
+             fmt(std::round(limit * 100) / 100) + " m/s here) at t = " + fmt(std::round(t_tau * 1000) / 1000) +
+             " tau_c (coupled step " + std::to_string(in.step) + "), at x = " + fmt(std::round(in.x * 1e5) / 1e5) +
+             " m = " + fmt(std::round(in.x / L * 1000) / 1000) + " L_i, y = " + fmt(std::round(in.y * 1e5) / 1e5) +
+             " m = " + fmt(std::round(in.y / L * 1000) / 1000) + " L_i; the report has its last " +
+             std::to_string(coupling::Coupled::kHistory) + " steps and those of its " +
+             std::to_string(in.neighbours.size()) + " neighbours, forces by kind";
+      report.columns = {"step", "t_over_tau_c", "grain", "x", "y", "vx", "vy", "fx_hydro", "fy_hydro",
+                        "fx_contact", "fy_contact", "fx_weight", "fy_weight"};
+      for (const auto& r : in.history)
+        report.rows.push_back({double(r.step), t_tau - double(in.step - r.step) * dt / tau_c, double(r.grain), r.x, r.y,
+                               r.vx, r.vy, r.fx_hydro, r.fy_hydro, r.fx_contact, r.fy_contact, r.fx_weight, r.fy_weight});
+    }
+    stop_unstable(hooks, good, report, what);
   }
   res.fluid_steps = done;
   res.t_end_tau_c = (s.t_si - t0) / tau_c;

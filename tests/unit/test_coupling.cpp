@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/error.hpp"
 #include "core/units.hpp"
 #include "coupling/coupled.hpp"
 #include "dem/dem.hpp"
@@ -93,4 +94,39 @@ TEST(Coupling, ManyGrainsSettleWithBoundedMassDriftAndDeterministically) {
   EXPECT_LT(ymax, 8.5e-3);           // everything has come down
   EXPECT_EQ(std::get<2>(run(1)), hash);
   EXPECT_EQ(std::get<2>(run(2)), std::get<2>(run(2)));
+}
+
+TEST(Coupling, AGrainMovingHalfACellInOneStepStopsTheRunWithItsRecord) {
+  // three grains at rest; the middle one is given 0.8 cells a step (2.4 m/s at this tau), as
+  // the paper's case saw after its fluid blew up
+  Box box(12e-3, 8e-3, {3e-3, 6e-3, 9.5e-3}, {4e-3, 4e-3, 4e-3}, {0.8e-3, 0.8e-3, 0.6e-3});
+  box.coupled->step(5);
+  const double dx = box.units.dx, dt = box.units.dt;
+  box.state.vx[1] = 0.8 * dx / dt;
+  try {
+    box.coupled->step(3);
+    FAIL() << "no stop";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::unstable);
+    EXPECT_NE(std::string(e.what()).find("grain 1 moved"), std::string::npos) << e.what();
+  }
+  const coupling::Instability& in = box.coupled->instability();
+  EXPECT_EQ(in.grain, 1);
+  EXPECT_EQ(in.step, box.coupled->steps());
+  EXPECT_GT(in.cells, 0.5);
+  EXPECT_NEAR(in.x, box.state.x[1], 1e-12);
+  EXPECT_DOUBLE_EQ(in.radius, 0.8e-3);
+  // its neighbours: the grain 3 mm to the left (gap 1.4 mm < 2 r_max) only
+  ASSERT_EQ(in.neighbours, std::vector<int>({0}));
+  // the 6 steps so far, the failing grain's first, oldest first, its last step the stop
+  ASSERT_EQ(in.history.size(), 12u);
+  EXPECT_EQ(in.history[0].grain, 1);
+  EXPECT_EQ(in.history[5].step, in.step);
+  EXPECT_EQ(in.history[5].x, in.x);
+  EXPECT_GT(in.history[5].vx, 2.0);
+  EXPECT_EQ(in.history[6].grain, 0);
+  // the submerged weight, held over the steps
+  const double m = 2650.0 * M_PI * 0.8e-3 * 0.8e-3;
+  EXPECT_NEAR(in.history[0].fy_weight, -m * 9.81 * (1 - 1000.0 / 2650.0), 1e-12);
+  EXPECT_EQ(in.history[0].fx_contact, 0.0);  // apart: no contact
 }
