@@ -121,7 +121,8 @@ runout_validation(dem_collision dem-collision --threads 1)
 runout_validation(dem_collision_e09 dem-collision --set grains.restitution=0.9 --threads 1)
 runout_validation(dem_energy dem-energy --threads 1)
 runout_validation(dem_incline dem-incline --threads 1)
-runout_validation(deposition deposition --set column.length=0.06 --set column.height=0.012 --set setup.cache=false --threads 1)
+# ~2300 grains: the packing of a 350-grain column moves by +-0.02 from one seed to the next
+runout_validation(deposition deposition --set column.length=0.15 --set column.height=0.03 --set setup.cache=false --threads 1)
 runout_validation(dem_determinism_1 dem-determinism --threads 1)
 runout_validation(dem_determinism_2 dem-determinism --threads 2)
 # the two-thread case waits at barriers: sleep there rather than spin, so a busy machine

@@ -29,7 +29,8 @@ inline double onset_share(double delta, double vn, double dt) {
 // the share of the dashpot of a pair that does not overlap yet (or no longer), within half a
 // step of touching; returns the normal force on i along -n (only the dashpot acts)
 inline double gap_dashpot(double gap_delta, double vn, double cn, double dt) {
-  return cn * vn * onset_share(gap_delta, vn, dt);
+  const double f = cn * vn * onset_share(gap_delta, vn, dt);
+  return f > 0 ? f : 0.0;  // never pulls
 }
 
 // the contact law for one contact; n points from grain i to the other body, delta > 0 is the
@@ -47,8 +48,9 @@ inline ContactForce contact_law(double delta, double vn, double vt, double w_rel
                                 double& roll) {
   ContactForce f;
   // normal: spring + dashpot (Cundall & Strack 1979; Luding 2008)
-  f.fn = kn * delta + cn * vn * onset_share(delta, vn, dt);
-  const double fn_pos = f.fn > 0 ? f.fn : 0.0;
+  const double fn_raw = kn * delta + cn * vn * onset_share(delta, vn, dt);
+  const double fn_pos = fn_raw > 0 ? fn_raw : 0.0;
+  f.fn = fn_pos;  // the normal force never pulls
   // tangential: history spring capped at the Coulomb limit (Cundall & Strack 1979)
   const double x = xi + vt * dt;
   const double ft = -kt * x;
@@ -115,7 +117,8 @@ inline void pair_block(const double* __restrict H, const int* __restrict pi, con
     const double share = delta >= 0.5 * avn ? 1.0 : (avn <= 0.0 ? 0.0 : shc);
     const double dash = cn[p] * vn * share;
     const double fn_t = kn * delta + dash;
-    const double fn = touch ? fn_t : (near ? dash : 0.0);
+    const double fn_any = touch ? fn_t : (near ? dash : 0.0);
+    const double fn = fn_any > 0 ? fn_any : 0.0;  // never pulls
     // tangential history spring, capped (touching only)
     const double fn_pos = fn_t > 0 ? fn_t : 0.0;
     const double vt = -rvx * ny + rvy * nx + (wi * ri + wj * rj);
@@ -187,7 +190,7 @@ inline void pair_common(const double* __restrict H, const int* __restrict pi, co
     const bool fx_ = (touch & !full) | (!touch & near);
     const double dash = cn[p] * vn;  // share 1
     const double fn_t = kn * delta + dash;
-    const double fn = touch ? fn_t : 0.0;
+    const double fn = touch && fn_t > 0 ? fn_t : 0.0;  // never pulls
     // tangential history spring, capped
     const double fn_pos = fn_t > 0 ? fn_t : 0.0;
     const double vt = -rvx * ny + rvy * nx + (wi * ri + wj * rj);

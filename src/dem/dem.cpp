@@ -11,15 +11,52 @@
 
 namespace runout::dem {
 
+namespace {
+// A head-on contact of the linear spring-dashpot whose normal force never pulls, for damping
+// ratio z (Schwager & Poschel, Granular Matter 9 (2007) 465): the force k d + c d' reaches zero
+// at t_f, before the overlap does, and the pair leaves with e v0. In units of 1/w0:
+// z < 1: s = sqrt(1 - z^2), w0 t_f = atan2(2 z s, 2 z^2 - 1) / s, e = exp(-z w0 t_f);
+// z > 1: q = sqrt(z^2 - 1), w0 t_f = ln((2 z^2 - 1 + 2 z q) / (2 z^2 - 1 - 2 z q)) / (2 q),
+//        e = -(r+ e^(r+ t_f) - r- e^(r- t_f)) / (2 q), r+- = -z +- q;
+// z = 1: w0 t_f = 2, e = e^-2.
+struct Clipped {
+  double tf;  // force duration, 1/w0
+  double e;   // restitution
+};
+Clipped clipped(double z) {
+  if (std::abs(z - 1.0) < 1e-9) return {2.0, std::exp(-2.0)};
+  if (z < 1.0) {
+    const double s = std::sqrt(1.0 - z * z), tf = std::atan2(2 * z * s, 2 * z * z - 1) / s;
+    return {tf, std::exp(-z * tf)};
+  }
+  const double q = std::sqrt(z * z - 1.0), a = 2 * z * z - 1;
+  const double tf = std::log((a + 2 * z * q) / (a - 2 * z * q)) / (2 * q);
+  const double rp = -z + q, rm = -z - q;
+  return {tf, -(rp * std::exp(rp * tf) - rm * std::exp(rm * tf)) / (2 * q)};
+}
+}  // namespace
+
 double damping_ratio(double e) {
-  const double l = std::log(e);
-  return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  if (e >= 1.0) return 0.0;
+  // e falls monotonically from 1 (z = 0) towards 0 (z -> infinity): bisection
+  double lo = 0.0, hi = 1.0;
+  while (clipped(hi).e > e) hi *= 2;
+  for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (clipped(mid).e > e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 double contact_time(const Material& m, double m_eff_si) {
   const double w0 = std::sqrt(m.kn_si / m_eff_si);
+  return clipped(damping_ratio(m.restitution)).tf / w0;
+}
+
+double overlap_time(const Material& m, double m_eff_si) {
+  const double w0 = std::sqrt(m.kn_si / m_eff_si);
   const double z = damping_ratio(m.restitution);
-  return std::numbers::pi / (w0 * std::sqrt(1.0 - z * z));
+  return (clipped(z).tf + 2 * z) / w0;
 }
 
 double disc_mass(double density_si, double r_si) { return density_si * std::numbers::pi * r_si * r_si; }
@@ -195,7 +232,7 @@ std::vector<double> wall_normal_forces(const Model& model, const State& s, const
       if (d >= s.radius[i] || d == 0.0) continue;
       const double vn = (s.vx[i] * dx + s.vy[i] * dy) / d;
       const double cn = 2.0 * model.zeta * std::sqrt(s.mass[i] * kn);
-      out[i] += kn * (s.radius[i] - d) + cn * vn;
+      out[i] += std::max(0.0, kn * (s.radius[i] - d) + cn * vn);  // never pulls
     }
   }
   return out;

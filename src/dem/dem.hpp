@@ -4,20 +4,21 @@
 // contact table, time); the stepping function is `step(const Model&, State&, n)`.
 //
 // Contact law (grain-grain and grain-wall alike):
-//  - normal: linear spring k_n with a viscous dashpot c_n = 2 zeta sqrt(m* k_n), where
-//    zeta = -ln e / sqrt(pi^2 + ln^2 e) and m* = m_i m_j / (m_i + m_j) (m* = m_i for a wall),
-//    so every pair rebounds with the restitution e whatever its sizes
-//    (Cundall & Strack 1979, Geotechnique 29; Luding 2008, Granular Matter 10, eq. for the
-//    linear spring-dashpot; Schafer, Dippel & Wolf 1996, J. Phys. I France 6);
+//  - normal: linear spring k_n with a viscous dashpot c_n = 2 zeta sqrt(m* k_n),
+//    m* = m_i m_j / (m_i + m_j) (m* = m_i for a wall), and the force never pulls:
+//    F_n = max(0, k_n delta + c_n delta') (Cundall & Strack 1979, Geotechnique 29; Luding 2008,
+//    Granular Matter 10). Without the clip the dashpot pulls a separating pair together (an
+//    artificial cohesion, ~0.3 N/m at 1 cm/s for the smallest pair, more than the contact
+//    forces in a column's top layers). With it the contact ends where the force reaches zero,
+//    before the overlap does, and the restitution of the same dashpot is higher; zeta is
+//    solved from e for the clipped law (Schwager & Poschel 2007, Granular Matter 9, 465), so
+//    every pair still rebounds head-on with the restitution e whatever its sizes;
 //  - tangential: history (elastic) spring k_t = kt_ratio k_n on the accumulated tangential
 //    displacement, truncated at the Coulomb limit mu |F_n| with mu = tan(friction angle)
 //    (Cundall & Strack 1979; Luding 2008, sec. 2.2.3);
 //  - optional rolling resistance: elastic-plastic rolling spring k_r = 2.25 k_n mu_r^2 R^2
 //    capped at mu_r R |F_n|, R = r_i r_j / (r_i + r_j) (Ai, Chen, Rotter & Ooi 2011,
 //    Powder Technology 206, model "C" without its viscous part).
-// The normal force is not clipped at zero, so the contact ends when the overlap vanishes and
-// the restitution and contact duration are exactly those of the damped oscillator
-// (REFERENCES.md): t_c = pi / (w0 sqrt(1 - zeta^2)), w0 = sqrt(k_n / m*).
 //
 // Integration: velocity Verlet (kick-drift-force-kick); the velocity-dependent parts (dashpot,
 // tangential and rolling spring increments) see the velocity predicted at the end of the step,
@@ -71,10 +72,14 @@ struct Model {
   double kt_si = 0.0;                 // tangential spring, N/m
 };
 
-// Damping ratio of the linear spring-dashpot for a restitution e (Luding 2008).
+// Damping ratio of the non-pulling linear spring-dashpot for a head-on restitution e
+// (Schwager & Poschel 2007; zeta < 1 for e > e^-2 = 0.135).
 double damping_ratio(double restitution);
-// Contact duration t_c = pi / (w0 sqrt(1 - zeta^2)) of a pair of effective mass m* (kg/m).
+// Duration t_c of the force of a head-on contact of a pair of effective mass m* (kg/m):
+// w0 t_c = atan2(2 zeta s, 2 zeta^2 - 1) / s, s = sqrt(1 - zeta^2), w0 = sqrt(k_n / m*).
 double contact_time(const Material& m, double m_eff_si);
+// How long the two overlap: t_c, then the pair separates freely for 2 zeta / w0.
+double overlap_time(const Material& m, double m_eff_si);
 // Disc mass per unit depth, kg/m.
 double disc_mass(double density_si, double r_si);
 // Time step t_c / steps_per_contact, t_c of the lightest pair (two discs of radius r_min).

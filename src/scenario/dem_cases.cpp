@@ -63,7 +63,7 @@ Collision collide(const Config& c, double r1, double r2) {
   out.contact_time = t_stop - t_start;
   const double m1 = dem::disc_mass(mat.density_si, r1);
   const double m_eff = r2 > 0 ? m1 * dem::disc_mass(mat.density_si, r2) / (m1 + dem::disc_mass(mat.density_si, r2)) : m1;
-  out.expected_time = dem::contact_time(mat, m_eff);
+  out.expected_time = dem::overlap_time(mat, m_eff);  // the overlap outlasts the force by 2 zeta / w0
   return out;
 }
 
@@ -92,7 +92,11 @@ CaseResult run_dem_collision(const Config& c, const ProgressFn&) {
   }
   r.tables.push_back(t);
   r.notes.push_back("e = " + fmt(e) + ", dt = t_c / " + std::to_string(c.grains.steps_per_contact) +
-                    " of the lightest pair; tolerance 1 % on restitution and contact time");
+                    " of the lightest pair; the normal force never pulls (the dashpot's zeta = " +
+                    fmt(std::round(dem::damping_ratio(e) * 1e4) / 1e4) + " solved for it, against " +
+                    fmt(std::round(-std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(e) * std::log(e)) * 1e4) / 1e4) +
+                    " for the law that pulls); the contact time is the overlap's; tolerance 1 % on restitution and "
+                    "contact time");
   return r;
 }
 

@@ -19,13 +19,38 @@ dem::Model model_of(const dem::Material& mat, std::vector<dem::Wall> walls = {},
 }
 }  // namespace
 
-TEST(Dem, DampingRatioMatchesTheRestitutionFormula) {
-  // e = exp(-pi zeta / sqrt(1 - zeta^2))
-  for (double e : {0.1, 0.26, 0.5, 0.9}) {
-    const double z = dem::damping_ratio(e);
-    EXPECT_NEAR(std::exp(-std::numbers::pi * z / std::sqrt(1 - z * z)), e, 1e-12);
+TEST(Dem, DampingRatioMatchesTheRestitutionOfTheNonPullingLaw) {
+  // the force k d + c d' of a head-on contact reaches zero at w t_f = pi - atan(2 zeta w /
+  // (w^2 - zeta^2 w0^2)) (underdamped, zeta < 1/sqrt 2), and e = exp(-zeta w0 t_f)
+  // (Schwager & Poschel 2007); with no clip e would be exp(-pi zeta / sqrt(1 - zeta^2))
+  for (double e : {0.26, 0.5, 0.9}) {
+    const double z = dem::damping_ratio(e), s = std::sqrt(1 - z * z);
+    ASSERT_LT(z, std::sqrt(0.5));
+    const double wtf = std::numbers::pi - std::atan(2 * z * s / (s * s - z * z));
+    EXPECT_NEAR(std::exp(-z * wtf / s), e, 1e-12) << e;
+    EXPECT_GT(z, -std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(e) * std::log(e)));
   }
   EXPECT_DOUBLE_EQ(dem::damping_ratio(1.0), 0.0);
+  // the critical case: e = e^-2 exactly
+  EXPECT_NEAR(dem::damping_ratio(std::exp(-2.0)), 1.0, 1e-9);
+}
+
+TEST(Dem, TheNormalForceNeverPulls) {
+  // two discs barely overlapping (0.1 um) and separating at 1 cm/s: the spring gives
+  // 0.16 N/m, the dashpot 0.5 N/m against it; the law that pulls would slow them down
+  const dem::Material mat;  // e = 0.26
+  const dem::Model model = model_of(mat);
+  const double r = 0.5e-3, delta = 1e-7;
+  dem::State s = dem::make_state(model, {0.0, 2 * r - delta}, {0.0, 0.0}, {r, r});
+  s.vx = {-0.005, 0.005};
+  dem::step(model, s, 1);
+  EXPECT_LE(s.vx[0], -0.005);
+  EXPECT_GE(s.vx[1], 0.005);
+  // a disc leaving a wall the same way
+  dem::State w = dem::make_state(model_of(mat, {{0.0, -1.0, 0.0, 1.0, "wall"}}), {r - delta}, {0.0}, {r});
+  w.vx = {0.01};
+  dem::step(model_of(mat, {{0.0, -1.0, 0.0, 1.0, "wall"}}), w, 1);
+  EXPECT_GE(w.vx[0], 0.01);
 }
 
 TEST(Dem, DiscMassAndInertiaPerUnitDepth) {
