@@ -299,6 +299,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
                       {"tau_c", r.tau_c},
                       {"t_end_tau_c", r.t_end_tau_c},
                       {"at_rest", r.at_rest},
+                      {"at_rest_t_tc", r.at_rest ? nlohmann::json(r.at_rest_t_tc) : nlohmann::json(nullptr)},
                       {"grains", r.grains},
                       {"packing_fraction", r.packing},
                       {"deposit_top", r.deposit_top_si},
@@ -321,7 +322,8 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
   std::printf("collapse: %ld grains, (L_f - L_i)/L_i = %.4f (a = %.3f: %.2f a) at t = %.2f tau_c%s in %.1f s; run directory %s "
               "(config.toml, series.csv, summary.json%s)\n",
               r.grains, r.final_runout_normalized, r.height_si / r.length_si,
-              r.final_runout_normalized / (r.height_si / r.length_si), r.t_end_tau_c, r.at_rest ? " (at rest)" : "",
+              r.final_runout_normalized / (r.height_si / r.length_si), r.t_end_tau_c,
+              r.at_rest ? " (at rest)" : " (still moving at run.t_end: not a final runout; a longer run.t_end lets it come to rest)",
               wall, out.c_str(), h5 ? ", run.h5, run.xdmf" : "");
   return 0;
 }

@@ -28,7 +28,9 @@ struct GrainsConfig {
   double tangential_ratio = 2.0 / 7.0;  // k_t / k_n (2/7 keeps the tangential period of discs
                                         // longer than the normal one)
   double rolling_friction = 0.0;  // rolling resistance coefficient mu_r (0: none)
-  int steps_per_contact = 40;     // DEM time step = t_c / this (t_c of the lightest pair)
+  int steps_per_contact = 28;     // DEM time step = t_c / this (t_c of the lightest pair: how
+                                  // long its force lasts, 2.34 / w0 at e = 0.26; 28 keeps the
+                                  // step of 40 per 3.42 / w0 before the force was clipped)
   double skin = 0.2;              // Verlet-list skin, fraction of r_max
 };
 

@@ -86,6 +86,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
     obs.load(a);
     res.steps = long(a.get_int("run/steps"));
     res.resumed = true;
+    good.seed(a, s.t_si / res.tau_c);
     if (progress) progress("resumed at t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c");
   } else {
     obs.sample(s, s.t_si);
@@ -107,6 +108,7 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
       }
       if (obs.at_rest(s.t_si)) {
         res.at_rest = true;
+        res.at_rest_t_tc = s.t_si / res.tau_c;
         break;
       }
       good.offer(s.t_si / res.tau_c, res, save_state);

@@ -26,6 +26,7 @@ struct CollapseResult {
   double final_height_si = 0;        // max(y + r) at the end, m
   double t_end_tau_c = 0;            // when the run stopped, tau_c
   bool at_rest = false;              // stopped by the rest criterion (not by run.t_end)
+  double at_rest_t_tc = 0;           // when it came to rest, tau_c (at_rest only)
   long grains = 0;
   long steps = 0;                    // DEM steps of the collapse
   long fluid_steps = 0;              // LBM steps of the collapse (submerged)

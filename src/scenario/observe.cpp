@@ -136,6 +136,14 @@ void LastGood::offer(double t_tau, const CollapseResult& res, const std::functio
   has_ = true;
 }
 
+void LastGood::seed(const Archive& a, double t_tau) {
+  if (every_ <= 0) return;
+  a_ = Archive{};
+  a_ = a.owned();
+  t_ = t_tau;
+  has_ = true;
+}
+
 void stop_unstable(const RunHooks& hooks, const LastGood& good, const Table& report, const std::string& what) {
   if (hooks.unstable) hooks.unstable(good.get(), report, what);
   throw unstable_error(what);

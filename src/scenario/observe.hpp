@@ -89,6 +89,8 @@ class LastGood {
   explicit LastGood(const Config& c) : every_(c.run.keep_good_every) {}
   // after a row at time t_tau (tau_c) whose checks passed: a copy of the state when due
   void offer(double t_tau, const CollapseResult& res, const std::function<void(Archive&)>& fill);
+  // a state known to be good already (the one a run resumed from, at t_tau)
+  void seed(const Archive& a, double t_tau);
   const Archive* get() const { return has_ ? &a_ : nullptr; }
   double t_tau() const { return t_; }
 

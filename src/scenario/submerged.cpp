@@ -235,6 +235,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
       done = long(a.get_int("run/fluid_steps"));
       res.steps = long(a.get_int("run/steps"));
       res.resumed = true;
+      good.seed(a, (s.t_si - t0) / tau_c);
       if (progress) progress("resumed at t = " + fmt(std::round((s.t_si - t0) / tau_c * 100) / 100) + " tau_c");
     } else {
       // settle with the gate in place (the grains now carry their submerged weight)
@@ -277,6 +278,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
       }
       if (obs.at_rest(t)) {
         res.at_rest = true;
+        res.at_rest_t_tc = t / tau_c;
         break;
       }
       res.fluid_steps = done;

@@ -21,7 +21,9 @@ namespace runout::setup {
 
 namespace {
 constexpr char kMagic[8] = {'R', 'N', 'O', 'U', 'T', 'D', 'E', 'P'};
-constexpr std::uint32_t kVersion = 1;
+// the format and the contact law a deposit was made with (part of the cache key): 2 since
+// the normal contact force never pulls (version 1 deposits were made with a dashpot that did)
+constexpr std::uint32_t kVersion = 2;
 constexpr double kTargetPacking = 0.84;  // used only to size the rain, not imposed
 
 struct Fnv {
