@@ -61,7 +61,7 @@ struct FluidConfig {
   std::string coupling = "ibb";       // grains in the fluid: "ibb" (interpolated bounce-back) or "psm"
   std::string collision = "trt";      // "trt", "mrt" or "bgk"
   double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
-  double smagorinsky = 0.15;          // Smagorinsky constant C_s (0 = no LES); the laminar
+  double smagorinsky = 0.2;           // Smagorinsky constant C_s (0 = no LES); the laminar
                                       // validation flows run without it
   std::string precision = "double";   // storage of the distributions: "double" or "float"
   double max_mach = 0.3;              // largest expected lattice Mach number accepted
