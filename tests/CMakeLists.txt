@@ -181,6 +181,12 @@ add_test(NAME shipped_configs_check
          COMMAND sh -c "for f in \"$@\"; do \"$0\" run \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# configs ok\""
                  $<TARGET_FILE:runout> ${RUNOUT_SHIPPED_CONFIGS})
 set_tests_properties(shipped_configs_check PROPERTIES LABELS unit)
+# run --check --json: one JSON object with the plan's keys, for a submerged and a dry case
+add_test(NAME check_json
+         COMMAND sh -c "\"$0\" run \"$1\" --check --json > \"$3\"/check_wet.json && \"$0\" run \"$2\" --check --json > \"$3\"/check_dry.json && \"$4\" -c 'import json,sys; w=json.load(open(sys.argv[1])); d=json.load(open(sys.argv[2])); keys=[\"grains\",\"nx\",\"ny\",\"domain_length_m\",\"domain_height_m\",\"fluid_steps\",\"memory_bytes\",\"expected_wall_s\",\"precision\"]; assert all(k in w and k in d for k in keys), (w, d); assert w[\"nx\"] == 4025 and w[\"fluid_steps\"] > 0 and w[\"memory_bytes\"] > 0, w; assert d[\"nx\"] == 0 and d[\"domain_length_m\"] == w[\"domain_length_m\"], d; print(\"plans ok\")' \"$3\"/check_wet.json \"$3\"/check_dry.json"
+                 $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}/configs/paper/submerged_v10k_s7p5.toml
+                 ${PROJECT_SOURCE_DIR}/configs/paper/dry_v10k_s7p5.toml ${CMAKE_CURRENT_BINARY_DIR} ${RUNOUT_PYTHON})
+set_tests_properties(check_json PROPERTIES LABELS unit)
 # every shipped sweep: each case loads and passes the run --check checks
 add_test(NAME shipped_sweeps_check
          COMMAND sh -c "for f in \"$@\"; do \"$0\" sweep \"$f\" --check > /dev/null || { echo \"$f failed\"; exit 1; }; done; echo \"$# sweeps ok\""

@@ -41,3 +41,19 @@ string(JSON h2 GET "${summary2}" state_hash)
 if(NOT rc2 EQUAL 0 OR NOT cached OR NOT h1 STREQUAL h2)
   message(FATAL_ERROR "second run: exit ${rc2}, deposit_from_cache ${cached}, hashes ${h1} vs ${h2}")
 endif()
+# the dry run's tank is the submerged twin's: with its end wall at 1.2 L_i the front reaches it,
+# and the run says so (summary.json, and a warning at the time); the full tank does not
+string(JSON end1 GET "${summary}" reached_end_wall)
+if(end1)
+  message(FATAL_ERROR "the run in the default tank reports reaching its end wall")
+endif()
+execute_process(COMMAND "${RUNOUT}" run "${CONFIG}" --out "${OUT}/short" --force --set fluid.domain_length=1.2
+                        --set "setup.cache_dir=\"${OUT}/cache\""
+                RESULT_VARIABLE rc3 OUTPUT_VARIABLE out3 ERROR_VARIABLE err3)
+file(READ "${OUT}/short/summary.json" summary3)
+string(JSON end3 GET "${summary3}" reached_end_wall)
+string(JSON end3_t GET "${summary3}" reached_end_wall_t_tc)
+if(NOT rc3 EQUAL 0 OR NOT end3 OR NOT err3 MATCHES "touches the tank's end wall")
+  message(FATAL_ERROR "short tank: exit ${rc3}, reached_end_wall ${end3}: ${err3}")
+endif()
+message("short tank: the front reached the end wall at ${end3_t} tau_c")

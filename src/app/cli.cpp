@@ -31,6 +31,7 @@ int main_cli(int argc, char** argv) {
   r->add_flag("--frames", run.frames, "write frames/<field>_NNNNNN.png every output.frame_every tau_c");
   r->add_flag("--video", run.video, "write <field>.mp4 (needs the ffmpeg program)");
   r->add_flag("--check", run.check, "check the config, print what the run would do and its expected time, run nothing");
+  r->add_flag("--json", run.json, "with --check: the plan as one JSON object")->needs("--check");
 
   GuiArgs gui;
   auto* g = app.add_subcommand("gui", "the desktop window: dry and submerged runs side by side, live (needs a display)");

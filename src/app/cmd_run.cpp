@@ -300,6 +300,8 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
                       {"t_end_tau_c", r.t_end_tau_c},
                       {"at_rest", r.at_rest},
                       {"at_rest_t_tc", r.at_rest ? nlohmann::json(r.at_rest_t_tc) : nlohmann::json(nullptr)},
+                      {"reached_end_wall", r.reached_end_wall},
+                      {"reached_end_wall_t_tc", r.reached_end_wall ? nlohmann::json(r.reached_end_wall_t_tc) : nlohmann::json(nullptr)},
                       {"grains", r.grains},
                       {"packing_fraction", r.packing},
                       {"deposit_top", r.deposit_top_si},
@@ -353,8 +355,23 @@ int cmd_run(const RunArgs& a) {
   if (a.threads > 0) c.run.threads = a.threads;
   if (c.run.scenario == "collapse") scenario::check_collapse_config(c);  // before anything is written
   if (a.check) {
-    if (c.run.scenario == "collapse") std::printf("%s: %s\n", a.config.c_str(), scenario::collapse_plan(c).c_str());
-    else std::printf("%s: config ok (scenario %s)\n", a.config.c_str(), c.run.scenario.c_str());
+    if (a.json) {
+      nlohmann::json j = {{"config", a.config}, {"scenario", c.run.scenario}};
+      if (c.run.scenario == "collapse") {
+        const scenario::Plan p = scenario::plan_collapse(c);
+        j.update({{"fluid", c.fluid.enabled}, {"initial_length", p.length_si}, {"initial_height", p.height_si},
+                  {"tau_c", p.tau_c_si}, {"grains", p.grains}, {"t_end_tau_c", p.t_end_tau_c},
+                  {"domain_length_m", p.domain_length_si}, {"domain_height_m", p.domain_height_si},
+                  {"precision", p.precision}, {"nx", p.nx}, {"ny", p.ny}, {"fluid_steps", p.fluid_steps},
+                  {"substeps", p.substeps}, {"mach", p.mach}, {"memory_bytes", p.memory_bytes},
+                  {"expected_wall_s", p.expected_wall_s}});
+      }
+      std::printf("%s\n", j.dump().c_str());
+    } else if (c.run.scenario == "collapse") {
+      std::printf("%s: %s\n", a.config.c_str(), scenario::collapse_plan(c).c_str());
+    } else {
+      std::printf("%s: config ok (scenario %s)\n", a.config.c_str(), c.run.scenario.c_str());
+    }
     return 0;
   }
   if ((a.frames || a.video) && c.run.scenario != "collapse")

@@ -16,6 +16,7 @@ struct RunArgs {
   bool frames = false;  // frames/<field>_NNNNNN.png
   bool video = false;   // <field>.mp4
   bool check = false;   // check the config and print the plan, run nothing
+  bool json = false;    // with check: the plan as one JSON object
 };
 struct GuiArgs {
   std::string config;

@@ -67,14 +67,6 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
-// "expected wall time at most X h" of a collapse plan, in seconds (0 when absent)
-double plan_seconds(const std::string& plan) {
-  const std::string tag = "expected wall time at most ";
-  const auto p = plan.find(tag);
-  if (p == std::string::npos) return 0.0;
-  return std::strtod(plan.c_str() + p + tag.size(), nullptr) * 3600.0;
-}
-
 }  // namespace
 
 std::string sanitize_component(const std::string& value) {
@@ -261,8 +253,7 @@ Sweep load_sweep(const std::string& path) {
     try {
       c.config = load_config(sw.base, c.overrides);
       if (c.config.run.scenario == "collapse") {
-        const std::string plan = scenario::collapse_plan(c.config);  // runs check_collapse_config
-        c.expected_seconds = plan_seconds(plan);
+        c.expected_seconds = scenario::plan_collapse(c.config).expected_wall_s;  // runs check_collapse_config
         const auto size = setup::column_size(c.config);
         c.volume_m2 = size.length_si * size.height_si;
         if (c.config.setup.cache) c.deposit_key = setup::deposit_key(c.config);

@@ -65,8 +65,8 @@ struct FluidConfig {
                                       // validation flows run without it
   std::string precision = "double";   // storage of the distributions: "double" or "float"
   double max_mach = 0.3;              // largest expected lattice Mach number accepted
-  double domain_length = 2.0;         // submerged collapse: fluid domain length, in L_i
-  double domain_height = 2.0;         // submerged collapse: fluid domain height, in H_i
+  double domain_length = 2.0;         // the collapse's tank (dry or submerged): length, in L_i
+  double domain_height = 2.0;         // and height, in H_i (the lattice spans it when submerged)
   double settle_time = 0.2;           // submerged collapse: grains and fluid settle with the gate, tau_c
   int hold_mass_every = 20;           // LBM steps between corrections of the fluid mass (0: none)
 };
@@ -266,9 +266,9 @@ void describe(Config& c, V& v) {
   v("fluid.max_mach", c.fluid.max_mach,
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
   v("fluid.domain_length", c.fluid.domain_length,
-    range("L_i", "submerged collapse: fluid domain length (from the left wall)", 1.2, 100.0, false, false));
+    range("L_i", "the collapse's tank, dry or submerged: length from the left wall to the end wall", 1.2, 100.0, false, false));
   v("fluid.domain_height", c.fluid.domain_height,
-    range("H_i", "submerged collapse: fluid domain height (from the bed)", 1.2, 100.0, false, false));
+    range("H_i", "the collapse's tank: height from the bed (the fluid's lid when submerged)", 1.2, 100.0, false, false));
   v("fluid.settle_time", c.fluid.settle_time,
     nonneg("tau_c", "submerged collapse: grains and fluid settle with the gate in place"));
   v("fluid.hold_mass_every", c.fluid.hold_mass_every,

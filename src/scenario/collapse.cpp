@@ -52,11 +52,11 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
     return res;
   }
 
-  // the floor runs far beyond any expected runout; the gate vanishes at t = 0
+  // the same tank as the submerged twin (bed, walls, end wall), without the water; the gate
+  // vanishes at t = 0
   const auto [gx, gy] = dem::gravity(setup::g_si, c.bed.slope_deg);
-  const dem::Model model =
-      dem::make_model(setup::material(c), setup::column_walls(L, dep.top_si + 4 * c.grains.r_max, 12.0 * L), gx,
-                      gy, setup::dem_time_step(c), setup::dem_skin(c), c.run.threads);
+  const dem::Model model = dem::make_model(setup::material(c), tank_walls(c, dep), gx, gy, setup::dem_time_step(c),
+                                           setup::dem_skin(c), c.run.threads);
   res.dt_si = model.dt_si;
   dem::State s = dem::make_state(model, dep.x, dep.y, dep.r);
   dem::set_wall_active(model, s, "gate", false);
@@ -68,15 +68,17 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
 
   const double t_end = c.run.t_end * res.tau_c;
   const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
-  // grains only, in a window of 3 L_i x 2 H_i
+  // grains only, in the tank
   Observer obs(c, dep, model, res, hooks.frames, false);
   obs.set_row_sink(hooks.series_row);
+  obs.set_warn(progress);
   LastGood good(c);
   const auto save_state = [&](Archive& a) {
     dem::save(s, a, "grains/");
     obs.save(a);
   };
-  const snapshot::Extent window{0.0, 0.0, 3.0 * L, 2.0 * dep.height_si};
+  const Tank tk = tank(c, L, dep.height_si);
+  const snapshot::Extent window{0.0, 0.0, tk.length_si, tk.height_si};
   if (hooks.resume) {
     // continue where the checkpoint left off
     const Archive& a = *hooks.resume;

@@ -27,6 +27,8 @@ struct CollapseResult {
   double t_end_tau_c = 0;            // when the run stopped, tau_c
   bool at_rest = false;              // stopped by the rest criterion (not by run.t_end)
   double at_rest_t_tc = 0;           // when it came to rest, tau_c (at_rest only)
+  bool reached_end_wall = false;     // a grain touched the tank's end wall: the runout may be cut short
+  double reached_end_wall_t_tc = 0;  // when it first did, tau_c (reached_end_wall only)
   long grains = 0;
   long steps = 0;                    // DEM steps of the collapse
   long fluid_steps = 0;              // LBM steps of the collapse (submerged)

@@ -39,6 +39,8 @@ Observer::Observer(const Config& c, const setup::Deposit& dep, const dem::Model&
   // contacts for the runout: overlaps, and surfaces closer than run.contact_gap r_min (a
   // flowing front touches intermittently)
   gap_ = std::min(c.run.contact_gap * c.grains.r_min, model.skin_si);
+  for (const auto& w : model.walls)
+    if (w.name == "end") end_x_ = std::min(w.ax_si, w.bx_si);
   res.series.file = "series.csv";
   res.series.columns = {"t", "t_over_tau_c", "runout", "runout_normalized", "kinetic_energy", "front_position"};
   for (auto& e : extra_columns) res.series.columns.push_back(std::move(e));
@@ -58,6 +60,20 @@ void Observer::sample(dem::State& s, double t, const std::vector<double>& extra)
   // the front now, and the runout: the furthest the front has reached so far. A flowing
   // front touches the main mass only intermittently, so the front now falls back and jumps
   // ahead by several grain diameters between rows; the runout does not.
+  if (end_x_ > 0 && !res_.reached_end_wall)
+    for (std::size_t i = 0; i < dem::size(s); ++i)
+      if (s.x[i] + s.radius[i] >= end_x_) {
+        res_.reached_end_wall = true;
+        res_.reached_end_wall_t_tc = t / res_.tau_c;
+        const std::string w = "warning: grain " + std::to_string(i) + " touches the tank's end wall (x = " +
+                              fmt(std::round(end_x_ * 1e4) / 1e4) + " m = " +
+                              fmt(std::round(end_x_ / length_ * 100) / 100) + " L_i) at t = " +
+                              fmt(std::round(t / res_.tau_c * 100) / 100) +
+                              " tau_c: the runout may be cut short (a longer fluid.domain_length)";
+        res_.notes.push_back(w);
+        if (warn_) warn_(w);
+        break;
+      }
   const double front = f.grain >= 0 ? f.position : 0.0;
   runout_max_ = std::max(runout_max_, front);
   front_now_ = front;
@@ -172,6 +188,7 @@ void Observer::save(Archive& a) const {
   for (const auto& r : res_.series.rows) rows.insert(rows.end(), r.begin(), r.end());
   a.put("observer/series", rows);
   a.put("observer/final_runout", res_.final_runout_si);
+  a.put("observer/end_wall_t_tc", res_.reached_end_wall ? res_.reached_end_wall_t_tc : -1.0);
   // the paper's measurements so far
   const analysis::TrackerState& t = tracker_.state;
   for (auto [name, v] : {std::pair{"t_tc", &t.t_tc}, {"front_velocity", &t.front_velocity},
@@ -198,6 +215,10 @@ void Observer::load(const Archive& a) {
   for (std::size_t k = 0; k < rows.size(); k += cols)
     res_.series.rows.emplace_back(rows.begin() + std::ptrdiff_t(k), rows.begin() + std::ptrdiff_t(k + cols));
   res_.final_runout_si = a.get_double("observer/final_runout");
+  // (checkpoints from before the end wall was watched have no entry)
+  const double end_t = a.has("observer/end_wall_t_tc") ? a.get_double("observer/end_wall_t_tc") : -1.0;
+  res_.reached_end_wall = end_t >= 0;
+  res_.reached_end_wall_t_tc = end_t >= 0 ? end_t : 0.0;
   runout_max_ = res_.final_runout_si;
   analysis::TrackerState& t = tracker_.state;
   for (auto [name, v] : {std::pair{"t_tc", &t.t_tc}, {"front_velocity", &t.front_velocity},

@@ -34,6 +34,8 @@ class Observer {
   void sample(dem::State& s, double t, const std::vector<double>& extra = {});
   // how to fill the fluid fields of the samples the tracker wants them for (submerged)
   void set_fields(std::function<void(snapshot::FieldGrid&)> fields) { fields_ = std::move(fields); }
+  // told once when a grain first touches the tank's end wall
+  void set_warn(std::function<void(const std::string&)> warn) { warn_ = std::move(warn); }
   // handed the series after each row (RunHooks::series_row)
   void set_row_sink(std::function<void(const Table&)> sink) { row_sink_ = std::move(sink); }
   // the measurements so far (its state is plain data, for checkpoints)
@@ -65,6 +67,8 @@ class Observer {
   analysis::Tracker tracker_;
   std::function<void(snapshot::FieldGrid&)> fields_;
   std::function<void(const Table&)> row_sink_;
+  std::function<void(const std::string&)> warn_;
+  double end_x_ = -1;  // the end wall's position, m (< 0: no end wall)
 
   // a snapshot of the grains and the run's numbers at time t (no fields, no domain)
   std::shared_ptr<snapshot::Snapshot> snapshot_at(const dem::State& s, double t, long step) const;

@@ -18,6 +18,22 @@
 
 namespace runout::scenario {
 
+Tank tank(const Config& c, double L, double H) {
+  Tank t;
+  t.nx = int(std::lround(c.fluid.domain_length * L / c.fluid.dx));
+  t.ny = int(std::lround(c.fluid.domain_height * H / c.fluid.dx));
+  t.length_si = t.nx * c.fluid.dx;
+  t.height_si = t.ny * c.fluid.dx;
+  return t;
+}
+
+std::vector<dem::Wall> tank_walls(const Config& c, const setup::Deposit& dep) {
+  const Tank t = tank(c, dep.length_si, dep.height_si);
+  auto walls = setup::column_walls(dep.length_si, dep.top_si + 4 * c.grains.r_max, t.length_si);
+  walls.push_back({t.length_si, 0.0, t.length_si, t.height_si, "end"});
+  return walls;
+}
+
 FluidDomain fluid_domain(const Config& c, double L, double H) {
   FluidDomain d;
   // the velocity scale of the collapse: H_i / tau_c = sqrt(g H_i)
@@ -29,12 +45,11 @@ FluidDomain fluid_domain(const Config& c, double L, double H) {
                        fmt(c.fluid.hydro_radius) + " and fluid.dx = " + fmt(dx) + " m give the smallest grain a " +
                        "hydrodynamic radius of " + fmt(r_hydro) + " lattice cells; allowed: >= 2 (use fluid.dx <= " +
                        fmt(c.fluid.hydro_radius * c.grains.r_min / 2.0) + ")");
-  d.length_si = c.fluid.domain_length * L;
-  d.height_si = c.fluid.domain_height * H;
-  d.nx = int(std::lround(d.length_si / dx));
-  d.ny = int(std::lround(d.height_si / dx));
-  d.length_si = d.nx * dx;
-  d.height_si = d.ny * dx;
+  const Tank t = tank(c, L, H);
+  d.nx = t.nx;
+  d.ny = t.ny;
+  d.length_si = t.length_si;
+  d.height_si = t.height_si;
   const double nodes = double(d.nx) * d.ny;
   if (nodes > 2.0e9)
     throw config_error("the fluid domain would have " + fmt(nodes) + " nodes (fluid.domain_length, fluid.domain_height, "
@@ -47,11 +62,9 @@ FluidDomain fluid_domain(const Config& c, double L, double H) {
 SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
     : domain(fluid_domain(c, dep.length_si, dep.height_si)) {
   const FluidDomain& fd = domain;
-  // grains: the column's walls, an end wall where the fluid ends, submerged weight
-  auto walls = setup::column_walls(dep.length_si, dep.top_si + 4 * c.grains.r_max, fd.length_si);
-  walls.push_back({fd.length_si, 0.0, fd.length_si, fd.height_si, "end"});
+  // grains: the tank's walls (the fluid ends at its end wall), submerged weight
   const auto [gx, gy] = dem::gravity(setup::g_si, c.bed.slope_deg);
-  model = dem::make_model(setup::material(c), walls, gx, gy, fd.dt_dem_si, setup::dem_skin(c), c.run.threads);
+  model = dem::make_model(setup::material(c), tank_walls(c, dep), gx, gy, fd.dt_dem_si, setup::dem_skin(c), c.run.threads);
   model.fluid_density_si = c.fluid.density;
   grains = dem::make_state(model, dep.x, dep.y, dep.r);
 
@@ -68,27 +81,47 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   mass0 = fluid->total_mass();
 }
 
-std::string collapse_plan(const Config& c) {
+Plan plan_collapse(const Config& c) {
   check_collapse_config(c);
+  Plan p;
   const setup::ColumnSize cs = setup::column_size(c);
-  const double L = cs.length_si, H = cs.height_si, tau_c = std::sqrt(H / setup::g_si);
-  const double grains = 0.84 * L * H / setup::mean_grain_area(c);
-  std::string out = "column L_i = " + fmt(L) + " m, H_i = " + fmt(H) + " m, about " + fmt(std::round(grains)) +
-                    " grains, tau_c = " + fmt(tau_c) + " s, t_end = " + fmt(c.run.t_end) + " tau_c";
-  const double dem_steps = c.run.t_end * tau_c / setup::dem_time_step(c);
-  double seconds = grains * dem_steps / kExpectedDemSteps;
-  const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
+  p.length_si = cs.length_si;
+  p.height_si = cs.height_si;
+  p.tau_c_si = std::sqrt(p.height_si / setup::g_si);
+  p.grains = std::round(0.84 * p.length_si * p.height_si / setup::mean_grain_area(c));
+  p.t_end_tau_c = c.run.t_end;
+  p.precision = c.fluid.precision;
+  const Tank t = tank(c, p.length_si, p.height_si);
+  p.domain_length_si = t.length_si;
+  p.domain_height_si = t.height_si;
+  const double dem_steps = c.run.t_end * p.tau_c_si / setup::dem_time_step(c);
+  p.expected_wall_s = p.grains * dem_steps / kExpectedDemSteps;
   if (c.fluid.enabled) {
-    const FluidDomain fd = fluid_domain(c, L, H);
-    const double steps = std::ceil(c.run.t_end * tau_c / fd.units.dt);
+    const FluidDomain fd = fluid_domain(c, p.length_si, p.height_si);
+    const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
+    p.nx = fd.nx;
+    p.ny = fd.ny;
+    p.fluid_steps = std::ceil(c.run.t_end * p.tau_c_si / fd.units.dt);
+    p.substeps = fd.substeps;
+    p.mach = fd.units.mach;
     const double nodes = double(fd.nx) * fd.ny;
-    seconds += nodes * steps / (coupled_mlups * 1e6);
-    out += "; fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes, " + fmt(steps) +
-           " LBM steps, " + std::to_string(fd.substeps) + " DEM substeps each, expected Mach " +
-           fmt(std::round(fd.units.mach * 1000) / 1000) + ", distributions " +
-           fmt(std::round(nodes * 9 * (c.fluid.precision == "float" ? 4 : 8) / 1e8) / 10) + " GB";
+    p.memory_bytes = nodes * 9 * (c.fluid.precision == "float" ? 4 : 8);
+    p.expected_wall_s += nodes * p.fluid_steps / (coupled_mlups * 1e6);
   }
-  out += "; expected wall time at most " + fmt(std::round(seconds / 36.0) / 100) + " h (" +
+  return p;
+}
+
+std::string collapse_plan(const Config& c) {
+  const Plan p = plan_collapse(c);
+  std::string out = "column L_i = " + fmt(p.length_si) + " m, H_i = " + fmt(p.height_si) + " m, about " + fmt(p.grains) +
+                    " grains, tau_c = " + fmt(p.tau_c_si) + " s, t_end = " + fmt(p.t_end_tau_c) + " tau_c; tank " +
+                    fmt(p.domain_length_si) + " x " + fmt(p.domain_height_si) + " m";
+  if (c.fluid.enabled)
+    out += "; fluid " + std::to_string(p.nx) + " x " + std::to_string(p.ny) + " nodes, " + fmt(p.fluid_steps) +
+           " LBM steps, " + std::to_string(p.substeps) + " DEM substeps each, expected Mach " +
+           fmt(std::round(p.mach * 1000) / 1000) + ", distributions " + fmt(std::round(p.memory_bytes / 1e8) / 10) + " GB";
+  const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
+  out += "; expected wall time at most " + fmt(std::round(p.expected_wall_s / 36.0) / 100) + " h (" +
          fmt(coupled_mlups) + " MLUPS coupled in " + c.fluid.precision + ", " + fmt(kExpectedDemSteps) +
          " DEM particle-steps/s; earlier stop at rest)";
   return out;
@@ -209,6 +242,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
 
   Observer obs(c, dep, model, res, hooks.frames, true, {"mass_corrected"});
   obs.set_row_sink(hooks.series_row);
+  obs.set_warn(progress);
   LastGood good(c);
   double t0 = 0;
   long done = 0;

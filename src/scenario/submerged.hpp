@@ -28,6 +28,17 @@ struct FluidDomain {
 // number too high, domain too small).
 FluidDomain fluid_domain(const Config& c, double length_si, double height_si);
 
+// The tank a collapse runs in, dry or submerged alike: fluid.domain_length L_i by
+// fluid.domain_height H_i, whole lattice cells of fluid.dx (the lattice spans it when
+// submerged). Its walls for the grains: the bed along its length, the left wall and the gate
+// of the column, and the end wall ("end") at its far end.
+struct Tank {
+  int nx = 0, ny = 0;
+  double length_si = 0, height_si = 0;
+};
+Tank tank(const Config& c, double length_si, double height_si);
+std::vector<dem::Wall> tank_walls(const Config& c, const setup::Deposit& dep);
+
 // Grains of a deposit in the fluid domain, coupled, gate still in place.
 struct SubmergedSystem {
   FluidDomain domain;
@@ -68,8 +79,24 @@ inline constexpr double kExpectedCoupledMlups = 60.0;       // coupled LBM-DEM l
 inline constexpr double kExpectedCoupledMlupsFloat = 120.0;  // the same with fluid.precision = "float"
 inline constexpr double kExpectedDemSteps = 3.0e7;        // DEM particle-steps per second
 
-// What a collapse config will do, before doing it: column, grains (estimated), lattice,
-// steps and the expected wall time. Throws like check_collapse_config.
+// What a collapse config will do, before doing it (`runout run --check [--json]`): column,
+// grains (estimated), tank, lattice, steps, memory and the expected wall time. Throws like
+// check_collapse_config.
+struct Plan {
+  double length_si = 0, height_si = 0, tau_c_si = 0;  // the column: L_i, H_i, tau_c
+  double grains = 0;                                 // estimated from the packing, 0.84
+  double t_end_tau_c = 0;
+  double domain_length_si = 0, domain_height_si = 0;  // the tank, dry or submerged
+  std::string precision;                             // of the distributions
+  int nx = 0, ny = 0;                                // lattice nodes (0: dry)
+  double fluid_steps = 0;                            // LBM steps to t_end (0: dry)
+  int substeps = 0;                                  // DEM steps per LBM step (0: dry)
+  double mach = 0;                                   // expected lattice Mach number (0: dry)
+  double memory_bytes = 0;                           // distributions (0: dry)
+  double expected_wall_s = 0;                        // at most, on 2 threads here (BENCHMARKS.md)
+};
+Plan plan_collapse(const Config& c);
+// the plan as one line of text
 std::string collapse_plan(const Config& c);
 
 // The fluid fields of the system as a snapshot grid (every `stride`-th node): excess pore
