@@ -104,9 +104,16 @@ std::optional<Froude> froude(const snapshot::Snapshot& s, const MetricsParams& p
   fr.velocity = front_velocity(s, f);
   fr.thickness = front_thickness(s, f, p);
   if (!(fr.thickness > 0.0)) return std::nullopt;
+  // the debris' bulk density from the front's solid fraction (Harbitz et al. 2003 use the
+  // density of the sliding mass, grains and the water between them)
+  double solid = 0;
+  for (int i : f.grains) solid += std::numbers::pi * s.grains.r[i] * s.grains.r[i];
+  fr.solid_fraction = std::min(1.0, solid / (f.length() * fr.thickness));
+  fr.density = p.froude_bulk ? fr.solid_fraction * p.grain_density + (1 - fr.solid_fraction) * p.fluid_density
+                             : p.grain_density;
   // Harbitz et al. (2003): U / sqrt((rho_d / rho_w - 1) g H cos theta); the paper prints
   // U / sqrt(rho_d / rho_w g H)
-  const double ratio = p.grain_density / p.fluid_density;
+  const double ratio = fr.density / p.fluid_density;
   const double cos_t = std::cos(s.slope_deg * std::numbers::pi / 180.0);
   fr.densimetric = fr.velocity / std::sqrt((ratio - 1.0) * p.g * fr.thickness * cos_t);
   fr.printed = fr.velocity / std::sqrt(ratio * p.g * fr.thickness);
@@ -377,6 +384,8 @@ Metrics Tracker::metrics(bool at_rest) const {
   m.froude_peak = finite_or_null(finite_max(st.froude));
   m.froude_printed_peak = finite_or_null(finite_max(st.froude_printed));
   if (!st.froude.empty()) m.hydroplaning_duration_tc = time_above(st.t_tc, st.froude, p_.froude_threshold);
+  if (!st.froude_printed.empty())
+    m.hydroplaning_printed_duration_tc = time_above(st.t_tc, st.froude_printed, p_.froude_threshold);
   m.hydro_force_peak_normalized = finite_or_null(st.hydro_peak);
   m.hydro_force_peak_t_tc = finite_or_null(st.hydro_peak_t_tc);
   m.free_surface_normalized = finite_or_null(st.surface_at_peak_norm);

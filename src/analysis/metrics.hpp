@@ -25,6 +25,7 @@ struct MetricsParams {
   double mobilized_speed = 0.05;   // mobilized grain: speed above this fraction of sqrt(g H_i)
   double failure_angle_deg = 47.5;  // failure plane angle when it cannot be found from velocities, deg
   double froude_threshold = 0.4;   // hydroplaning: densimetric Froude number above this (Harbitz et al. 2003)
+  bool froude_bulk = true;         // rho_d of the Froude number: the front's bulk density (false: the grains')
   double lift_diameters = 5.0;     // head of the front for the basal gap: this many mean diameters behind L_f
   double lift_contact = 0.1;       // a head bin is off the bed when its basal gap exceeds this, mean diameters
   double lift_off_fraction = 0.5;  // lift-off: more than this fraction of the head's bins off the bed
@@ -63,10 +64,15 @@ double front_velocity(const snapshot::Snapshot& s, const FrontRegion& f);
 
 // Densimetric Froude number of the front (Harbitz et al. 2003; the paper, section 4.2):
 // densimetric = U / sqrt((rho_d / rho_w - 1) g H cos theta); printed = U / sqrt(rho_d / rho_w g H),
-// the form the paper prints (no "- 1", no cos theta). Null for a dry snapshot or an empty front.
+// the form the paper prints (no "- 1", no cos theta). rho_d is the debris' bulk density,
+// phi rho_s + (1 - phi) rho_w with phi the front's solid fraction (the grains' area over its
+// length times H), or with froude_bulk = false the grain density rho_s. Null for a dry
+// snapshot or an empty front.
 struct Froude {
   double densimetric = 0, printed = 0;
   double velocity = 0, thickness = 0;  // U (m/s) and H (m) they were computed from
+  double solid_fraction = 0;           // phi of the front region
+  double density = 0;                  // rho_d used, kg/m^3
 };
 std::optional<Froude> froude(const snapshot::Snapshot& s, const MetricsParams& p);
 
@@ -134,6 +140,7 @@ struct Metrics {
   std::optional<double> froude_peak;                           // densimetric
   std::optional<double> froude_printed_peak;                   // the paper's printed form
   std::optional<double> hydroplaning_duration_tc;              // densimetric Fr above 0.4, tau_c
+  std::optional<double> hydroplaning_printed_duration_tc;      // the printed form above 0.4, tau_c
   std::optional<double> hydro_force_peak_normalized;           // F_hydro / F_G of the front
   std::optional<double> hydro_force_peak_t_tc;                 // when, tau_c
   std::optional<double> free_surface_normalized;               // 1/m, at the peak

@@ -104,6 +104,8 @@ struct AnalysisConfig {
   double lift_diameters = 5.0;      // head of the front for its basal gap, mean grain diameters behind L_f
   double lift_contact = 0.1;        // a head bin is off the bed above this basal gap, mean grain diameters
   double lift_off_fraction = 0.5;   // lift-off: more than this fraction of the head's bins off the bed
+  std::string froude_density = "bulk";  // rho_d of the Froude number: "bulk" (the front's grains and
+                                        // water) or "grain" (the grain density)
 };
 
 // Lid-driven cavity (validation case `cavity`), lattice units.
@@ -319,6 +321,9 @@ void describe(Config& c, V& v) {
   v("analysis.lift_off_fraction", c.analysis.lift_off_fraction,
     range("", "lift-off: more than this fraction of the head's bins off the bed (analysis.lift_contact)", 0.0, 1.0,
           false, true));
+  v("analysis.froude_density", c.analysis.froude_density,
+    choice("rho_d of the densimetric Froude number: the front's bulk density (grains and the water between them, "
+           "Harbitz et al. 2003) or the grain density", {"bulk", "grain"}));
 
   v("cavity.re", c.cavity.re, range("", "Reynolds number U N / nu", 0.0, 1.0e5, true, false));
   v("cavity.n", c.cavity.n, range("", "fluid nodes per side", 8.0, 8192.0, false, false));

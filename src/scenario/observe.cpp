@@ -21,6 +21,7 @@ analysis::MetricsParams metrics_params(const Config& c) {
   p.lift_diameters = c.analysis.lift_diameters;
   p.lift_contact = c.analysis.lift_contact;
   p.lift_off_fraction = c.analysis.lift_off_fraction;
+  p.froude_bulk = c.analysis.froude_density == "bulk";
   return p;
 }
 

@@ -62,19 +62,32 @@ TEST(Metrics, FrontRegionIsFifteenDiametersBehindTheFurthestGrainWithoutRunaways
   EXPECT_NEAR(analysis::front_thickness(s, f, p), 0.01, 1e-12);
 }
 
-TEST(Metrics, FroudeNumberBothForms) {
+TEST(Metrics, FroudeNumberBothFormsWithTheBulkOrTheGrainDensity) {
   snapshot::Snapshot s = block(true);
   for (auto& v : s.grains.vx) v = 0.5;
   s.slope_deg = 5.0;
-  const analysis::MetricsParams p;
+  analysis::MetricsParams p;
   const auto fr = analysis::froude(s, p);
   ASSERT_TRUE(fr.has_value());
   EXPECT_NEAR(fr->velocity, 0.5, 1e-12);
   EXPECT_NEAR(fr->thickness, 0.01, 1e-12);
-  const double want = 0.5 / std::sqrt(1.65 * 9.81 * 0.01 * std::cos(5.0 * kPi / 180.0));
+  // a square array of equal discs: phi = pi / 4, rho_d = phi rho_s + (1 - phi) rho_w
+  const double phi = kPi / 4, rho_d = phi * 2650.0 + (1 - phi) * 1000.0;
+  EXPECT_NEAR(fr->solid_fraction, phi, 1e-12);
+  EXPECT_NEAR(fr->density, rho_d, 1e-9);
+  const double cos5 = std::cos(5.0 * kPi / 180.0);
+  const double bulk = 0.5 / std::sqrt((rho_d / 1000.0 - 1) * 9.81 * 0.01 * cos5);
+  const double bulk_printed = 0.5 / std::sqrt(rho_d / 1000.0 * 9.81 * 0.01);
+  EXPECT_NEAR(fr->densimetric, bulk, 1e-12 * bulk);
+  EXPECT_NEAR(fr->printed, bulk_printed, 1e-12 * bulk_printed);
+  // the grain density instead
+  p.froude_bulk = false;
+  const auto gr = analysis::froude(s, p);
+  ASSERT_TRUE(gr.has_value());
+  const double want = 0.5 / std::sqrt(1.65 * 9.81 * 0.01 * cos5);
   const double printed = 0.5 / std::sqrt(2.65 * 9.81 * 0.01);
-  EXPECT_NEAR(fr->densimetric, want, 1e-12 * want);
-  EXPECT_NEAR(fr->printed, printed, 1e-12 * printed);
+  EXPECT_NEAR(gr->densimetric, want, 1e-12 * want);
+  EXPECT_NEAR(gr->printed, printed, 1e-12 * printed);
   // dry: no densimetric Froude number
   s.submerged = false;
   EXPECT_FALSE(analysis::froude(s, p).has_value());
@@ -221,7 +234,10 @@ TEST(Metrics, TrackerSeriesAndFinalMetrics) {
   EXPECT_EQ(wet.columns().size(), 7u);
   EXPECT_EQ(wet.columns()[4], "froude");
   const double mg = 2650.0 * kPi * 1e-6 * 9.81;
-  const double fr_per_speed = 1.0 / std::sqrt(1.65 * 9.81 * 0.01);
+  // the front's bulk density: phi = pi / 4 in the block
+  const double rho_d = kPi / 4 * 2650.0 + (1 - kPi / 4) * 1000.0;
+  const double fr_per_speed = 1.0 / std::sqrt((rho_d / 1000.0 - 1) * 9.81 * 0.01);
+  const double printed_per_fr = std::sqrt((rho_d / 1000.0 - 1) / (rho_d / 1000.0));
   // the front speeds up to Fr = 1 at 2 tau_c and slows down linearly to 0 at 4 tau_c,
   // sampled every 0.5 tau_c; the hydrodynamic force peaks at 0.3 of the weight at 1.5 tau_c
   for (int k = 0; k <= 10; ++k) {
@@ -247,6 +263,11 @@ TEST(Metrics, TrackerSeriesAndFinalMetrics) {
   EXPECT_NEAR(*m.froude_peak, 1.0, 1e-12);
   // Fr = t / 2 above 0.4 from 0.8 tau_c, (4 - t) / 2 until 3.2 tau_c
   EXPECT_NEAR(*m.hydroplaning_duration_tc, 2.4, 1e-12);
+  // the printed form is printed_per_fr Fr: above 0.4 while Fr > 0.4 / printed_per_fr
+  // (exact: the kinks of Fr(t) are at samples)
+  ASSERT_TRUE(m.hydroplaning_printed_duration_tc);
+  const double f0 = 0.4 / printed_per_fr;
+  EXPECT_NEAR(*m.hydroplaning_printed_duration_tc, (4.0 - 2.0 * f0) - 2.0 * f0, 1e-12);
   EXPECT_NEAR(*m.excess_pore_pressure_shear_plane_1tc, -0.125, 1e-6);
   EXPECT_FALSE(*m.failure_plane_from_velocity);  // the block moves as a whole
   ASSERT_TRUE(m.hydro_force_peak_normalized && m.free_surface_normalized);
