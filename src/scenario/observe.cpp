@@ -58,9 +58,7 @@ void Observer::sample(dem::State& s, double t, const std::vector<double>& extra)
     if (label[i] == main)
       ke_main_ += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) + 0.5 * s.inertia[i] * s.omega[i] * s.omega[i];
   ke_main_ /= double(sizes_[main]);
-  // the front now, and the runout: the furthest the front has reached so far. A flowing
-  // front touches the main mass only intermittently, so the front now falls back and jumps
-  // ahead by several grain diameters between rows; the runout does not.
+  // a grain at the tank's end wall: said once, the runout may be cut short from then on
   if (end_x_ > 0 && !res_.reached_end_wall)
     for (std::size_t i = 0; i < dem::size(s); ++i)
       if (s.x[i] + s.radius[i] >= end_x_) {
@@ -75,6 +73,9 @@ void Observer::sample(dem::State& s, double t, const std::vector<double>& extra)
         if (warn_) warn_(w);
         break;
       }
+  // the front now, and the runout: the furthest the front has reached so far. A flowing
+  // front touches the main mass only intermittently, so the front now falls back and jumps
+  // ahead by several grain diameters between rows; the runout does not.
   const double front = f.grain >= 0 ? f.position : 0.0;
   runout_max_ = std::max(runout_max_, front);
   front_now_ = front;
