@@ -86,8 +86,9 @@ void check_grains(const dem::State& s, long step, double t_tau);
 
 // The last good state of a run, kept in memory for a diagnostic checkpoint should the run go
 // unstable: after a series row whose checks passed, a copy (the distributions too) every
-// run.keep_good_every tau_c (0: none; the copy of a float lattice at 4000 x 1000 costs about
-// 0.2 % of the steps between two copies at 0.1 tau_c).
+// run.keep_good_every tau_c (0: none; not timed: by the bytes moved, a copy of a float lattice
+// of 4000 x 1000 is about half of one step's traffic, against ~500 steps between copies at
+// 0.1 tau_c on the paper's lattice).
 class LastGood {
  public:
   explicit LastGood(const Config& c) : every_(c.run.keep_good_every) {}
