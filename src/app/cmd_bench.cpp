@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "scenario/fluid_setup.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"
@@ -58,7 +59,7 @@ double timed_mlups(double cells, long steps, Step&& step) {
 
 int bench_lbm(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
-  auto fluid = shear_wave(nx, ny, lbm::parse_collision(a.collision), a.single, a.threads);
+  auto fluid = shear_wave(nx, ny, scenario::lbm_collision(*parse_choice<Collision>(a.collision)), a.single, a.threads);
   const double cells = double(fluid->geometry().fluid_count());
   std::vector<double> mlups;
   for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid->step(n); }));
@@ -151,7 +152,7 @@ int bench_coupled(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2000x1000" : a.size);
   Config c = default_config({"fluid.enabled=true"});
   c.run.threads = a.threads;
-  if (a.single) c.fluid.precision = "float";
+  if (a.single) c.fluid.precision = Precision::f32;
   const double mean_area = setup::mean_grain_area(c);
   // a column of aspect ratio 0.5 fits the lattice with room to collapse
   c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
@@ -185,12 +186,12 @@ int bench_coupled(const BenchArgs& a) {
   if (a.json) {
     nlohmann::json j = {{"bench", "coupled"}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
                         {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
-                        {"precision", c.fluid.precision}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups},
+                        {"precision", name(c.fluid.precision)}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups},
                         {"fluid_alone_mlups", m_alone}, {"fluid_alone_mlups_runs", alone_mlups}, {"ratio_to_fluid_alone", m_ratio}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
-                sys.domain.nx, sys.domain.ny, n, c.fluid.precision.c_str(), sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
+                sys.domain.nx, sys.domain.ny, n, name(c.fluid.precision), sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
     std::printf(")\n  the fluid alone on a lattice of that size, after each: median %.1f MLUPS (runs:", m_alone);
     for (double v : alone_mlups) std::printf(" %.1f", v);

@@ -446,8 +446,8 @@ int cmd_gui(const GuiArgs& a) {
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
   // the config and the runs it gives are checked before any window opens (exit 2)
   Config base = load_config(a.config, a.sets);
-  if (base.run.scenario != "collapse")
-    throw config_error("runout gui shows a collapse: config key run.scenario is \"" + base.run.scenario +
+  if (base.run.scenario != Scenario::collapse)
+    throw config_error("runout gui shows a collapse: config key run.scenario is \"" + std::string(name(base.run.scenario)) +
                        "\"; allowed: \"collapse\"");
   View view = base.fluid.enabled ? View::both : View::dry;
   if (a.view == "dry") view = View::dry;

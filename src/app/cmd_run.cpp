@@ -173,7 +173,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
       last_tau = t_tau;
     }
     if (c.run.checkpoint_every <= 0) return false;
-    if (c.run.checkpoint_clock == "sim") return t_tau - last_tau >= c.run.checkpoint_every - 1e-9;
+    if (c.run.checkpoint_clock == CheckpointClock::sim) return t_tau - last_tau >= c.run.checkpoint_every - 1e-9;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >= c.run.checkpoint_every;
   };
   hooks.checkpoint = [&](const Archive& ar, const scenario::Table& series) {
@@ -350,11 +350,11 @@ int cmd_run(const RunArgs& a) {
   namespace fs = std::filesystem;
   Config c = load_config(a.config, a.sets);
   if (a.threads > 0) c.run.threads = a.threads;
-  if (c.run.scenario == "collapse") scenario::check_collapse_config(c);  // before anything is written
+  if (c.run.scenario == Scenario::collapse) scenario::check_collapse_config(c);  // before anything is written
   if (a.check) {
     if (a.json) {
-      nlohmann::json j = {{"config", a.config}, {"scenario", c.run.scenario}};
-      if (c.run.scenario == "collapse") {
+      nlohmann::json j = {{"config", a.config}, {"scenario", name(c.run.scenario)}};
+      if (c.run.scenario == Scenario::collapse) {
         const scenario::Plan p = scenario::plan_collapse(c);
         j.update({{"fluid", c.fluid.enabled}, {"initial_length", p.length_si}, {"initial_height", p.height_si},
                   {"tau_c", p.tau_c_si}, {"grains", p.grains}, {"t_end_tau_c", p.t_end_tau_c},
@@ -364,21 +364,21 @@ int cmd_run(const RunArgs& a) {
                   {"expected_wall_s", p.expected_wall_s}});
       }
       std::printf("%s\n", j.dump().c_str());
-    } else if (c.run.scenario == "collapse") {
+    } else if (c.run.scenario == Scenario::collapse) {
       std::printf("%s: %s\n", a.config.c_str(), scenario::collapse_plan(c).c_str());
     } else {
-      std::printf("%s: config ok (scenario %s)\n", a.config.c_str(), c.run.scenario.c_str());
+      std::printf("%s: config ok (scenario %s)\n", a.config.c_str(), name(c.run.scenario));
     }
     return 0;
   }
-  if ((a.frames || a.video) && c.run.scenario != "collapse")
-    throw config_error("--frames and --video need run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
+  if ((a.frames || a.video) && c.run.scenario != Scenario::collapse)
+    throw config_error("--frames and --video need run.scenario = \"collapse\" (this config runs \"" + std::string(name(c.run.scenario)) + "\")");
   if (a.video) render::require_ffmpeg();  // a missing ffmpeg is an error now, not at the end
   for (const auto& f : c.output.fields) render::parse_field(f);
   const std::string out = a.out.empty() ? "runs/" + fs::path(a.config).stem().string() : a.out;
   if (a.resume) {
-    if (c.run.scenario != "collapse")
-      throw config_error("--resume needs run.scenario = \"collapse\" (this config runs \"" + c.run.scenario + "\")");
+    if (c.run.scenario != Scenario::collapse)
+      throw config_error("--resume needs run.scenario = \"collapse\" (this config runs \"" + std::string(name(c.run.scenario)) + "\")");
     if (a.force) throw config_error("--resume and --force contradict each other: --force starts the run anew");
     if (fs::exists(out + "/summary.json")) {
       std::printf("%s: the run is finished (summary.json is there); nothing to resume\n", out.c_str());
@@ -448,17 +448,17 @@ int cmd_run(const RunArgs& a) {
     for (const char* f : {"checkpoint.h5", "summary.json", "run.h5", "run.xdmf", "diagnostic.h5", "instability.csv"})
       fs::remove(out + "/" + f);
   io::write_text(out + "/config.toml", to_toml(c));
-  if (c.run.scenario == "collapse") return run_collapse(c, out, a, nullptr);
+  if (c.run.scenario == Scenario::collapse) return run_collapse(c, out, a, nullptr);
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = scenario::run_validation(c.run.scenario, c, false, [](const std::string& s) { log::info(s); });
+  auto r = scenario::run_validation(name(c.run.scenario), c, false, [](const std::string& s) { log::info(s); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_case_tables(out, r);
   auto j = case_json(r);
-  j["scenario"] = c.run.scenario;
+  j["scenario"] = name(c.run.scenario);
   j["wall_seconds"] = wall;
   io::write_text(out + "/summary.json", j.dump(2) + "\n");
   for (const auto& n : r.notes) log::info(n);
-  std::printf("%s: %s in %.1f s; run directory %s (config.toml, summary.json", c.run.scenario.c_str(),
+  std::printf("%s: %s in %.1f s; run directory %s (config.toml, summary.json", name(c.run.scenario),
               r.pass ? "done" : "done, checks FAILED", wall, out.c_str());
   for (const auto& t : r.tables) std::printf(", %s", t.file.c_str());
   std::printf(")\n");

@@ -19,7 +19,7 @@ const char* type_name() {
   if constexpr (std::is_same_v<T, double>) return "a number";
   else if constexpr (std::is_same_v<T, bool>) return "true or false";
   else if constexpr (std::is_integral_v<T>) return "an integer";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_same_v<T, std::string> || std::is_enum_v<T>) return "a string";
   else return "an array of strings";
 }
 
@@ -123,6 +123,12 @@ struct Loader {
       if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), *v) == s.choices.end())
         fail(key, n, "is not a known value", s);
       field = *v;
+    } else if constexpr (Choice<T>) {
+      auto v = n.value_exact<std::string>();
+      if (!v) fail(key, n, "is not a string", s);
+      auto e = parse_choice<T>(*v);
+      if (!e) fail(key, n, "is not a known value", s);
+      field = *e;
     } else {
       const auto* arr = n.as_array();
       if (!arr) fail(key, n, "is not an array of strings", s);
@@ -229,6 +235,8 @@ struct Writer {
       out << field;
     } else if constexpr (std::is_same_v<T, std::string>) {
       out << quote(field);
+    } else if constexpr (Choice<T>) {
+      out << quote(name(field));
     } else {
       out << "[";
       for (std::size_t i = 0; i < field.size(); ++i) out << (i ? ", " : "") << quote(field[i]);

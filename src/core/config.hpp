@@ -5,11 +5,71 @@
 // allowed range; the loader, the writer of the resolved config.toml and the "did you mean"
 // suggestions are all driven by that one list.
 #pragma once
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace runout {
+
+// Keys that take one of a few words are enums, parsed when the config is loaded. Each enum's
+// Names lists its words in the order of its values.
+enum class Precision { f64, f32 };                 // "double", "float"
+enum class Collision { trt, mrt, bgk };             // "trt", "mrt", "bgk"
+enum class Coupling { ibb, psm };                   // "ibb", "psm"
+enum class CheckpointClock { wall, sim };           // "wall", "sim"
+enum class FroudeDensity { bulk, grain };           // "bulk", "grain"
+enum class Scenario { collapse, cavity, poiseuille, taylor_green, cylinder };
+
+template <class E>
+struct Names;
+template <>
+struct Names<Precision> {
+  static constexpr std::array<const char*, 2> words{"double", "float"};
+};
+template <>
+struct Names<Collision> {
+  static constexpr std::array<const char*, 3> words{"trt", "mrt", "bgk"};
+};
+template <>
+struct Names<Coupling> {
+  static constexpr std::array<const char*, 2> words{"ibb", "psm"};
+};
+template <>
+struct Names<CheckpointClock> {
+  static constexpr std::array<const char*, 2> words{"wall", "sim"};
+};
+template <>
+struct Names<FroudeDensity> {
+  static constexpr std::array<const char*, 2> words{"bulk", "grain"};
+};
+template <>
+struct Names<Scenario> {
+  static constexpr std::array<const char*, 5> words{"collapse", "cavity", "poiseuille", "taylor-green", "cylinder"};
+};
+
+// A choice key's type: an enum with its Names.
+template <class E>
+concept Choice = std::is_enum_v<E> && requires { Names<E>::words; };
+
+template <Choice E>
+const char* name(E e) {
+  return Names<E>::words[static_cast<std::size_t>(e)];
+}
+// The value named `word`, if any.
+template <Choice E>
+std::optional<E> parse_choice(std::string_view word) {
+  for (std::size_t i = 0; i < Names<E>::words.size(); ++i)
+    if (word == Names<E>::words[i]) return static_cast<E>(i);
+  return std::nullopt;
+}
+template <Choice E>
+std::vector<std::string> choice_words() {
+  return {Names<E>::words.begin(), Names<E>::words.end()};
+}
 
 struct ColumnConfig {
   double length = 0.224;      // initial column length L_i, m
@@ -59,12 +119,12 @@ struct FluidConfig {
   double dx = 1.0e-4;                 // lattice spacing, m
   double tau = 0.504;                 // relaxation time (lattice units); sets dt
   double hydro_radius = 0.8;          // fraction of the grain radius seen by the fluid
-  std::string coupling = "ibb";       // grains in the fluid: "ibb" (interpolated bounce-back) or "psm"
-  std::string collision = "trt";      // "trt", "mrt" or "bgk"
+  Coupling coupling = Coupling::ibb;  // grains in the fluid: interpolated bounce-back or partially saturated cells
+  Collision collision = Collision::trt;
   double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
   double smagorinsky = 0.2;           // Smagorinsky constant C_s (0 = no LES); the laminar
                                       // validation flows run without it
-  std::string precision = "double";   // storage of the distributions: "double" or "float"
+  Precision precision = Precision::f64;  // storage of the distributions
   double max_mach = 0.3;              // largest expected lattice Mach number accepted
   double domain_length = 2.0;         // the collapse's tank (dry or submerged): length, in L_i
   double domain_height = 2.0;         // and height, in H_i (the lattice spans it when submerged)
@@ -76,7 +136,7 @@ struct FluidConfig {
 };
 
 struct RunConfig {
-  std::string scenario = "collapse";  // what `runout run` simulates
+  Scenario scenario = Scenario::collapse;  // what `runout run` simulates
   double t_end = 20.0;              // end time, in tau_c
   double series_every = 0.02;       // interval of series.csv rows, tau_c
   double rest_ke = 1e-5;            // collapse stops once the mean kinetic energy per grain is
@@ -86,7 +146,7 @@ struct RunConfig {
   int threads = 2;                  // OpenMP threads
   long max_steps = 0;               // hard cap on LBM steps (0 = none)
   double checkpoint_every = 600.0;  // interval of checkpoint.h5 (0 = only when interrupted)
-  std::string checkpoint_clock = "wall";  // checkpoint_every counts "wall" seconds or "sim" tau_c
+  CheckpointClock checkpoint_clock = CheckpointClock::wall;  // checkpoint_every counts wall seconds or sim tau_c
   double keep_good_every = 0.1;     // tau_c between in-memory copies of the state, the last of
                                     // which goes to diagnostic.h5 if the run goes unstable (0: none)
 };
@@ -108,8 +168,8 @@ struct AnalysisConfig {
   double lift_diameters = 5.0;      // head of the front for its basal gap, mean grain diameters behind L_f
   double lift_contact = 0.1;        // a head bin is off the bed above this basal gap, mean grain diameters
   double lift_off_fraction = 0.5;   // lift-off: more than this fraction of the head's bins off the bed
-  std::string froude_density = "bulk";  // rho_d of the Froude number: "bulk" (the front's grains and
-                                        // water) or "grain" (the grain density)
+  FroudeDensity froude_density = FroudeDensity::bulk;  // rho_d of the Froude number: the front's grains
+                                                      // and water, or the grain density
   double runout_window = 0.2;       // the runout follows the median front of this trailing window, tau_c
   double window = 0.1;              // half-width of the windows the pore pressure (1 tau_c), the front
                                     // stress (4 tau_c) and the hydrodynamic force are averaged over, tau_c
@@ -216,6 +276,9 @@ void describe(Config& c, V& v) {
   const auto choice = [](const char* doc, std::vector<std::string> ch) {
     return KeySpec{"", doc, std::nullopt, std::nullopt, false, false, std::move(ch)};
   };
+  const auto one_of = []<Choice E>(const char* doc, E) {
+    return KeySpec{"", doc, std::nullopt, std::nullopt, false, false, choice_words<E>()};
+  };
   const auto nonneg = [](const char* unit, const char* doc) {
     return KeySpec{unit, doc, 0.0, std::nullopt, false, false, {}};
   };
@@ -268,13 +331,13 @@ void describe(Config& c, V& v) {
   v("fluid.hydro_radius", c.fluid.hydro_radius,
     range("", "fraction of the grain radius seen by the fluid", 0.0, 1.0, true, false));
   v("fluid.coupling", c.fluid.coupling,
-    choice("grains in the fluid: interpolated bounce-back links or partially saturated cells", {"ibb", "psm"}));
-  v("fluid.collision", c.fluid.collision, choice("collision operator", {"trt", "mrt", "bgk"}));
+    one_of("grains in the fluid: interpolated bounce-back links or partially saturated cells", c.fluid.coupling));
+  v("fluid.collision", c.fluid.collision, one_of("collision operator", c.fluid.collision));
   v("fluid.magic", c.fluid.magic, pos("", "TRT magic parameter Lambda (3/16: exact walls for Poiseuille)"));
   v("fluid.smagorinsky", c.fluid.smagorinsky,
     range("", "Smagorinsky constant C_s of the collapse's fluid (0: no LES; the laminar validation flows never use it)",
           0.0, 1.0, false, false));
-  v("fluid.precision", c.fluid.precision, choice("storage of the distributions", {"double", "float"}));
+  v("fluid.precision", c.fluid.precision, one_of("storage of the distributions", c.fluid.precision));
   v("fluid.max_mach", c.fluid.max_mach,
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
   v("fluid.domain_length", c.fluid.domain_length,
@@ -295,7 +358,7 @@ void describe(Config& c, V& v) {
           0.0, 1.0, true, false));
 
   v("run.scenario", c.run.scenario,
-    choice("what `runout run` simulates", {"collapse", "cavity", "poiseuille", "taylor-green", "cylinder"}));
+    one_of("what `runout run` simulates", c.run.scenario));
   v("run.t_end", c.run.t_end, pos("tau_c", "end time"));
   v("run.series_every", c.run.series_every, pos("tau_c", "interval of series.csv rows"));
   v("run.rest_ke", c.run.rest_ke,
@@ -307,7 +370,7 @@ void describe(Config& c, V& v) {
   v("run.checkpoint_every", c.run.checkpoint_every,
     nonneg("s or tau_c", "interval of checkpoint.h5, in run.checkpoint_clock units (0: only on SIGINT/SIGTERM)"));
   v("run.checkpoint_clock", c.run.checkpoint_clock,
-    choice("what run.checkpoint_every counts: wall-clock seconds or simulated tau_c", {"wall", "sim"}));
+    one_of("what run.checkpoint_every counts: wall-clock seconds or simulated tau_c", c.run.checkpoint_clock));
   v("run.keep_good_every", c.run.keep_good_every,
     nonneg("tau_c", "interval of the in-memory copies of the state; the last goes to diagnostic.h5 if the run goes "
                     "unstable (0: none)"));
@@ -340,8 +403,8 @@ void describe(Config& c, V& v) {
     range("", "lift-off: more than this fraction of the head's bins off the bed (analysis.lift_contact)", 0.0, 1.0,
           false, true));
   v("analysis.froude_density", c.analysis.froude_density,
-    choice("rho_d of the densimetric Froude number: the front's bulk density (grains and the water between them, "
-           "Harbitz et al. 2003) or the grain density", {"bulk", "grain"}));
+    one_of("rho_d of the densimetric Froude number: the front's bulk density (grains and the water between them, "
+           "Harbitz et al. 2003) or the grain density", c.analysis.froude_density));
   v("analysis.window", c.analysis.window,
     range("tau_c", "half-width of the time windows the pore pressure at 1 tau_c, the front stress at 4 tau_c and the "
           "hydrodynamic force's running mean are averaged over (0: one sample)", 0.0, 1.0, false, false));

@@ -156,7 +156,7 @@ CaseResult run_cavity(const Config& c, const ProgressFn& progress) {
   const double drift = (fluid->total_mass() - mass0) / mass0;
   r.metrics.push_back(bound("mass_drift", drift, mass_tolerance(c)));
   r.notes.push_back("lattice " + std::to_string(n) + "x" + std::to_string(n) + ", Re " + fmt(c.cavity.re) +
-                    ", tau " + fmt(tau) + ", " + c.fluid.collision + ", " + c.fluid.precision + ", " +
+                    ", tau " + fmt(tau) + ", " + name(c.fluid.collision) + ", " + name(c.fluid.precision) + ", " +
                     std::to_string(fluid->steps()) + " steps, residual " + fmt(residual));
   r.notes.push_back((reference ? "max |u - Ghia| " + fmt(err_u) + ", max |v - Ghia| " + fmt(err_v) + ", " : "") +
                     "vortex centre (" + fmt(cxv) + ", " + fmt(cyv) + "), relative mass drift " + fmt(drift));

@@ -137,7 +137,7 @@ CaseResult run_cylinder(const Config& c, const ProgressFn& progress) {
   }
   r.tables.push_back(series);
   r.notes.push_back("channel " + std::to_string(nx) + "x" + std::to_string(ny) + ", D = " + std::to_string(d) +
-                    " nodes, Re " + fmt(cc.re) + ", tau " + fmt(tau) + ", " + c.fluid.collision + ", " +
+                    " nodes, Re " + fmt(cc.re) + ", tau " + fmt(tau) + ", " + name(c.fluid.collision) + ", " +
                     std::to_string(fluid->steps()) + " steps; C_D " + fmt(cd) + ", C_L " + fmt(cl) + ", dp " + fmt(dp));
   return r;
 }

@@ -22,7 +22,7 @@ analysis::MetricsParams metrics_params(const Config& c) {
   p.lift_diameters = c.analysis.lift_diameters;
   p.lift_contact = c.analysis.lift_contact;
   p.lift_off_fraction = c.analysis.lift_off_fraction;
-  p.froude_bulk = c.analysis.froude_density == "bulk";
+  p.froude_bulk = c.analysis.froude_density == FroudeDensity::bulk;
   p.window_tc = c.analysis.window;
   p.pore_band_diameters = c.analysis.pore_band_diameters;
   return p;

@@ -67,8 +67,8 @@ CaseResult run_poiseuille(const Config& c, const ProgressFn& progress) {
   r.metrics.push_back(bound("steady_change", change, 1e-12));
   const double drift = (fluid->total_mass() - mass0) / mass0;
   r.metrics.push_back(bound("mass_drift", drift, mass_tolerance(c)));
-  r.notes.push_back("channel " + std::to_string(h) + " nodes, tau " + fmt(pc.tau) + ", " + c.fluid.collision +
-                    " (magic " + fmt(c.fluid.magic) + "), " + c.fluid.precision + ", " +
+  r.notes.push_back("channel " + std::to_string(h) + " nodes, tau " + fmt(pc.tau) + ", " + name(c.fluid.collision) +
+                    " (magic " + fmt(c.fluid.magic) + "), " + name(c.fluid.precision) + ", " +
                     std::to_string(fluid->steps()) + " steps; max |u - u_exact| / u_max = " + fmt(err));
   return r;
 }

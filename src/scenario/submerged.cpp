@@ -107,7 +107,7 @@ Plan plan_collapse(const Config& c) {
   p.tau_c_si = std::sqrt(p.height_si / g_si);
   p.grains = std::round(0.84 * p.length_si * p.height_si / setup::mean_grain_area(c));
   p.t_end_tau_c = c.run.t_end;
-  p.precision = c.fluid.precision;
+  p.precision = name(c.fluid.precision);
   const Tank t = tank(c, p.length_si, p.height_si);
   p.domain_length_si = t.length_si;
   p.domain_height_si = t.height_si;
@@ -115,14 +115,14 @@ Plan plan_collapse(const Config& c) {
   p.expected_wall_s = p.grains * dem_steps / kExpectedDemSteps;
   if (c.fluid.enabled) {
     const FluidDomain fd = fluid_domain(c, p.length_si, p.height_si);
-    const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
+    const double coupled_mlups = c.fluid.precision == Precision::f32 ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
     p.nx = fd.nx;
     p.ny = fd.ny;
     p.fluid_steps = std::ceil(c.run.t_end * p.tau_c_si / fd.units.dt);
     p.substeps = fd.substeps;
     p.mach = fd.units.mach;
     const double nodes = double(fd.nx) * fd.ny;
-    p.memory_bytes = nodes * 9 * (c.fluid.precision == "float" ? 4 : 8);
+    p.memory_bytes = nodes * 9 * (c.fluid.precision == Precision::f32 ? 4 : 8);
     p.expected_wall_s += nodes * p.fluid_steps / (coupled_mlups * 1e6);
   }
   return p;
@@ -137,9 +137,9 @@ std::string collapse_plan(const Config& c) {
     out += "; fluid " + std::to_string(p.nx) + " x " + std::to_string(p.ny) + " nodes, " + fmt(p.fluid_steps) +
            " LBM steps, " + std::to_string(p.substeps) + " DEM substeps each, expected Mach " +
            fmt(std::round(p.mach * 1000) / 1000) + ", distributions " + fmt(std::round(p.memory_bytes / 1e8) / 10) + " GB";
-  const double coupled_mlups = c.fluid.precision == "float" ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
+  const double coupled_mlups = c.fluid.precision == Precision::f32 ? kExpectedCoupledMlupsFloat : kExpectedCoupledMlups;
   out += "; expected wall time at most " + fmt(std::round(p.expected_wall_s / 36.0) / 100) + " h (" +
-         fmt(coupled_mlups) + " MLUPS coupled in " + c.fluid.precision + ", " + fmt(kExpectedDemSteps) +
+         fmt(coupled_mlups) + " MLUPS coupled in " + name(c.fluid.precision) + ", " + fmt(kExpectedDemSteps) +
          " DEM particle-steps/s; earlier stop at rest)";
   return out;
 }
@@ -252,7 +252,7 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   const long total = long(std::ceil(c.run.t_end * tau_c / fd.units.dt));
   res.notes.push_back("fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes (" +
                       fmt(fd.length_si) + " x " + fmt(fd.height_si) + " m), dx " + fmt(fd.units.dx) + " m, dt " +
-                      fmt(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + c.fluid.collision + ", expected Mach " +
+                      fmt(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + name(c.fluid.collision) + ", expected Mach " +
                       fmt(std::round(fd.units.mach * 1e3) / 1e3) + ", " + std::to_string(fd.substeps) +
                       " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(total) + " LBM steps to t_end");
   if (progress) progress(res.notes.back());

@@ -59,7 +59,7 @@ CaseResult run_taylor_green(const Config& c, const ProgressFn& progress) {
   const double drift = (fluid->total_mass() - mass0) / mass0;
   r.metrics.push_back(bound("mass_drift", drift, mass_tolerance(c)));
   r.notes.push_back("box " + std::to_string(n) + "x" + std::to_string(n) + ", tau " + fmt(tc.tau) + ", " +
-                    c.fluid.collision + ", " + c.fluid.precision + ", " + std::to_string(fluid->steps()) +
+                    name(c.fluid.collision) + ", " + name(c.fluid.precision) + ", " + std::to_string(fluid->steps()) +
                     " steps; decay rate " + fmt(rate) + " vs 4 nu k^2 = " + fmt(expected));
   return r;
 }

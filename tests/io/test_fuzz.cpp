@@ -97,7 +97,7 @@ TEST(ConfigFuzz, MutatedConfigsLoadOrFailWithAUsageError) {
       for (int r = 0; r < rounds; ++r) text = mutate(text, rng);
       try {
         const Config c = parse_config(text, f.filename().string());
-        if (c.run.scenario == "collapse") scenario::collapse_plan(c);  // what `run --check` does
+        if (c.run.scenario == Scenario::collapse) scenario::collapse_plan(c);  // what `run --check` does
         ++loaded;
       } catch (const Error& e) {
         EXPECT_EQ(e.code(), Exit::usage) << f << ": " << e.what() << "\n--- config:\n" << text;

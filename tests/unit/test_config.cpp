@@ -29,14 +29,14 @@ TEST(Config, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(c.grains.restitution, 0.26);
   EXPECT_DOUBLE_EQ(c.fluid.tau, 0.504);
   EXPECT_DOUBLE_EQ(c.fluid.hydro_radius, 0.8);
-  EXPECT_EQ(c.fluid.collision, "trt");
+  EXPECT_EQ(c.fluid.collision, Collision::trt);
 }
 
 TEST(Config, ReadsValuesAndIntegersAsNumbers) {
   const Config c = parse_config("[column]\nlength = 1\n[fluid]\ntau = 0.51\ncollision = \"mrt\"\n", "t");
   EXPECT_DOUBLE_EQ(c.column.length, 1.0);
   EXPECT_DOUBLE_EQ(c.fluid.tau, 0.51);
-  EXPECT_EQ(c.fluid.collision, "mrt");
+  EXPECT_EQ(c.fluid.collision, Collision::mrt);
 }
 
 TEST(Config, UnknownKeySuggestsTheClosest) {
@@ -91,7 +91,7 @@ TEST(Config, InvertedRadii) {
 TEST(Config, OverridesByDottedPath) {
   const Config c = parse_config("[fluid]\ntau = 0.51\n", "t", {"fluid.tau=0.6", "fluid.collision=mrt", "cavity.n=64"});
   EXPECT_DOUBLE_EQ(c.fluid.tau, 0.6);
-  EXPECT_EQ(c.fluid.collision, "mrt");
+  EXPECT_EQ(c.fluid.collision, Collision::mrt);
   EXPECT_EQ(c.cavity.n, 64);
   const Config d = default_config({"output.fields=[\"speed\"]", "fluid.enabled=false"});
   ASSERT_EQ(d.output.fields.size(), 1u);
