@@ -9,7 +9,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
-#include "scenario/fluid_setup.hpp"
+#include "scenario/solver_params.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"

@@ -9,7 +9,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "lbm/fluid.hpp"
-#include "scenario/fluid_setup.hpp"
+#include "scenario/solver_params.hpp"
 #include "scenario/validation.hpp"
 
 namespace runout::scenario {

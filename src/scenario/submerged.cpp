@@ -1,6 +1,6 @@
 #include "scenario/submerged.hpp"
 
-#include "scenario/fluid_setup.hpp"
+#include "scenario/solver_params.hpp"
 #include "scenario/observe.hpp"
 
 #include <algorithm>
@@ -93,8 +93,7 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
       return s0 * depth * depth;
     });
   }
-  coupling::Params cp{fd.units, c.fluid.hydro_radius, 0.0, 0.0, sponge ? 0 : c.fluid.hold_mass_every};
-  coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, cp);
+  coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, coupling_params(c, fd.units, sponge));
   mass0 = fluid->total_mass();
 }
 

@@ -7,7 +7,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "lbm/fluid.hpp"
-#include "scenario/fluid_setup.hpp"
+#include "scenario/solver_params.hpp"
 #include "scenario/validation.hpp"
 
 namespace runout::scenario {

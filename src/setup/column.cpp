@@ -82,15 +82,13 @@ ColumnSize column_size(const Config& c) {
 }
 
 dem::Material material(const Config& c) {
-  dem::Material m;
-  m.density_si = c.grains.density;
-  m.kn_si = c.grains.stiffness;
-  m.kt_ratio = c.grains.tangential_ratio;
-  m.mu = std::tan(c.grains.friction_deg * std::numbers::pi / 180.0);
-  m.restitution = c.grains.restitution;
-  m.mu_roll = c.grains.rolling_friction;
-  m.rolling_damping = c.grains.rolling_damping;
-  return m;
+  return {.density_si = c.grains.density,
+          .kn_si = c.grains.stiffness,
+          .kt_ratio = c.grains.tangential_ratio,
+          .mu = std::tan(c.grains.friction_deg * std::numbers::pi / 180.0),
+          .restitution = c.grains.restitution,
+          .mu_roll = c.grains.rolling_friction,
+          .rolling_damping = c.grains.rolling_damping};
 }
 
 double dem_time_step(const Config& c) { return dem::time_step(material(c), c.grains.r_min, c.grains.steps_per_contact); }

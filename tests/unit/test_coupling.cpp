@@ -40,7 +40,7 @@ struct Box {
     model = dem::make_model(mat, walls, 0.0, -9.81, units.dt / n, 1e-4, threads);
     model.fluid_density_si = 1000.0;
     state = dem::make_state(model, x, y, r);
-    coupled = std::make_unique<coupling::Coupled>(*fluid, model, state, coupling::Params{units, 0.8, 0.0, 0.0, 20});
+    coupled = std::make_unique<coupling::Coupled>(*fluid, model, state, coupling::Params{.units = units, .hydro_radius = 0.8, .hold_mass_every = 20});
   }
 };
 
