@@ -318,9 +318,9 @@ class FluidT final : public Fluid {
   // read; no fluid node reads it: a covered node writes only slots that covered nodes read or
   // that the disc's links overwrite behind the sweep. Every kResetCovered steps they are put
   // back at rest, so that nothing there grows without bound or decays into subnormal
-  // numbers (slow arithmetic). (Masking them in the sweep's loop instead put a byte load in
-  // it, and GCC sized its vectors by that byte: 32 doubles a vector, spilled registers and a
-  // ~40 % slower sweep in double.)
+  // numbers (slow arithmetic). (Masking them in the sweep's loop instead would put a byte
+  // load in it, and GCC sizes a loop's vectors by its narrowest type: 32 doubles a vector and
+  // spilled registers; docs/perf-history.md, "LBM kernel vectorization".)
   static constexpr long kResetCovered = 64;
   void reset_covered() { fill_covered(0.0); }
   void fill_covered(double value) override {

@@ -18,14 +18,16 @@ namespace runout::lbm::detail {
 // disc, in the fluid) covers rows [lo, hi]; its row y reads what the sweep wrote in rows
 // y - 1 .. y + 1. It is done a few rows at a time (a disc's ~100 links then go through a
 // vectorized loop ~25 at a time, not ~7, while the rows they read are a few rows old, in L2;
-// a whole disc at once reads rows ~17 rows old and is ~14 % slower in float).
+// a whole disc at once reads rows up to ~17 rows old, further out of cache, and is slower:
+// docs/perf-history.md, "Disc links" and "Thread split").
 //
 // The rows are cut into regions of about equal cost, one for each pair of threads (a thread
 // alone in the last one when their number is odd). In a region one thread sweeps upwards from
 // its first row and the other downwards from its last, each taking a few segments at a time,
 // until they meet: neither waits for the other however the machine shares its cores between
-// them (a fixed cut at the middle left one thread idle for up to a quarter of a step when
-// the other was slowed down). Whichever of the two reaches an item first takes it (`taken`).
+// them (with a fixed cut at the middle, one thread sits idle whenever the other is slowed
+// down; docs/perf-history.md, "Thread split"). Whichever of the two reaches an item first
+// takes it (`taken`).
 // Going up, fn(id, y) does its rows up to y, at each y that ends a band of `band` rows or the
 // item, once rows up to y + 1 are swept. Going down, fn.down(t, id, y, last) does what of it
 // can be done once rows from y - 1 up are swept, at each y that starts a band, and all the
