@@ -40,7 +40,7 @@ runout_module(coupling
   SOURCES coupling/coupled.cpp
   DEPS core lbm dem)
 runout_module(scenario
-  SOURCES scenario/cavity.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
+  SOURCES scenario/cavity.cpp scenario/drive.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
           scenario/submerged.cpp scenario/frames.cpp scenario/observe.cpp
   DEPS core lbm dem coupling setup analysis snapshot)

@@ -32,14 +32,10 @@ struct FluidUnits {
   double pressure_to_si(double p) const { return p * pressure_scale(); }
   double force_to_si(double f) const { return f * force_scale(); }
   double force_to_lattice(double f_si) const { return f_si / force_scale(); }
-  double length_to_lattice(double l_si) const { return l_si / dx; }
-  double time_to_si(double steps) const { return steps * dt; }
 };
 
 // Lattice viscosity for a relaxation time: nu = c_s^2 (tau - 1/2).
 inline double lattice_viscosity(double tau) { return cs2 * (tau - 0.5); }
-// Relaxation time for a lattice viscosity.
-inline double relaxation_time(double nu) { return nu / cs2 + 0.5; }
 
 // Derive the lattice scales from the [fluid] section and the largest velocity expected in
 // the run (m/s). Refuses (config error) tau <= 1/2 and an expected Mach number above

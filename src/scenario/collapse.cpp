@@ -6,6 +6,7 @@
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
 #include "dem/dem.hpp"
+#include "scenario/drive.hpp"
 #include "scenario/observe.hpp"
 #include "scenario/submerged.hpp"
 #include "setup/column.hpp"
@@ -20,6 +21,61 @@ void check_collapse_config(const Config& c) {
                        " m; allowed: both >= 4 grains.r_max = " + fmt(4 * c.grains.r_max) + " m");
   if (c.fluid.enabled) fluid_domain(c, cs.length_si, cs.height_si);
 }
+
+namespace {
+
+// The dry collapse: grains only, in the same tank as the submerged twin (bed, walls, end
+// wall); the gate vanishes at t = 0.
+class DryCollapse final : public CollapseSystem {
+ public:
+  DryCollapse(const Config& c, const setup::Deposit& dep, const CollapseResult& res)
+      : model_(make_model(c, dep)), s_(dem::make_state(model_, dep.x, dep.y, dep.r)),
+        t_end_(c.run.t_end * res.tau_c),
+        per_row_(std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model_.dt_si)))),
+        tank_(tank(c, dep.length_si, dep.height_si)) {
+    dem::set_wall_active(model_, s_, "gate", false);
+  }
+  const dem::Model& model() const override { return model_; }
+  dem::State& grains() override { return s_; }
+  double t() const override { return s_.t_si; }
+  long row_steps() const override { return per_row_; }
+  long steps_left() const override {
+    if (s_.t_si >= t_end_ - 0.5 * model_.dt_si) return 0;
+    return std::max(1L, long(std::llround((t_end_ - s_.t_si) / model_.dt_si)));
+  }
+  void advance(long n, CollapseResult& res) override {
+    dem::step(model_, s_, n);
+    res.steps += n;
+    steps_ = res.steps;
+  }
+  long step() const override { return steps_; }
+  bool submerged() const override { return false; }
+  snapshot::Extent window() const override { return {0.0, 0.0, tank_.length_si, tank_.height_si}; }
+  void start() override {}
+  void check(double t_tau) const override { check_grains(s_, steps_, t_tau); }
+  void save(Archive& a) const override { dem::save(s_, a, "grains/"); }
+  void load(const Archive& a) override {
+    if (a.has("fluid/f")) throw io_error("checkpoint: it holds another run (a submerged one)");
+    dem::load(s_, a, "grains/");
+    steps_ = long(a.get_int("run/steps"));
+  }
+  void finish(CollapseResult& res) override { res.state_hash = dem::state_hash(s_); }
+
+ private:
+  static dem::Model make_model(const Config& c, const setup::Deposit& dep) {
+    const auto [gx, gy] = dem::gravity(g_si, c.bed.slope_deg);
+    return dem::make_model(setup::material(c), tank_walls(c, dep), gx, gy, setup::dem_time_step(c),
+                           setup::dem_skin(c), c.run.threads);
+  }
+  dem::Model model_;
+  dem::State s_;
+  double t_end_;
+  long per_row_;
+  Tank tank_;
+  long steps_ = 0;
+};
+
+}  // namespace
 
 CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const FrameSink& frames) {
   RunHooks hooks;
@@ -52,77 +108,14 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
     return res;
   }
 
-  // the same tank as the submerged twin (bed, walls, end wall), without the water; the gate
-  // vanishes at t = 0
-  const auto [gx, gy] = dem::gravity(g_si, c.bed.slope_deg);
-  const dem::Model model = dem::make_model(setup::material(c), tank_walls(c, dep), gx, gy, setup::dem_time_step(c),
-                                           setup::dem_skin(c), c.run.threads);
-  res.dt_si = model.dt_si;
-  dem::State s = dem::make_state(model, dep.x, dep.y, dep.r);
-  dem::set_wall_active(model, s, "gate", false);
+  DryCollapse sys(c, dep, res);
+  res.dt_si = sys.model().dt_si;
   res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt(L) + " m, H_i = " + fmt(dep.height_si) +
                       " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) +
-                      " s, DEM dt = " + fmt(model.dt_si) + " s (t_c / " + std::to_string(c.grains.steps_per_contact) +
+                      " s, DEM dt = " + fmt(res.dt_si) + " s (t_c / " + std::to_string(c.grains.steps_per_contact) +
                       ")" + (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
   if (progress) progress(res.notes.back());
-
-  const double t_end = c.run.t_end * res.tau_c;
-  const long per_row = std::max(1L, long(std::llround(c.run.series_every * res.tau_c / model.dt_si)));
-  // grains only, in the tank
-  Observer obs(c, dep, model, res, hooks.frames, false);
-  obs.set_row_sink(hooks.series_row);
-  obs.set_warn(progress);
-  LastGood good(c);
-  const auto save_state = [&](Archive& a) {
-    dem::save(s, a, "grains/");
-    obs.save(a);
-  };
-  const Tank tk = tank(c, L, dep.height_si);
-  const snapshot::Extent window{0.0, 0.0, tk.length_si, tk.height_si};
-  if (hooks.resume) {
-    // continue where the checkpoint left off
-    const Archive& a = *hooks.resume;
-    if (a.get_int("run/grains") != res.grains || a.has("fluid/f"))
-      throw io_error("checkpoint: it holds another run (a submerged one, or other grains)");
-    dem::load(s, a, "grains/");
-    obs.load(a);
-    res.steps = long(a.get_int("run/steps"));
-    res.resumed = true;
-    good.seed(a, s.t_si / res.tau_c);
-    if (progress) progress("resumed at t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c");
-  } else {
-    obs.sample(s, s.t_si);
-    obs.frame(s, s.t_si, res.steps, window);
-  }
-  try {
-    double next_report = std::floor(s.t_si / res.tau_c * 2 + 1) / 2;
-    while (s.t_si < t_end - 0.5 * model.dt_si) {
-      const long n = std::min(per_row, std::max(1L, long(std::llround((t_end - s.t_si) / model.dt_si))));
-      dem::step(model, s, n);
-      res.steps += n;
-      obs.sample(s, s.t_si);
-      obs.frame(s, s.t_si, res.steps, window);
-      check_grains(s, res.steps, s.t_si / res.tau_c);
-      if (progress && s.t_si / res.tau_c >= next_report) {
-        progress("collapse: t = " + fmt(std::round(s.t_si / res.tau_c * 100) / 100) + " tau_c, runout " +
-                 fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i");
-        next_report += 0.5;
-      }
-      if (obs.at_rest(s.t_si)) {
-        res.at_rest = true;
-        res.at_rest_t_tc = s.t_si / res.tau_c;
-        break;
-      }
-      good.offer(s.t_si / res.tau_c, res, save_state);
-      if (checkpoint_point(hooks, res, save_state)) break;
-    }
-  } catch (const Error& e) {
-    if (e.code() != Exit::unstable) throw;
-    stop_unstable(hooks, good, Table{}, e.what());
-  }
-  res.t_end_tau_c = s.t_si / res.tau_c;
-  res.final_height_si = analysis::top(s.y, s.radius);
-  res.state_hash = dem::state_hash(s);
+  drive_collapse(c, dep, sys, res, progress, hooks, "collapse");
   return res;
 }
 

@@ -1,6 +1,7 @@
 #include "scenario/submerged.hpp"
 
 #include "scenario/solver_params.hpp"
+#include "scenario/drive.hpp"
 #include "scenario/observe.hpp"
 
 #include <algorithm>
@@ -235,142 +236,140 @@ void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau, co
                        fmt(kMaxLatticeVelocity) + ") at " + node + when + advice);
 }
 
+namespace {
+
+// The submerged collapse: the grains settle with the gate in place (carrying their submerged
+// weight), then the gate goes; t counts from then.
+class SubmergedCollapse final : public CollapseSystem {
+ public:
+  SubmergedCollapse(const Config& c, const setup::Deposit& dep, const CollapseResult& res)
+      : c_(c), dep_(dep), sys_(c, dep), fd_(sys_.domain), tau_c_(res.tau_c),
+        per_row_(std::max(1L, long(std::llround(c.run.series_every * tau_c_ / fd_.units.dt)))),
+        total_(long(std::ceil(c.run.t_end * tau_c_ / fd_.units.dt))),
+        field_stride_(std::max(1, (fd_.nx + 1999) / 2000)),
+        mass0_(sys_.mass0) {}
+
+  const FluidDomain& domain() const { return fd_; }
+  long total() const { return total_; }
+  const dem::Model& model() const override { return sys_.model; }
+  dem::State& grains() override { return sys_.grains; }
+  double t() const override { return sys_.grains.t_si - t0_; }
+  long row_steps() const override { return per_row_; }
+  long steps_left() const override {
+    if (done_ >= total_ || (c_.run.max_steps != 0 && done_ >= c_.run.max_steps)) return 0;
+    return total_ - done_;
+  }
+  void advance(long n, CollapseResult& res) override {
+    sys_.coupled->step(n);
+    done_ += n;
+    res.steps += n * fd_.substeps;
+    res.fluid_steps = done_;
+  }
+  long step() const override { return done_; }
+  bool submerged() const override { return true; }
+  std::vector<std::string> extra_columns() const override { return {"mass_corrected"}; }
+  // the row at the gate's removal reads 0
+  std::vector<double> extras() const override {
+    return {done_ == 0 ? 0.0 : sys_.fluid->mass_corrected() / mass0_};
+  }
+  // at most ~2000 nodes across
+  std::function<void(snapshot::FieldGrid&)> fields() override {
+    return [this](snapshot::FieldGrid& f) { fill_fields(sys_, c_, dep_.height_si, field_stride_, f); };
+  }
+  snapshot::Extent window() const override { return {0.0, 0.0, fd_.length_si, fd_.height_si}; }
+  void start() override {
+    const long settle = long(std::llround(c_.fluid.settle_time * tau_c_ / fd_.units.dt));
+    sys_.coupled->step(settle);
+    dem::set_wall_active(sys_.model, sys_.grains, "gate", false);
+    t0_ = sys_.grains.t_si;
+  }
+  void check(double t_tau) const override {
+    check_fluid(*sys_.fluid, fd_.units.dx, done_, t_tau, {fd_.units.u_expected, c_.fluid.tau, c_.fluid.smagorinsky});
+    check_grains(sys_.grains, done_, t_tau);
+  }
+  std::string progress_note(double wall, long steps) const override {
+    if (steps <= 0) return {};
+    const double mlups = double(fd_.nx) * fd_.ny * double(steps) / wall / 1e6;
+    return ", " + fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
+           fmt(std::round(wall / double(steps) * double(total_ - done_))) + " s";
+  }
+  void save(Archive& a) const override {
+    sys_.fluid->save(a, "fluid/");
+    dem::save(sys_.grains, a, "grains/");
+    sys_.coupled->save(a, "coupling/");
+    a.put("run/t0", t0_);
+    a.put("run/mass0", mass0_);
+  }
+  void load(const Archive& a) override {
+    if (!a.has("fluid/f")) throw io_error("checkpoint: it holds another run (a dry one)");
+    sys_.fluid->load(a, "fluid/");
+    dem::load(sys_.grains, a, "grains/");
+    sys_.coupled->load(a, "coupling/");
+    t0_ = a.get_double("run/t0");
+    mass0_ = a.get_double("run/mass0");
+    done_ = long(a.get_int("run/fluid_steps"));
+  }
+  Table instability(std::string& what) const override {
+    const double t_tau = t() / tau_c_;
+    const coupling::Instability& in = sys_.coupled->instability();
+    Table report;
+    report.file = "instability.csv";
+    if (in.grain < 0 || in.step != sys_.coupled->steps()) return report;
+    // the grain that moved too far: where, when, how fast, and its last steps
+    const double L = dep_.length_si, dt = fd_.units.dt;
+    const double speed = in.cells * fd_.units.dx / dt, limit = 0.5 * fd_.units.dx / dt;
+    what = "coupling: grain " + std::to_string(in.grain) + " (r = " + fmt(std::round(in.radius * 1e6) / 1e3) +
+           " mm) moved " + fmt(std::round(in.cells * 1000) / 1000) + " lattice cells in one LBM step (" +
+           fmt(std::round(speed * 100) / 100) + " m/s; the moving-boundary scheme needs < 0.5, " +
+           fmt(std::round(limit * 100) / 100) + " m/s here) at t = " + fmt(std::round(t_tau * 1000) / 1000) +
+           " tau_c (coupled step " + std::to_string(in.step) + "), at x = " + fmt(std::round(in.x * 1e5) / 1e5) +
+           " m = " + fmt(std::round(in.x / L * 1000) / 1000) + " L_i, y = " + fmt(std::round(in.y * 1e5) / 1e5) +
+           " m = " + fmt(std::round(in.y / L * 1000) / 1000) + " L_i; the report has its last " +
+           std::to_string(coupling::Coupled::kHistory) + " steps and those of its " +
+           std::to_string(in.neighbours.size()) + " neighbours, forces by kind";
+    report.columns = {"step", "t_over_tau_c", "grain", "x", "y", "vx", "vy", "fx_hydro", "fy_hydro",
+                      "fx_contact", "fy_contact", "fx_weight", "fy_weight"};
+    for (const auto& r : in.history)
+      report.rows.push_back({double(r.step), t_tau - double(in.step - r.step) * dt / tau_c_, double(r.grain), r.x, r.y,
+                             r.vx, r.vy, r.fx_hydro, r.fy_hydro, r.fx_contact, r.fy_contact, r.fx_weight, r.fy_weight});
+    return report;
+  }
+  void finish(CollapseResult& res) override {
+    res.fluid_steps = done_;
+    // grains and fluid together
+    res.state_hash = hash_combine(dem::state_hash(sys_.grains), sys_.fluid->hash());
+    res.mass_corrected = sys_.fluid->mass_corrected() / mass0_;
+    res.notes.push_back("fluid mass: the correction put back " + fmt(res.mass_corrected) +
+                        " of the total; drift left " + fmt((sys_.fluid->total_mass() - mass0_) / mass0_));
+  }
+
+ private:
+  const Config& c_;
+  const setup::Deposit& dep_;
+  SubmergedSystem sys_;
+  const FluidDomain& fd_;
+  double tau_c_;
+  long per_row_, total_;
+  int field_stride_;
+  double mass0_;
+  double t0_ = 0;
+  long done_ = 0;
+};
+
+}  // namespace
+
 void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& res, const ProgressFn& progress,
                    const RunHooks& hooks) {
-  SubmergedSystem sys(c, dep);
-  const FluidDomain& fd = sys.domain;
-  const dem::Model& model = sys.model;
-  dem::State& s = sys.grains;
-  lbm::Fluid* fluid = sys.fluid.get();
-  coupling::Coupled& coupled = *sys.coupled;
-  double mass0 = sys.mass0;
-  res.dt_si = model.dt_si;
-
-  const double tau_c = res.tau_c;
-  const long per_row = std::max(1L, long(std::llround(c.run.series_every * tau_c / fd.units.dt)));
-  const long total = long(std::ceil(c.run.t_end * tau_c / fd.units.dt));
+  SubmergedCollapse sys(c, dep, res);
+  const FluidDomain& fd = sys.domain();
+  res.dt_si = sys.model().dt_si;
   res.notes.push_back("fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes (" +
                       fmt(fd.length_si) + " x " + fmt(fd.height_si) + " m), dx " + fmt(fd.units.dx) + " m, dt " +
                       fmt(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + name(c.fluid.collision) + ", expected Mach " +
                       fmt(std::round(fd.units.mach * 1e3) / 1e3) + ", " + std::to_string(fd.substeps) +
-                      " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(total) + " LBM steps to t_end");
+                      " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(sys.total()) + " LBM steps to t_end");
   if (progress) progress(res.notes.back());
-
-  Observer obs(c, dep, model, res, hooks.frames, true, {"mass_corrected"});
-  obs.set_row_sink(hooks.series_row);
-  obs.set_warn(progress);
-  LastGood good(c);
-  double t0 = 0;
-  long done = 0;
-  const auto save_state = [&](Archive& a) {
-    fluid->save(a, "fluid/");
-    dem::save(s, a, "grains/");
-    coupled.save(a, "coupling/");
-    obs.save(a);
-    a.put("run/t0", t0);
-    a.put("run/mass0", mass0);
-  };
-  try {
-    if (hooks.resume) {
-      // continue where the checkpoint left off (settled, gate gone)
-      const Archive& a = *hooks.resume;
-      if (a.get_int("run/grains") != res.grains || !a.has("fluid/f"))
-        throw io_error("checkpoint: it holds another run (a dry one, or other grains)");
-      fluid->load(a, "fluid/");
-      dem::load(s, a, "grains/");
-      coupled.load(a, "coupling/");
-      obs.load(a);
-      t0 = a.get_double("run/t0");
-      mass0 = a.get_double("run/mass0");
-      done = long(a.get_int("run/fluid_steps"));
-      res.steps = long(a.get_int("run/steps"));
-      res.resumed = true;
-      good.seed(a, (s.t_si - t0) / tau_c);
-      if (progress) progress("resumed at t = " + fmt(std::round((s.t_si - t0) / tau_c * 100) / 100) + " tau_c");
-    } else {
-      // settle with the gate in place (the grains now carry their submerged weight)
-      const long settle = long(std::llround(c.fluid.settle_time * tau_c / fd.units.dt));
-      coupled.step(settle);
-      dem::set_wall_active(model, s, "gate", false);
-      t0 = s.t_si;
-    }
-
-    const snapshot::Extent window{0.0, 0.0, fd.length_si, fd.height_si};
-    // the fluid fields of the snapshots: at most ~2000 nodes across
-    const int field_stride = std::max(1, (fd.nx + 1999) / 2000);
-    const auto fields = [&](snapshot::FieldGrid& f) { fill_fields(sys, c, dep.height_si, field_stride, f); };
-    obs.set_fields(fields);
-    if (!hooks.resume) {
-      obs.sample(s, 0.0, {0.0});
-      obs.frame(s, 0.0, 0, window, fields);
-    }
-    const auto wall0 = std::chrono::steady_clock::now();
-    const long done0 = done;
-    double next_report = std::floor((s.t_si - t0) / tau_c * 2 + 1) / 2;
-    while (done < total && (c.run.max_steps == 0 || done < c.run.max_steps)) {
-      const long n = std::min(per_row, total - done);
-      coupled.step(n);
-      done += n;
-      res.steps += n * fd.substeps;
-      const double t = s.t_si - t0;
-      obs.sample(s, t, {fluid->mass_corrected() / mass0});
-      obs.frame(s, t, done, window, fields);
-      check_fluid(*fluid, fd.units.dx, done, t / tau_c, {fd.units.u_expected, c.fluid.tau, c.fluid.smagorinsky});
-      check_grains(s, done, t / tau_c);
-      if (progress && t / tau_c >= next_report) {
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        const double mlups = double(fd.nx) * fd.ny * (done - done0) / wall / 1e6;
-        progress("submerged collapse: t = " + fmt(std::round(t / tau_c * 100) / 100) + " tau_c, runout " +
-                 fmt(std::round(res.final_runout_normalized * 1e4) / 1e4) + " L_i, " +
-                 fmt(std::round(mlups * 10) / 10) + " MLUPS, ETA " +
-                 fmt(std::round(wall / double(done - done0) * (total - done))) + " s");
-        next_report += 0.5;
-      }
-      if (obs.at_rest(t)) {
-        res.at_rest = true;
-        res.at_rest_t_tc = t / tau_c;
-        break;
-      }
-      res.fluid_steps = done;
-      good.offer(t / tau_c, res, save_state);
-      if (checkpoint_point(hooks, res, save_state)) break;
-    }
-  } catch (const Error& e) {
-    if (e.code() != Exit::unstable) throw;
-    const double t_tau = (s.t_si - t0) / tau_c;
-    const coupling::Instability& in = coupled.instability();
-    Table report;
-    report.file = "instability.csv";
-    std::string what = e.what();
-    if (in.grain >= 0 && in.step == coupled.steps()) {
-      // the grain that moved too far: where, when, how fast, and its last steps
-      const double L = dep.length_si, dt = fd.units.dt;
-      const double speed = in.cells * fd.units.dx / dt, limit = 0.5 * fd.units.dx / dt;
-      what = "coupling: grain " + std::to_string(in.grain) + " (r = " + fmt(std::round(in.radius * 1e6) / 1e3) +
-             " mm) moved " + fmt(std::round(in.cells * 1000) / 1000) + " lattice cells in one LBM step (" +
-             fmt(std::round(speed * 100) / 100) + " m/s; the moving-boundary scheme needs < 0.5, " +
-             fmt(std::round(limit * 100) / 100) + " m/s here) at t = " + fmt(std::round(t_tau * 1000) / 1000) +
-             " tau_c (coupled step " + std::to_string(in.step) + "), at x = " + fmt(std::round(in.x * 1e5) / 1e5) +
-             " m = " + fmt(std::round(in.x / L * 1000) / 1000) + " L_i, y = " + fmt(std::round(in.y * 1e5) / 1e5) +
-             " m = " + fmt(std::round(in.y / L * 1000) / 1000) + " L_i; the report has its last " +
-             std::to_string(coupling::Coupled::kHistory) + " steps and those of its " +
-             std::to_string(in.neighbours.size()) + " neighbours, forces by kind";
-      report.columns = {"step", "t_over_tau_c", "grain", "x", "y", "vx", "vy", "fx_hydro", "fy_hydro",
-                        "fx_contact", "fy_contact", "fx_weight", "fy_weight"};
-      for (const auto& r : in.history)
-        report.rows.push_back({double(r.step), t_tau - double(in.step - r.step) * dt / tau_c, double(r.grain), r.x, r.y,
-                               r.vx, r.vy, r.fx_hydro, r.fy_hydro, r.fx_contact, r.fy_contact, r.fx_weight, r.fy_weight});
-    }
-    stop_unstable(hooks, good, report, what);
-  }
-  res.fluid_steps = done;
-  res.t_end_tau_c = (s.t_si - t0) / tau_c;
-  res.final_height_si = analysis::top(s.y, s.radius);
-  // grains and fluid together
-  res.state_hash = hash_combine(dem::state_hash(s), fluid->hash());
-  res.mass_corrected = fluid->mass_corrected() / mass0;
-  res.notes.push_back("fluid mass: the correction put back " + fmt(res.mass_corrected) +
-                      " of the total; drift left " + fmt((fluid->total_mass() - mass0) / mass0));
+  drive_collapse(c, dep, sys, res, progress, hooks, "submerged collapse");
 }
 
 }  // namespace runout::scenario
