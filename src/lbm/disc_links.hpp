@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "lbm/fluid.hpp"
+#include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/links.hpp"

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/archive.hpp"
+#include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"
 
 namespace runout::lbm {
@@ -49,18 +50,6 @@ Collision parse_collision(const std::string& name);  // "bgk", "trt", "mrt"
 struct Moments {
   int nx = 0, ny = 0;
   std::vector<double> rho, ux, uy;
-};
-
-// A solid disc the fluid flows around (a grain's hydrodynamic circle, or a fixed cylinder),
-// in lattice units: node (x, y) sits at coordinates (x, y).
-struct Disc {
-  double x = 0, y = 0, r = 1;            // centre and radius
-  double ux = 0, uy = 0, omega = 0;      // velocity and angular velocity (counter-clockwise)
-};
-
-// Hydrodynamic force and torque on a disc (lattice units, per unit depth).
-struct DiscForce {
-  double fx = 0, fy = 0, torque = 0;
 };
 
 class Fluid {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "lbm/fluid.hpp"
+#include "lbm/disc.hpp"
 #include "lbm/lattice.hpp"
 
 namespace runout::lbm::detail {

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <utility>
 
-#include "lbm/fluid.hpp"
+#include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"
 
 namespace runout::lbm::detail {

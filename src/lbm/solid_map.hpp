@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "lbm/fluid.hpp"
+#include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"
 #include "lbm/memory.hpp"
 
