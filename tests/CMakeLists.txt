@@ -215,6 +215,9 @@ add_test(NAME sweep_collect_threshold
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_collect.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_collect)
 set_tests_properties(sweep_collect_threshold PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME sweep_findings_over_deposits
+         COMMAND ${RUNOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_findings.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep_findings_over_deposits PROPERTIES LABELS unit TIMEOUT 60)
 find_program(MPIRUN mpirun)
 if(MPIRUN)
   add_test(NAME sweep_tiny_mpi

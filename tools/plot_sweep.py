@@ -94,12 +94,15 @@ def load(sweep_dir):
                 metrics[k] = v
         others = {k: v for k, v in c.get("values", {}).items()
                   if k not in ("bed.slope_deg", "fluid.enabled") and not k.startswith("column.")}
+        # the same case with another deposit: averaged over in the findings
+        setting = {k: v for k, v in others.items() if k != "setup.seed"}
         cases.append({
             "index": c["index"], "name": c["case"], "dir": d, "status": c.get("status"),
             "slope": float(c.get("slope_deg", summary.get("slope_deg", 0.0))),
             "fluid": bool(c.get("fluid", summary.get("fluid", False))),
             "volume": float(c.get("volume_m2", 0.0)),
             "other": ", ".join(f"{k}={v}" for k, v in sorted(others.items())),
+            "setting": ", ".join(f"{k}={v}" for k, v in sorted(setting.items())),
             "metrics": metrics, "series": series, "wall": c.get("wall_seconds"),
         })
     return top, cases
@@ -351,40 +354,64 @@ def runout_at(c, t):
     return best
 
 
+def seed_groups(cases):
+    """(slope, volume, fluid, setting) -> the finished cases that differ only in setup.seed."""
+    g = {}
+    for c in done(cases):
+        if metric(c, "final_runout_normalized") is not None:
+            g.setdefault((c["slope"], c["volume"], c["fluid"], c["setting"]), []).append(c)
+    return g
+
+
+def mean(xs):
+    return sum(xs) / len(xs)
+
+
 def findings(cases, thresholds):
-    cs = [c for c in done(cases) if metric(c, "final_runout_normalized") is not None]
+    """The paper's qualitative findings, each checked on the means over the deposits
+    (setup.seed) of every case: one deposit alone differs from another by ~0.1 L_i."""
+    groups = seed_groups(cases)
+    final = {k: mean([metric(c, "final_runout_normalized") for c in cs]) for k, cs in groups.items()}
+    spread = max((max(metric(c, "final_runout_normalized") for c in cs) - min(metric(c, "final_runout_normalized") for c in cs)
+                  for cs in groups.values() if len(cs) > 1), default=None)
+    deposits = sorted_unique(len(cs) for cs in groups.values())
+    note = (f" (means over {'/'.join(str(n) for n in deposits)} deposits a case; largest spread between deposits "
+            f"{spread:.3f})" if spread is not None else " (one deposit a case: the spread between deposits was not measured)")
     out = []
-    # runout grows with volume (per slope and state)
+    # runout grows with volume (per slope, state and setting)
     ok = tot = 0
-    for s in sorted_unique(c["slope"] for c in cs):
-        for f in (False, True):
-            pts = [(c["volume"], metric(c, "final_runout_normalized")) for c in cs if c["slope"] == s and c["fluid"] == f]
-            if len(set(p[0] for p in pts)) >= 2:
-                tot += 1
-                ok += monotone(pts)
-    out.append(("The final runout grows with volume (each slope, dry and submerged)", verdict(ok, tot, "slope series")))
-    # runout grows with slope (per volume and state)
+    for s, f, st in sorted_unique((k[0], k[2], k[3]) for k in final):
+        pts = [(k[1], r) for k, r in final.items() if (k[0], k[2], k[3]) == (s, f, st)]
+        if len(pts) >= 2:
+            tot += 1
+            ok += monotone(pts)
+    out.append(("The final runout grows with volume (each slope, dry and submerged)",
+                verdict(ok, tot, "slope series") + note))
+    # runout grows with slope (per volume, state and setting)
     ok = tot = 0
-    for v in sorted_unique(c["volume"] for c in cs):
-        for f in (False, True):
-            pts = [(c["slope"], metric(c, "final_runout_normalized")) for c in cs if c["volume"] == v and c["fluid"] == f]
-            if len(set(p[0] for p in pts)) >= 2:
-                tot += 1
-                ok += monotone(pts)
+    for v, f, st in sorted_unique((k[1], k[2], k[3]) for k in final):
+        pts = [(k[0], r) for k, r in final.items() if (k[1], k[2], k[3]) == (v, f, st)]
+        if len(pts) >= 2:
+            tot += 1
+            ok += monotone(pts)
     out.append(("The final runout grows with slope angle (each volume, dry and submerged)",
-                verdict(ok, tot, "volume series")))
-    # submerged slower at first: less runout early on than dry
+                verdict(ok, tot, "volume series") + note))
+    # submerged slower at first: less runout early on than dry, on the means over deposits
     ok = tot = 0
     detail = []
-    for (s, v, _), p in sorted(pairs(cases).items()):
-        te = min(c["metrics"].get("t_end_tau_c") or 0 for c in p.values())
+    for (s, v, f, st), wet in sorted(groups.items()):
+        dry = groups.get((s, v, False, st))
+        if not f or not dry:
+            continue
+        te = min(c["metrics"].get("t_end_tau_c") or 0 for c in wet + dry)
         t = min(2.0, 0.5 * te) if te else 1.0
-        rd, rw = runout_at(p["dry"], t), runout_at(p["wet"], t)
-        if rd is None or rw is None:
+        rd = [r for r in (runout_at(c, t) for c in dry) if r is not None]
+        rw = [r for r in (runout_at(c, t) for c in wet) if r is not None]
+        if not rd or not rw:
             continue
         tot += 1
-        ok += rw < rd
-        detail.append(f"{s:g} deg, {vol_label(v)}: dry {rd:.3f}, submerged {rw:.3f} at {t:.2g} tau_c")
+        ok += mean(rw) < mean(rd)
+        detail.append(f"{s:g} deg, {vol_label(v)}: dry {mean(rd):.3f}, submerged {mean(rw):.3f} at {t:.2g} tau_c")
     out.append(("Submerged columns run out more slowly at first (less runout than dry early on)",
                 verdict(ok, tot, "pairs") + ("; " + "; ".join(detail) if detail and len(detail) <= 8 else "")))
     # threshold volume falls as slope grows: a threshold at every slope (submerged further
