@@ -46,9 +46,9 @@ runout_module(scenario
   DEPS core lbm dem coupling setup analysis snapshot)
 # the only module that sees HDF5
 runout_module(io
-  SOURCES io/files.cpp io/h5.cpp io/run_file.cpp
+  SOURCES io/files.cpp io/h5.cpp io/run_file.cpp io/frame_writer.cpp
   DEPS core snapshot
-  LIBS nlohmann_json::nlohmann_json PkgConfig::HDF5)
+  LIBS nlohmann_json::nlohmann_json PkgConfig::HDF5 Threads::Threads)
 
 # shaders/ and assets/ are embedded into the render library at build time (render/assets.hpp)
 set(RUNOUT_EMBEDDED
@@ -66,7 +66,7 @@ add_custom_command(
   VERBATIM)
 runout_module(render
   SOURCES render/gl.cpp render/context_osmesa.cpp render/assets.cpp render/style.cpp
-          render/renderer.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
+          render/renderer.cpp render/draw_lists.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
   DEPS core snapshot
   LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
 

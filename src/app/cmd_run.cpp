@@ -1,13 +1,10 @@
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <mutex>
 #include <sstream>
-#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
@@ -18,6 +15,7 @@
 #include "core/version.hpp"
 #include "core/log.hpp"
 #include "io/files.hpp"
+#include "io/frame_writer.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
 #include "dem/dem.hpp"
@@ -41,59 +39,6 @@ extern "C" void run_on_signal(int sig) {
   g_signal.store(sig);
   std::signal(sig, SIG_DFL);
 }
-
-// run.h5 frames are written on their own thread from the snapshots the solver hands over
-// (a bounded queue: the solver waits rather than drop a frame); at a checkpoint the solver
-// waits until every frame handed over is in the file
-class H5Writer {
- public:
-  explicit H5Writer(io::RunFile& file) : file_(file), thread_([this] { run(); }) {}
-  ~H5Writer() { finish(); }
-  bool push(snapshot::SnapshotPtr s) {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      if (error_) return false;
-      ++pushed_;
-    }
-    return queue_.push(std::move(s));
-  }
-  // every pushed snapshot written; rethrows the writer's error
-  void drain() {
-    std::unique_lock<std::mutex> l(m_);
-    cv_.wait(l, [this] { return written_ == pushed_ || error_; });
-    if (error_) std::rethrow_exception(error_);
-  }
-  void finish() {
-    queue_.close();
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  void run() {
-    snapshot::background_priority();
-    while (auto s = queue_.pop()) {
-      try {
-        file_.write_frame(**s);
-      } catch (...) {
-        std::lock_guard<std::mutex> l(m_);
-        error_ = std::current_exception();
-        cv_.notify_all();
-        queue_.close();
-        return;
-      }
-      std::lock_guard<std::mutex> l(m_);
-      ++written_;
-      cv_.notify_all();
-    }
-  }
-  io::RunFile& file_;
-  snapshot::BoundedQueue<snapshot::SnapshotPtr> queue_{4};
-  std::mutex m_;
-  std::condition_variable cv_;
-  long pushed_ = 0, written_ = 0;
-  std::exception_ptr error_;
-  std::thread thread_;
-};
 
 // the time of a saved state (its last series row), tau_c
 double saved_t_tau(const Archive& a) {
@@ -138,7 +83,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
   // run.h5: frames from the first snapshot on (a writer thread), series rows at checkpoints
   // and at the end
   std::unique_ptr<io::RunFile> h5;
-  std::unique_ptr<H5Writer> h5_writer;
+  std::unique_ptr<io::FrameWriter> h5_writer;
   if (c.output.h5) {
     const std::string path = out + "/run.h5";
     std::vector<std::string> notes;
@@ -147,7 +92,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
             ? io::RunFile::resume(path, config_text, version(), git_hash(), rows0, int(frames0), notes)
             : io::RunFile::create(path, config_text, version(), git_hash()));
     for (const auto& n : notes) log::info(n);
-    h5_writer = std::make_unique<H5Writer>(*h5);
+    h5_writer = std::make_unique<io::FrameWriter>(*h5);
   }
   std::uint64_t rows_in_h5 = h5 ? h5->rows() : 0;
   const auto sync_h5 = [&](const scenario::Table& series) {

@@ -1,7 +1,6 @@
-// The Dear ImGui renderer backend of the window: ImDrawData drawn through the GL entry
-// points our loader found (DESIGN.md section 4: the opengl3 backend shipped in Debian's
-// libimgui looks for libGL with its own loader, which we never rely on). It uses the overlay
-// shaders of the frame renderer. Platform input comes from ImGui's GLFW backend.
+// The Dear ImGui renderer backend of the window: the ImGui context's font atlas as a texture,
+// and its ImDrawData drawn by render::DrawLists, the frame renderer's draw-list painter.
+// Platform input comes from ImGui's GLFW backend.
 #pragma once
 #include <memory>
 

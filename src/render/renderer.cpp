@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
 #include "render/assets.hpp"
+#include "render/draw_lists.hpp"
 #include "render/gl.hpp"
 
 namespace runout::render {
@@ -76,8 +78,9 @@ struct Renderer::Impl {
   Gl gl;
   int w, h;
   GLuint fbo = 0, colour_tex = 0;
-  GLuint field_prog = 0, disc_prog = 0, overlay_prog = 0;
-  GLuint empty_vao = 0, disc_vao = 0, disc_vbo = 0, overlay_vao = 0, overlay_vbo = 0, overlay_ibo = 0;
+  GLuint field_prog = 0, disc_prog = 0;
+  GLuint empty_vao = 0, disc_vao = 0, disc_vbo = 0;
+  std::unique_ptr<DrawLists> lists;  // the overlays
   GLuint field_tex = 0, atlas_tex = 0;
   GLuint cmap_tex[2] = {0, 0};  // viridis, rdbu
   int field_tex_nx = 0, field_tex_ny = 0;
@@ -109,7 +112,7 @@ struct Renderer::Impl {
 
     field_prog = shader_program(gl, "shaders/field.vert", "shaders/field.frag");
     disc_prog = shader_program(gl, "shaders/disc.vert", "shaders/disc.frag");
-    overlay_prog = shader_program(gl, "shaders/overlay.vert", "shaders/overlay.frag");
+    lists = std::make_unique<DrawLists>(gl);
 
     gl.GenVertexArrays(1, &empty_vao);
 
@@ -128,22 +131,6 @@ struct Renderer::Impl {
     gl.EnableVertexAttribArray(3);
     gl.VertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(offsetof(GrainInstance, colour)));
     for (GLuint a = 0; a < 4; ++a) gl.VertexAttribDivisor(a, 1);
-
-    // ImGui vertices
-    gl.GenVertexArrays(1, &overlay_vao);
-    gl.GenBuffers(1, &overlay_vbo);
-    gl.GenBuffers(1, &overlay_ibo);
-    gl.BindVertexArray(overlay_vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
-    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, overlay_ibo);
-    const GLsizei vs = sizeof(ImDrawVert);
-    gl.EnableVertexAttribArray(0);
-    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
-    gl.EnableVertexAttribArray(1);
-    gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
-    gl.EnableVertexAttribArray(2);
-    gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, vs, reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
-    gl.BindVertexArray(0);
 
     // colormaps as 256 x 1 textures
     const char* names[2] = {"viridis", "rdbu"};
@@ -192,13 +179,12 @@ struct Renderer::Impl {
   ~Impl() {
     GLuint tex[] = {colour_tex, field_tex, atlas_tex, cmap_tex[0], cmap_tex[1]};
     gl.DeleteTextures(5, tex);
-    GLuint bufs[] = {disc_vbo, overlay_vbo, overlay_ibo};
-    gl.DeleteBuffers(3, bufs);
-    GLuint vaos[] = {empty_vao, disc_vao, overlay_vao};
-    gl.DeleteVertexArrays(3, vaos);
+    gl.DeleteBuffers(1, &disc_vbo);
+    GLuint vaos[] = {empty_vao, disc_vao};
+    gl.DeleteVertexArrays(2, vaos);
     gl.DeleteProgram(field_prog);
     gl.DeleteProgram(disc_prog);
-    gl.DeleteProgram(overlay_prog);
+    lists.reset();
     gl.DeleteFramebuffers(1, &fbo);
   }
 
@@ -420,36 +406,6 @@ struct Renderer::Impl {
     }
   }
 
-  void render_draw_list(const ImDrawList& dl) {
-    if (dl.VtxBuffer.Size == 0) return;
-    gl.BindVertexArray(overlay_vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(dl.VtxBuffer.Size) * GLsizeiptr(sizeof(ImDrawVert)), dl.VtxBuffer.Data, GL_STREAM_DRAW);
-    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, overlay_ibo);
-    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(dl.IdxBuffer.Size) * GLsizeiptr(sizeof(ImDrawIdx)), dl.IdxBuffer.Data, GL_STREAM_DRAW);
-    gl.UseProgram(overlay_prog);
-    gl.Uniform1i(gl.GetUniformLocation(overlay_prog, "u_atlas"), 0);
-    gl.Uniform2f(gl.GetUniformLocation(overlay_prog, "u_screen"), float(w), float(h));
-    gl.ActiveTexture(GL_TEXTURE0);
-    gl.Enable(GL_BLEND);
-    gl.BlendEquation(GL_FUNC_ADD);
-    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    gl.Enable(GL_SCISSOR_TEST);
-    const GLenum idx = sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
-    for (const ImDrawCmd& c : dl.CmdBuffer) {
-      if (c.UserCallback || c.ElemCount == 0) continue;
-      const int x0 = std::max(0, int(c.ClipRect.x)), y0 = std::max(0, int(c.ClipRect.y));
-      const int x1 = std::min(w, int(std::ceil(c.ClipRect.z))), y1 = std::min(h, int(std::ceil(c.ClipRect.w)));
-      if (x1 <= x0 || y1 <= y0) continue;
-      gl.Scissor(x0, h - y1, x1 - x0, y1 - y0);
-      gl.BindTexture(GL_TEXTURE_2D, GLuint(reinterpret_cast<std::intptr_t>(c.GetTexID())));
-      gl.DrawElementsBaseVertex(GL_TRIANGLES, GLsizei(c.ElemCount), idx,
-                                reinterpret_cast<void*>(std::size_t(c.IdxOffset) * sizeof(ImDrawIdx)), GLint(c.VtxOffset));
-    }
-    gl.Disable(GL_SCISSOR_TEST);
-    gl.Disable(GL_BLEND);
-  }
-
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {
     const Layout l = make_layout(s.domain, w, h, opt.overlays);
     const ValueRange range = opt.range ? *opt.range : auto_range(s, opt.field);
@@ -476,7 +432,7 @@ struct Renderer::Impl {
         dl.PopClipRect();
       }
       if (opt.overlays) add_overlays(dl, s, opt, l, range);
-      render_draw_list(dl);
+      lists->draw(dl, w, h, float(w), float(h));
     }
     gl.BindVertexArray(0);
     gl.UseProgram(0);
