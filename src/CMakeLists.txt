@@ -76,14 +76,21 @@ add_library(runout_render_glfw STATIC render/context_glfw.cpp)
 target_link_libraries(runout_render_glfw PUBLIC runout_render PkgConfig::GLFW3)
 runout_include_view(runout_render_glfw render_glfw render)
 
+# parameter sweeps: the cases of a sweep file, running them (child processes, ranks, SLURM)
+# and gathering their results
+runout_module(sweep
+  SOURCES sweep/plan.cpp sweep/run.cpp
+  DEPS core setup scenario io
+  LIBS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+
 # the executable links the window library too: libglfw needs only libX11 at load time and
 # loads libGL itself (dlopen) when `runout gui` opens a window, so the headless commands
 # still never load libGL (tests: no_libgl_runout, no_libgl_loaded_run)
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
           app/bench_render.cpp app/cmd_analyze.cpp app/cmd_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp
-          app/gui_backend.cpp app/sweep.cpp app/cmd_sweep.cpp
-  DEPS core lbm dem setup analysis scenario io snapshot render
+          app/gui_backend.cpp app/cmd_sweep.cpp
+  DEPS core lbm dem setup analysis scenario io snapshot render sweep
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX runout_render_glfw)
 
 add_executable(runout app/main.cpp)

@@ -203,8 +203,8 @@ set_tests_properties(video_needs_ffmpeg PROPERTIES LABELS unit)
 # tables and figures from constructed case folders (label `unit`), and the 4-case tiny sweep under mpirun with its SLURM script and figures
 # (label `smoke`)
 add_executable(sweep_tests unit/test_sweep.cpp)
-target_link_libraries(sweep_tests PRIVATE runout_app GTest::gtest_main)
-runout_include_view(sweep_tests test_sweep app)
+target_link_libraries(sweep_tests PRIVATE runout_sweep GTest::gtest_main)
+runout_include_view(sweep_tests test_sweep sweep)
 gtest_discover_tests(sweep_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_errors
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_errors.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "app/sweep.hpp"
+#include "sweep/plan.hpp"
 
-using namespace runout::app;
+using namespace runout::sweep;
 
 // values that could reach outside the sweep folder become plain names
 TEST(SweepNames, SanitizeKeepsSafeValues) {

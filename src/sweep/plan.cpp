@@ -1,4 +1,4 @@
-#include "app/sweep.hpp"
+#include "sweep/plan.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "scenario/submerged.hpp"
 #include "setup/column.hpp"
 
-namespace runout::app {
+namespace runout::sweep {
 namespace fs = std::filesystem;
 
 namespace {
@@ -273,4 +273,4 @@ Sweep load_sweep(const std::string& path) {
   return sw;
 }
 
-}  // namespace runout::app
+}  // namespace runout::sweep

@@ -1,6 +1,6 @@
 // Parameter sweeps: the sweep file, its cases (Cartesian product of [vary]), case folder
 // names, the table of results and the threshold volume. The running of cases (child
-// processes, ranks, SLURM) is in cmd_sweep.cpp.
+// processes, ranks, SLURM) and the tables are in sweep/run.hpp.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -9,7 +9,7 @@
 
 #include "core/config.hpp"
 
-namespace runout::app {
+namespace runout::sweep {
 
 // one value of a varied key
 struct VaryValue {
@@ -79,4 +79,4 @@ Threshold threshold_volume(std::vector<ThresholdPoint> points);
 // CSV field quoting (RFC 4180: quotes when needed)
 std::string csv_field(const std::string& s);
 
-}  // namespace runout::app
+}  // namespace runout::sweep

@@ -1,0 +1,472 @@
+#include <fcntl.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sweep/run.hpp"
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "io/files.hpp"
+#include "setup/column.hpp"
+
+namespace runout::sweep {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+// `runout run --resume` continues an interrupted case from CASE_DIR/checkpoint.h5 (false:
+// rerun such cases from the start)
+static constexpr bool kRunHasResume = true;
+
+using Clock = std::chrono::steady_clock;
+
+static int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return fallback;
+  char* end = nullptr;
+  const long x = std::strtol(v, &end, 10);
+  return end && *end == '\0' ? int(x) : fallback;
+}
+
+Ranks ranks_from_env() {
+  Ranks r;
+  r.rank = env_int("OMPI_COMM_WORLD_RANK", env_int("PMI_RANK", env_int("PMIX_RANK", 0)));
+  r.size = env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1));
+  r.local_size = env_int("OMPI_COMM_WORLD_LOCAL_SIZE", env_int("MPI_LOCALNRANKS", 1));
+  for (const char* t : {"PMIX_NAMESPACE", "OMPI_MCA_ess_base_jobid", "SLURM_STEP_ID"})
+    if (const char* v = std::getenv(t); v && *v) {
+      r.token = v;
+      break;
+    }
+  if (r.size < 1 || r.rank < 0 || r.rank >= r.size) r = Ranks{};
+  return r;
+}
+
+// cores this process may use
+int usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// threads per case: the cores of this process over the cases it runs at once; a rank that
+// the launcher did not bind to its own cores shares the node's cores with the other ranks
+int default_threads(int jobs, const Ranks& r) {
+  const int cores = usable_cores();
+  const bool bound = cores < int(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(1, jobs * (bound ? 1 : r.local_size)));
+}
+
+// SIGINT/SIGTERM: stop the running cases, record them, end
+static volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+// the running executable (children and SLURM scripts call it)
+static std::string self_exe() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("runout") : p.string();
+}
+
+static json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return json();
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return json();
+  }
+}
+
+void touch(const fs::path& p, const std::string& text) {
+  try {
+    io::write_text(p.string(), text);
+  } catch (const Error& e) {
+    log::warn(e.what());
+  }
+}
+
+std::string hours(double s) {
+  char b[32];
+  if (s < 3600.0) std::snprintf(b, sizeof b, "%.1f min", s / 60.0);
+  else std::snprintf(b, sizeof b, "%.2f h", s / 3600.0);
+  return b;
+}
+
+Action decide(const fs::path& dir) {
+  if (fs::exists(dir / "summary.json")) return Action::skip;
+  if (kRunHasResume && fs::exists(dir / "checkpoint.h5")) return Action::resume;
+  return Action::fresh;
+}
+
+static const char* action_name(Action a) { return a == Action::skip ? "skipped" : a == Action::resume ? "resumed" : "ran"; }
+
+// the record of a case the sweep keeps next to its run: CASE_DIR/sweep_case.json
+static void write_record(const fs::path& dir, const SweepCase& c, const std::string& action, int exit_code, double wall,
+                  const Ranks& r) {
+  json j = {{"index", c.index}, {"case", c.name}, {"action", action}, {"rank", r.rank},
+            {"wall_seconds", wall}, {"overrides", c.overrides}};
+  j["exit_code"] = exit_code < 0 ? json() : json(exit_code);
+  touch(dir / "sweep_case.json", j.dump(2) + "\n");
+}
+
+// the child: runout run BASE --out DIR --set ... --threads T (--force | --resume), output to
+// DIR/log.txt
+static pid_t spawn_case(const std::string& exe, const Sweep& sw, const SweepCase& c, const fs::path& dir, int threads,
+                 Action action) {
+  std::vector<std::string> args = {exe, "run", sw.base, "--out", dir.string()};
+  for (const auto& o : c.overrides) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  args.push_back("--threads");
+  args.push_back(std::to_string(threads));
+  args.push_back(action == Action::resume ? "--resume" : "--force");
+  const std::string log = (dir / "log.txt").string();
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (action == Action::resume ? O_APPEND : O_TRUNC), 0644);
+  if (fd < 0) throw io_error("cannot write '" + log + "'");
+  // the command line heads the log
+  std::string head = "#";
+  for (const auto& s : args) head += " " + s;
+  head += "\n";
+  if (::write(fd, head.data(), head.size()) < 0) { /* the log is best effort */ }
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd);
+    throw io_error("cannot start a case: fork failed");
+  }
+  if (pid == 0) {
+    // child: stdin from /dev/null, stdout and stderr to the log
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, 0);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execv(exe.c_str(), argv.data());
+    std::fprintf(stderr, "runout sweep: cannot execute %s\n", exe.c_str());
+    ::_exit(127);
+  }
+  ::close(fd);
+  return pid;
+}
+
+// run the given cases, `jobs` at a time; a case with a deposit that is not cached yet does
+// not start next to another case of the same deposit (it would deposit the same grains
+// twice). Returns the number of failed cases.
+int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out, int jobs, int threads,
+              const Ranks& ranks, const std::function<void()>& heartbeat) {
+  const std::string exe = self_exe();
+  int failed = 0;
+  std::deque<int> queue;
+  for (int i : mine) {
+    const SweepCase& c = sw.cases[i];
+    const fs::path dir = out / c.name;
+    if (decide(dir) == Action::skip) {
+      const json s = read_json(dir / "summary.json");
+      const double wall = s.is_object() && s.contains("wall_seconds") && s["wall_seconds"].is_number()
+                              ? s["wall_seconds"].get<double>() : 0.0;
+      write_record(dir, c, "skipped", 0, wall, ranks);
+      log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished, skipped");
+      continue;
+    }
+    queue.push_back(i);
+  }
+  struct Running {
+    int index;
+    Clock::time_point t0;
+    Action action;
+  };
+  std::map<pid_t, Running> running;
+  auto last_beat = Clock::now();
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  bool stopping = false;
+  while (!queue.empty() || !running.empty()) {
+    // interrupted: pass the signal on to the cases, start nothing more
+    if (g_signal && !stopping) {
+      stopping = true;
+      log::warn("sweep: interrupted (signal " + std::to_string(int(g_signal)) + "); stopping " +
+                std::to_string(running.size()) + " running case(s)");
+      for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
+      queue.clear();
+    }
+    // start what may start
+    while (!stopping && int(running.size()) < jobs && !queue.empty()) {
+      auto it = std::find_if(queue.begin(), queue.end(), [&](int i) {
+        const SweepCase& c = sw.cases[i];
+        if (c.deposit_key == 0 || fs::exists(setup::cache_path(c.config))) return true;
+        for (const auto& [pid, r] : running)
+          if (sw.cases[r.index].deposit_key == c.deposit_key) return false;
+        return true;
+      });
+      if (it == queue.end()) break;
+      const int i = *it;
+      queue.erase(it);
+      const SweepCase& c = sw.cases[i];
+      const fs::path dir = out / c.name;
+      io::make_dir(dir.string());
+      const Action a = decide(dir);
+      write_record(dir, c, "running", -1, 0.0, ranks);
+      const pid_t pid = spawn_case(exe, sw, c, dir, threads, a);
+      running[pid] = {i, Clock::now(), a};
+      log::info("sweep: case " + std::to_string(i) + " " + c.name + ": " +
+                (a == Action::resume ? "resuming" : "running") + " (" + std::to_string(threads) +
+                " threads, log " + (dir / "log.txt").string() + ")");
+    }
+    // wait for one to end (a heartbeat every few seconds meanwhile)
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      if (Clock::now() - last_beat > std::chrono::seconds(5)) {
+        heartbeat();
+        last_beat = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    if (pid < 0 && errno == ECHILD) break;
+    if (pid < 0) throw io_error("sweep: waiting for the cases failed");
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const Running r = it->second;
+    running.erase(it);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
+    const double wall = std::chrono::duration<double>(Clock::now() - r.t0).count();
+    const SweepCase& c = sw.cases[r.index];
+    write_record(out / c.name, c, action_name(r.action), code, wall, ranks);
+    if (code != 0) ++failed;
+    char b[64];
+    std::snprintf(b, sizeof b, "%.1f s", wall);
+    // an interrupted case counts as failed; it is run (or resumed) at the next start
+    (code == 0 ? log::info : log::warn)("sweep: case " + std::to_string(r.index) + " " + c.name + ": " +
+                                       (code == 0 ? "done" : "FAILED with exit code " + std::to_string(code)) +
+                                       " in " + b);
+  }
+  return failed;
+}
+
+// a summary.json value for the CSV ("" when missing or null)
+static std::string csv_value(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return fmt(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+// sweep.csv and sweep.json from what the case folders hold now; returns the failed count
+int write_tables(const Sweep& sw, const fs::path& out) {
+  const auto& metrics = sweep_metric_keys();
+  json cases = json::array();
+  int failed = 0, done = 0;
+  for (const auto& c : sw.cases) {
+    const fs::path dir = out / c.name;
+    const json s = read_json(dir / "summary.json");
+    const json rec = read_json(dir / "sweep_case.json");
+    json j = {{"index", c.index}, {"case", c.name}, {"dir", c.name}, {"volume_m2", c.volume_m2},
+              {"expected_seconds", c.expected_seconds}, {"overrides", c.overrides}};
+    json values = json::object();
+    for (std::size_t k = 0; k < sw.vary.size(); ++k) values[sw.vary[k].key] = sw.vary[k].values[c.choice[k]].label;
+    j["values"] = values;
+    j["slope_deg"] = c.config.bed.slope_deg;
+    j["fluid"] = c.config.fluid.enabled;
+    std::string status = "pending";
+    json code = json(), wall = json(), action = json();
+    if (rec.is_object()) {
+      action = rec.value("action", json());
+      code = rec.value("exit_code", json());
+      wall = rec.value("wall_seconds", json());
+      if (action == "running") status = "running";
+      else if (code.is_number() && code.get<int>() != 0) status = "failed";
+    }
+    if (s.is_object()) {
+      status = "done";
+      if (code.is_null()) code = 0;
+      if (wall.is_null() || (wall.is_number() && wall.get<double>() == 0.0)) wall = s.value("wall_seconds", json());
+    }
+    if (status == "done") ++done;
+    if (status == "failed") ++failed;
+    j["status"] = status;
+    j["action"] = action;
+    j["exit_code"] = code;
+    j["wall_seconds"] = wall;
+    json m = json::object();
+    for (const auto& k : metrics) m[k] = s.is_object() && s.contains(k) ? s[k] : json();
+    j["metrics"] = m;
+    cases.push_back(j);
+  }
+
+  // threshold volumes: when fluid.enabled and a column size are varied; one per group of the
+  // other varied keys (the slope, usually)
+  bool fluid_varied = false, size_varied = false;
+  for (const auto& vk : sw.vary) {
+    fluid_varied = fluid_varied || vk.key == "fluid.enabled";
+    size_varied = size_varied || vk.key.rfind("column.", 0) == 0;
+  }
+  json thresholds = json::array();
+  std::map<int, json> row_threshold;  // case index -> threshold volume of its group
+  if (fluid_varied && size_varied) {
+    struct Pair {
+      std::vector<double> dry, wet;  // one final runout per deposit (setup.seed)
+      std::vector<int> rows;
+    };
+    // group -> volume -> pair
+    std::map<std::string, std::map<double, Pair>> groups;
+    std::map<std::string, json> group_values;
+    std::map<std::string, double> group_slope;
+    for (const auto& c : sw.cases) {
+      std::string g;
+      json gv = json::object();
+      for (std::size_t k = 0; k < sw.vary.size(); ++k) {
+        const auto& key = sw.vary[k].key;
+        if (key == "fluid.enabled" || key == "setup.seed" || key.rfind("column.", 0) == 0) continue;
+        g += key + "=" + sw.vary[k].values[c.choice[k]].label + ";";
+        gv[key] = sw.vary[k].values[c.choice[k]].label;
+      }
+      group_values[g] = gv;
+      group_slope[g] = c.config.bed.slope_deg;
+      const double v = std::round(c.volume_m2 * 1e12) / 1e12;
+      Pair& p = groups[g][v];
+      p.rows.push_back(c.index);
+      const json& row = cases[c.index];
+      if (row["status"] == "done" && row["metrics"]["final_runout_normalized"].is_number()) {
+        const double r = row["metrics"]["final_runout_normalized"].get<double>();
+        (c.config.fluid.enabled ? p.wet : p.dry).push_back(r);
+      }
+    }
+    for (const auto& [g, vols] : groups) {
+      std::vector<ThresholdPoint> pts;
+      json pj = json::array();
+      const auto mean = [](const std::vector<double>& x) {
+        double s = 0;
+        for (double v : x) s += v;
+        return s / double(x.size());
+      };
+      const auto range = [](const std::vector<double>& x) {
+        const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+        return *hi - *lo;
+      };
+      for (const auto& [v, p] : vols) {
+        if (p.dry.empty() || p.wet.empty()) continue;
+        const ThresholdPoint q{v, mean(p.wet) - mean(p.dry), std::max(range(p.wet), range(p.dry)),
+                               int(std::min(p.wet.size(), p.dry.size()))};
+        pts.push_back(q);
+        pj.push_back({{"volume_m2", v}, {"dry", mean(p.dry)}, {"submerged", mean(p.wet)}, {"difference", q.diff},
+                      {"spread", q.spread}, {"deposits", q.deposits}});
+      }
+      const Threshold t = threshold_volume(pts);
+      const json tv = t.volume_m2 ? json(*t.volume_m2) : json();
+      thresholds.push_back({{"group", group_values[g]}, {"slope_deg", group_slope[g]}, {"threshold_volume_m2", tv},
+                            {"note", t.note}, {"points", pj}});
+      for (const auto& [v, p] : vols)
+        for (int i : p.rows) row_threshold[i] = tv;
+    }
+  }
+
+  // sweep.csv
+  std::string csv = "index,case";
+  for (const auto& vk : sw.vary) csv += "," + csv_field(vk.key);
+  csv += ",volume_m2,status,action,exit_code,wall_seconds";
+  for (const auto& k : metrics) csv += "," + k;
+  if (!thresholds.empty()) csv += ",threshold_volume_m2";
+  csv += "\n";
+  for (const auto& j : cases) {
+    csv += std::to_string(j["index"].get<int>()) + "," + csv_field(j["case"].get<std::string>());
+    for (const auto& vk : sw.vary) csv += "," + csv_field(j["values"][vk.key].get<std::string>());
+    csv += "," + fmt(j["volume_m2"].get<double>()) + "," + j["status"].get<std::string>() + "," +
+           csv_value(j["action"]) + "," + csv_value(j["exit_code"]) + "," + csv_value(j["wall_seconds"]);
+    for (const auto& k : metrics) csv += "," + csv_field(csv_value(j["metrics"][k]));
+    if (!thresholds.empty()) {
+      auto it = row_threshold.find(j["index"].get<int>());
+      csv += "," + (it == row_threshold.end() ? std::string() : csv_value(it->second));
+    }
+    csv += "\n";
+  }
+  io::write_text((out / "sweep.csv").string(), csv);
+
+  // sweep.json
+  json vary = json::object();
+  json order = json::array();
+  for (const auto& vk : sw.vary) {
+    json vals = json::array();
+    for (const auto& v : vk.values) vals.push_back(v.label);
+    vary[vk.key] = vals;
+    order.push_back(vk.key);
+  }
+  json top = {{"name", sw.name},        {"sweep_file", fs::absolute(sw.file).lexically_normal().string()},
+              {"base", sw.base},        {"set", sw.sets},
+              {"vary", vary},           {"vary_order", order},
+              {"cases", cases},         {"thresholds", thresholds},
+              {"total", sw.cases.size()}, {"done", done},
+              {"failed", failed}};
+  io::write_text((out / "sweep.json").string(), top.dump(2) + "\n");
+  return failed;
+}
+
+// --emit-slurm: a job-array script, one case per task
+void emit_slurm(const Sweep& sw, const fs::path& out, const std::string& file, int threads) {
+  double longest = 0;
+  for (const auto& c : sw.cases) longest = std::max(longest, c.expected_seconds);
+  // the plan's estimate is for 2 threads here; 1.5x and at least 30 min as the time limit
+  const long limit = std::max(1800L, long(std::ceil(longest * 1.5)));
+  char tl[32];
+  std::snprintf(tl, sizeof tl, "%ld:%02ld:%02ld", limit / 3600, (limit / 60) % 60, limit % 60);
+  const std::string exe = self_exe();
+  const std::string sweep_abs = fs::absolute(sw.file).lexically_normal().string();
+  const auto q = [](const std::string& s) {
+    std::string r = "'";
+    for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return r + "'";
+  };
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# SLURM job array for the runout sweep '" << sw.name << "': " << sw.cases.size()
+    << " cases, one per array task (written by runout sweep --emit-slurm).\n"
+    << "# Submit: sbatch " << file << "\n"
+    << "# Then, when all tasks ended, gather sweep.csv and sweep.json:\n"
+    << "#   " << exe << " sweep " << sweep_abs << " --out " << out.string() << " --collect\n"
+    << "# A task whose case finished is skipped, so resubmitting reruns only what is missing.\n"
+    << "#SBATCH --job-name=runout-" << sanitize_component(sw.name) << "\n"
+    << "#SBATCH --array=0-" << (sw.cases.size() - 1) << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=" << threads << "\n"
+    << "#SBATCH --time=" << tl << "\n"
+    << "#SBATCH --output=" << (out / "slurm-%A_%a.log").string() << "\n"
+    << "set -euo pipefail\n"
+    << "mkdir -p " << q(out.string()) << "\n"
+    << "# relative paths (the deposit cache) as where the script was written\n"
+    << "cd " << q(fs::current_path().string()) << "\n"
+    << "exec " << q(exe) << " sweep " << q(sweep_abs) << " --out " << q(out.string())
+    << " --case \"$SLURM_ARRAY_TASK_ID\" --threads \"${SLURM_CPUS_PER_TASK:-" << threads << "}\"\n";
+  io::write_text(file, s.str());
+  ::chmod(file.c_str(), 0755);
+}
+
+int stop_signal() { return int(g_signal); }
+
+}  // namespace runout::sweep

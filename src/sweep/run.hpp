@@ -1,0 +1,51 @@
+// Running a sweep's cases and gathering their results: each case a child process `runout
+// run`, --jobs at a time; the ranks of mpirun share the cases (no MPI library: the launcher's
+// environment names rank and size); a SLURM job array runs one case a task; sweep.csv and
+// sweep.json hold what the case folders hold (cases, metrics, threshold volumes).
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sweep/plan.hpp"
+
+namespace runout::sweep {
+
+// rank and size under mpirun (OpenMPI, or PMI launchers such as MPICH's and SLURM's)
+struct Ranks {
+  int rank = 0, size = 1, local_size = 1;
+  std::string token;  // identifies this launch (done markers of older launches are ignored)
+};
+Ranks ranks_from_env();
+
+// cores this process may use
+int usable_cores();
+// threads per case: the cores of this process over the cases it runs at once; a rank that
+// the launcher did not bind to its own cores shares the node's cores with the other ranks
+int default_threads(int jobs, const Ranks& r);
+
+// what a case needs: nothing (finished), a continuation, a fresh run
+enum class Action { skip, resume, fresh };
+Action decide(const std::filesystem::path& dir);
+
+// run the given cases, `jobs` at a time, `threads` each; a case with a deposit that is not
+// cached yet does not start next to another case of the same deposit (it would deposit the
+// same grains twice); `heartbeat` is called while waiting. SIGINT/SIGTERM stop the running
+// cases (stop_signal() then says which signal). Returns the number of failed cases.
+int run_cases(const Sweep& sw, const std::vector<int>& mine, const std::filesystem::path& out, int jobs, int threads,
+              const Ranks& ranks, const std::function<void()>& heartbeat);
+// the signal that stopped run_cases (0: none)
+int stop_signal();
+
+// sweep.csv and sweep.json from what the case folders hold now; returns the failed count
+int write_tables(const Sweep& sw, const std::filesystem::path& out);
+// --emit-slurm: a job-array script, one case per task
+void emit_slurm(const Sweep& sw, const std::filesystem::path& out, const std::string& file, int threads);
+
+// a duration for people: minutes below an hour, else hours
+std::string hours(double s);
+// write a marker file (a warning, not an error, when it cannot be written)
+void touch(const std::filesystem::path& p, const std::string& text);
+
+}  // namespace runout::sweep
