@@ -43,8 +43,6 @@ struct FluidParams {
   bool keep_links = true;
 };
 
-Collision parse_collision(const std::string& name);  // "bgk", "trt", "mrt"
-
 // Moments of the fluid on the nx x ny domain, row-major (index x + nx * y); solid nodes hold
 // rho = 1 and u = 0.
 struct Moments {
@@ -82,7 +80,7 @@ class Fluid {
   // Phys. Fluids 13 (2001) 3452) with the moving-wall term, and nodes a disc uncovers are
   // refilled (equilibrium at the wall velocity plus the viscous stress of a fluid
   // neighbour's non-equilibrium part; Caiazzo, Prog. Comput. Fluid Dyn. 8 (2008) 3, with
-  // the neighbour's part regularized, see FluidT::refill). Walls are left alone.
+  // the neighbour's part regularized, see MovingDiscs::refill in moving_discs.hpp). Walls are left alone.
   virtual void set_discs(const std::vector<Disc>& discs) = 0;
   // force and torque on each disc from the last step (momentum exchange over its links in
   // the Galilean-invariant form of Wen et al., Phys. Rev. E 89 (2014) 023303), from the
