@@ -76,6 +76,13 @@ add_library(runout_render_glfw STATIC render/context_glfw.cpp)
 target_link_libraries(runout_render_glfw PUBLIC runout_render PkgConfig::GLFW3)
 runout_include_view(runout_render_glfw render_glfw render)
 
+# OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
+# that sees OpenCL
+runout_module(opencl
+  SOURCES opencl/runtime.cpp
+  DEPS core
+  LIBS ${CMAKE_DL_LIBS})
+
 # parameter sweeps: the cases of a sweep file, running them (child processes, ranks, SLURM)
 # and gathering their results
 runout_module(sweep
@@ -89,8 +96,8 @@ runout_module(sweep
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
           app/bench_render.cpp app/cmd_analyze.cpp app/cmd_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp
-          app/gui_backend.cpp app/cmd_sweep.cpp
-  DEPS core lbm dem setup analysis scenario io snapshot render sweep
+          app/gui_backend.cpp app/cmd_sweep.cpp app/cmd_devices.cpp
+  DEPS core lbm dem setup analysis scenario io snapshot render sweep opencl
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX runout_render_glfw)
 
 add_executable(runout app/main.cpp)

@@ -144,6 +144,11 @@ find_program(RUNOUT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT RUNOUT_PYTHON)
   find_program(RUNOUT_PYTHON python3 REQUIRED)
 endif()
+# OpenCL opened at run time: PoCL's device listed, no loader and no platform are states
+add_test(NAME opencl_devices
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_devices.sh $<TARGET_FILE:runout> ${RUNOUT_PYTHON}
+                 ${CMAKE_CURRENT_BINARY_DIR}/opencl_devices)
+set_tests_properties(opencl_devices PROPERTIES LABELS unit TIMEOUT 120)
 
 # checkpoints, kill -9, SIGTERM and --resume on a shortened configs/tiny.toml (label `smoke`)
 add_test(NAME smoke_resume

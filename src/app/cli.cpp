@@ -83,6 +83,10 @@ int main_cli(int argc, char** argv) {
   sw->add_option("--wait-timeout", sweep.wait_timeout, "under mpirun: rank 0 gives up on a rank silent this long, s")
       ->check(CLI::Range(1.0, 1e7))->capture_default_str();
 
+  DevicesArgs dev;
+  auto* dv = app.add_subcommand("devices", "list the OpenCL platforms and devices (loaded at run time; none is needed)");
+  dv->add_flag("--json", dev.json, "print one JSON object");
+
   BenchArgs bench;
   auto* b = app.add_subcommand("bench", "measure speed (not a test)");
   b->add_option("what", bench.what, "what to measure")->check(CLI::IsMember({"lbm", "dem", "coupled", "render"}))->required();
@@ -119,6 +123,7 @@ int main_cli(int argc, char** argv) {
     if (*g) return cmd_gui(gui);
 
     if (*sw) return cmd_sweep(sweep);
+    if (*dv) return cmd_devices(dev);
     if (*b) {
       if (bench.what == "render" && size->count() > 0) bench.field_size = bench.size;
       return cmd_bench(bench);

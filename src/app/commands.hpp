@@ -78,7 +78,12 @@ struct RenderArgs {
   bool frames = false;              // also PNG frames when --video is given
 };
 
+struct DevicesArgs {
+  bool json = false;  // one JSON object
+};
+
 int cmd_run(const RunArgs& a);
+int cmd_devices(const DevicesArgs& a);
 int cmd_render(const RenderArgs& a);
 int cmd_analyze(const AnalyzeArgs& a);
 int cmd_validate(const ValidateArgs& a);

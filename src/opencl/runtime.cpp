@@ -1,0 +1,134 @@
+#include "opencl/runtime.hpp"
+
+#define CL_TARGET_OPENCL_VERSION 120
+#include <CL/cl.h>
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <type_traits>
+#include <string>
+#include <vector>
+
+namespace runout::opencl {
+namespace {
+
+// the entry points this module uses, resolved from the loader
+struct Api {
+  cl_int (*GetPlatformIDs)(cl_uint, cl_platform_id*, cl_uint*) = nullptr;
+  cl_int (*GetPlatformInfo)(cl_platform_id, cl_platform_info, size_t, void*, size_t*) = nullptr;
+  cl_int (*GetDeviceIDs)(cl_platform_id, cl_device_type, cl_uint, cl_device_id*, cl_uint*) = nullptr;
+  cl_int (*GetDeviceInfo)(cl_device_id, cl_device_info, size_t, void*, size_t*) = nullptr;
+};
+
+std::string library_name() {
+  const char* env = std::getenv("RUNOUT_OPENCL_LIBRARY");
+  return env && *env ? env : "libOpenCL.so.1";
+}
+
+// opened once per process; the handle stays open (drivers do not like being unloaded)
+const Api* api(const std::string& lib, std::string& why) {
+  static Api a;
+  static bool tried = false, ok = false;
+  static std::string error;
+  if (!tried) {
+    tried = true;
+    void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      const char* e = dlerror();
+      error = "cannot open " + lib + (e ? std::string(" (") + e + ")" : std::string());
+    } else {
+      const auto sym = [&](auto& fn, const char* name) {
+        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(h, name));
+        if (!fn && error.empty()) error = lib + " has no " + name;
+      };
+      sym(a.GetPlatformIDs, "clGetPlatformIDs");
+      sym(a.GetPlatformInfo, "clGetPlatformInfo");
+      sym(a.GetDeviceIDs, "clGetDeviceIDs");
+      sym(a.GetDeviceInfo, "clGetDeviceInfo");
+      ok = error.empty();
+    }
+  }
+  why = error;
+  return ok ? &a : nullptr;
+}
+
+std::string platform_string(const Api& a, cl_platform_id p, cl_platform_info what) {
+  size_t n = 0;
+  if (a.GetPlatformInfo(p, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return {};
+  std::string s(n, '\0');
+  if (a.GetPlatformInfo(p, what, n, s.data(), nullptr) != CL_SUCCESS) return {};
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+std::string device_string(const Api& a, cl_device_id d, cl_device_info what) {
+  size_t n = 0;
+  if (a.GetDeviceInfo(d, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return {};
+  std::string s(n, '\0');
+  if (a.GetDeviceInfo(d, what, n, s.data(), nullptr) != CL_SUCCESS) return {};
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+template <class V>
+V device_value(const Api& a, cl_device_id d, cl_device_info what) {
+  V v{};
+  if (a.GetDeviceInfo(d, what, sizeof v, &v, nullptr) != CL_SUCCESS) return V{};
+  return v;
+}
+
+}  // namespace
+
+std::string install_hint() {
+  return "install the OpenCL loader and a driver: on Debian ocl-icd-libopencl1 with pocl-opencl-icd (the CPU) or "
+         "the GPU vendor's OpenCL driver";
+}
+
+Inventory inventory() {
+  Inventory inv;
+  inv.library = library_name();
+  const Api* a = api(inv.library, inv.why);
+  if (!a) return inv;
+  inv.loaded = true;
+  cl_uint np = 0;
+  const cl_int e = a->GetPlatformIDs(0, nullptr, &np);
+  if (e != CL_SUCCESS || np == 0) {  // (the loader says -1001, CL_PLATFORM_NOT_FOUND_KHR, when it found none)
+    inv.why = "no OpenCL platform (no driver is registered in /etc/OpenCL/vendors, or $OCL_ICD_VENDORS)";
+    return inv;
+  }
+  std::vector<cl_platform_id> ps(np);
+  a->GetPlatformIDs(np, ps.data(), nullptr);
+  inv.platforms = int(np);
+  for (cl_uint p = 0; p < np; ++p) {
+    cl_uint nd = 0;
+    if (a->GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
+    std::vector<cl_device_id> ds(nd);
+    a->GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr);
+    for (cl_uint k = 0; k < nd; ++k) {
+      Device d;
+      d.index = int(inv.devices.size());
+      d.platform = int(p);
+      d.platform_name = platform_string(*a, ps[p], CL_PLATFORM_NAME);
+      d.platform_vendor = platform_string(*a, ps[p], CL_PLATFORM_VENDOR);
+      d.platform_version = platform_string(*a, ps[p], CL_PLATFORM_VERSION);
+      d.name = device_string(*a, ds[k], CL_DEVICE_NAME);
+      d.vendor = device_string(*a, ds[k], CL_DEVICE_VENDOR);
+      d.version = device_string(*a, ds[k], CL_DEVICE_VERSION);
+      d.driver = device_string(*a, ds[k], CL_DRIVER_VERSION);
+      const auto type = device_value<cl_device_type>(*a, ds[k], CL_DEVICE_TYPE);
+      d.type = type & CL_DEVICE_TYPE_GPU ? "gpu"
+               : type & CL_DEVICE_TYPE_CPU ? "cpu"
+               : type & CL_DEVICE_TYPE_ACCELERATOR ? "accelerator"
+                                                   : "other";
+      d.global_memory_bytes = device_value<cl_ulong>(*a, ds[k], CL_DEVICE_GLOBAL_MEM_SIZE);
+      d.max_alloc_bytes = device_value<cl_ulong>(*a, ds[k], CL_DEVICE_MAX_MEM_ALLOC_SIZE);
+      d.compute_units = int(device_value<cl_uint>(*a, ds[k], CL_DEVICE_MAX_COMPUTE_UNITS));
+      d.doubles = device_value<cl_device_fp_config>(*a, ds[k], CL_DEVICE_DOUBLE_FP_CONFIG) != 0;
+      inv.devices.push_back(d);
+    }
+  }
+  if (inv.devices.empty()) inv.why = std::to_string(np) + " OpenCL platform(s), but no device";
+  return inv;
+}
+
+}  // namespace runout::opencl

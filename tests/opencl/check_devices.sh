@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# runout devices: the OpenCL loader is opened at run time, never linked; PoCL (installed by
+# scripts/deps) lists a CPU device with doubles; a missing loader and a machine with no
+# platform are states, not errors (exit 0, saying why).
+# usage: check_devices.sh RUNOUT PYTHON OUT_DIR
+set -euo pipefail
+runout=$1 python=$2 out=$3
+rm -rf "$out"
+mkdir -p "$out/no-vendors"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+if ldd "$runout" | grep -q libOpenCL; then fail "runout links libOpenCL: $(ldd "$runout" | grep libOpenCL)"; fi
+
+"$runout" devices --json > "$out/pocl.json" || fail "runout devices --json exited $?"
+"$python" - "$out/pocl.json" <<'EOF2'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["loaded"] is True, j
+cpu = [d for d in j["devices"] if d["type"] == "cpu" and "Portable Computing Language" in d["platform_name"]]
+assert cpu, f"no PoCL CPU device: {j}"
+d = cpu[0]
+assert d["doubles"] is True and d["global_memory_bytes"] > 0 and d["compute_units"] >= 1, d
+print("devices: PoCL", d["name"], "with doubles")
+EOF2
+
+RUNOUT_OPENCL_LIBRARY="$out/none/libOpenCL.so.1" "$runout" devices --json > "$out/none.json" ||
+  fail "no loader: exit $?"
+"$python" -c "
+import json, sys
+j = json.load(open('$out/none.json'))
+assert j['loaded'] is False and j['devices'] == [] and 'cannot open' in j['why'], j
+"
+RUNOUT_OPENCL_LIBRARY="$out/none/libOpenCL.so.1" "$runout" devices > "$out/none.txt" || fail "no loader (text): exit $?"
+grep -q "ocl-icd-libopencl1" "$out/none.txt" || fail "no loader: no install hint: $(cat "$out/none.txt")"
+
+OCL_ICD_VENDORS="$out/no-vendors" "$runout" devices --json > "$out/empty.json" || fail "no platform: exit $?"
+"$python" -c "
+import json
+j = json.load(open('$out/empty.json'))
+assert j['loaded'] is True and j['platforms'] == 0 and j['devices'] == [] and 'no OpenCL platform' in j['why'], j
+"
+echo "devices: no loader and no platform reported, exit 0"
