@@ -378,24 +378,21 @@ def findings(cases, thresholds):
     note = (f" (means over {'/'.join(str(n) for n in deposits)} deposits a case; largest spread between deposits "
             f"{spread:.3f})" if spread is not None else " (one deposit a case: the spread between deposits was not measured)")
     out = []
-    # runout grows with volume (per slope, state and setting)
-    ok = tot = 0
-    for s, f, st in sorted_unique((k[0], k[2], k[3]) for k in final):
-        pts = [(k[1], r) for k, r in final.items() if (k[0], k[2], k[3]) == (s, f, st)]
-        if len(pts) >= 2:
-            tot += 1
-            ok += monotone(pts)
+    def grows(along, held):
+        """Series of the means along key index `along` with the indices `held` fixed: how
+        many grow monotonically, of how many."""
+        ok = tot = 0
+        for h in sorted_unique(tuple(k[i] for i in held) for k in final):
+            pts = [(k[along], r) for k, r in final.items() if tuple(k[i] for i in held) == h]
+            if len(pts) >= 2:
+                tot += 1
+                ok += monotone(pts)
+        return ok, tot
+    # runout grows with volume (per slope, state and setting), and with slope (per volume)
     out.append(("The final runout grows with volume (each slope, dry and submerged)",
-                verdict(ok, tot, "slope series") + note))
-    # runout grows with slope (per volume, state and setting)
-    ok = tot = 0
-    for v, f, st in sorted_unique((k[1], k[2], k[3]) for k in final):
-        pts = [(k[0], r) for k, r in final.items() if (k[1], k[2], k[3]) == (v, f, st)]
-        if len(pts) >= 2:
-            tot += 1
-            ok += monotone(pts)
+                verdict(*grows(1, (0, 2, 3)), "slope series") + note))
     out.append(("The final runout grows with slope angle (each volume, dry and submerged)",
-                verdict(ok, tot, "volume series") + note))
+                verdict(*grows(0, (1, 2, 3)), "volume series") + note))
     # submerged slower at first: less runout early on than dry, on the means over deposits
     ok = tot = 0
     detail = []

@@ -52,22 +52,21 @@ const Api* api(const std::string& lib, std::string& why) {
   return ok ? &a : nullptr;
 }
 
-std::string platform_string(const Api& a, cl_platform_id p, cl_platform_info what) {
+// a string property, asked for its size first
+template <class Get>
+std::string info_string(Get&& get) {
   size_t n = 0;
-  if (a.GetPlatformInfo(p, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return {};
+  if (get(0, nullptr, &n) != CL_SUCCESS || n == 0) return {};
   std::string s(n, '\0');
-  if (a.GetPlatformInfo(p, what, n, s.data(), nullptr) != CL_SUCCESS) return {};
+  if (get(n, s.data(), nullptr) != CL_SUCCESS) return {};
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
 }
-
+std::string platform_string(const Api& a, cl_platform_id p, cl_platform_info what) {
+  return info_string([&](size_t n, void* v, size_t* r) { return a.GetPlatformInfo(p, what, n, v, r); });
+}
 std::string device_string(const Api& a, cl_device_id d, cl_device_info what) {
-  size_t n = 0;
-  if (a.GetDeviceInfo(d, what, 0, nullptr, &n) != CL_SUCCESS || n == 0) return {};
-  std::string s(n, '\0');
-  if (a.GetDeviceInfo(d, what, n, s.data(), nullptr) != CL_SUCCESS) return {};
-  while (!s.empty() && s.back() == '\0') s.pop_back();
-  return s;
+  return info_string([&](size_t n, void* v, size_t* r) { return a.GetDeviceInfo(d, what, n, v, r); });
 }
 
 template <class V>
