@@ -76,7 +76,7 @@ inline constexpr double kUnderResolvedTau = 0.02;
 
 // Speeds the expected run times are estimated with (BENCHMARKS.md, 2 threads here).
 inline constexpr double kExpectedCoupledMlups = 60.0;       // coupled LBM-DEM lattice updates, double (BENCHMARKS.md)
-inline constexpr double kExpectedCoupledMlupsFloat = 120.0;  // the same with fluid.precision = "float"
+inline constexpr double kExpectedCoupledMlupsFloat = 80.0;   // the same with fluid.precision = "float" (paper lattice: 2 x 43 on 2 cores)
 inline constexpr double kExpectedDemSteps = 3.0e7;        // DEM particle-steps per second
 
 // What a collapse config will do, before doing it (`runout run --check [--json]`): column,
