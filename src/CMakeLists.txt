@@ -78,8 +78,18 @@ runout_include_view(runout_render_glfw render_glfw render)
 
 # OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
 # that sees OpenCL
+set(RUNOUT_KERNELS kernels/d2q9_trt.cl)
+set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
+list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
+add_custom_command(
+  OUTPUT "${RUNOUT_KERNELS_CPP}"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${RUNOUT_KERNELS_CPP}
+          "-DFILES=${RUNOUT_KERNELS}" -DMODULE=opencl -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${RUNOUT_KERNELS_ABS} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the OpenCL kernels"
+  VERBATIM)
 runout_module(opencl
-  SOURCES opencl/runtime.cpp
+  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/periodic_fluid.cpp opencl/assets.cpp "${RUNOUT_KERNELS_CPP}"
   DEPS core
   LIBS ${CMAKE_DL_LIBS})
 

@@ -1,8 +1,8 @@
 #include "opencl/runtime.hpp"
 
-#define CL_TARGET_OPENCL_VERSION 120
-#include <CL/cl.h>
 #include <dlfcn.h>
+
+#include "opencl/api.hpp"
 
 #include <cstdlib>
 #include <type_traits>
@@ -10,46 +10,12 @@
 #include <vector>
 
 namespace runout::opencl {
+using detail::Api;
 namespace {
-
-// the entry points this module uses, resolved from the loader
-struct Api {
-  cl_int (*GetPlatformIDs)(cl_uint, cl_platform_id*, cl_uint*) = nullptr;
-  cl_int (*GetPlatformInfo)(cl_platform_id, cl_platform_info, size_t, void*, size_t*) = nullptr;
-  cl_int (*GetDeviceIDs)(cl_platform_id, cl_device_type, cl_uint, cl_device_id*, cl_uint*) = nullptr;
-  cl_int (*GetDeviceInfo)(cl_device_id, cl_device_info, size_t, void*, size_t*) = nullptr;
-};
 
 std::string library_name() {
   const char* env = std::getenv("RUNOUT_OPENCL_LIBRARY");
   return env && *env ? env : "libOpenCL.so.1";
-}
-
-// opened once per process; the handle stays open (drivers do not like being unloaded)
-const Api* api(const std::string& lib, std::string& why) {
-  static Api a;
-  static bool tried = false, ok = false;
-  static std::string error;
-  if (!tried) {
-    tried = true;
-    void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!h) {
-      const char* e = dlerror();
-      error = "cannot open " + lib + (e ? std::string(" (") + e + ")" : std::string());
-    } else {
-      const auto sym = [&](auto& fn, const char* name) {
-        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(h, name));
-        if (!fn && error.empty()) error = lib + " has no " + name;
-      };
-      sym(a.GetPlatformIDs, "clGetPlatformIDs");
-      sym(a.GetPlatformInfo, "clGetPlatformInfo");
-      sym(a.GetDeviceIDs, "clGetDeviceIDs");
-      sym(a.GetDeviceInfo, "clGetDeviceInfo");
-      ok = error.empty();
-    }
-  }
-  why = error;
-  return ok ? &a : nullptr;
 }
 
 // a string property, asked for its size first
@@ -78,6 +44,70 @@ V device_value(const Api& a, cl_device_id d, cl_device_info what) {
 
 }  // namespace
 
+namespace detail {
+
+const Api* api(std::string& why) {
+  static Api a;
+  static bool tried = false, ok = false;
+  static std::string error;
+  if (!tried) {
+    tried = true;
+    const std::string lib = library_name();
+    void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      const char* e = dlerror();
+      error = "cannot open " + lib + (e ? std::string(" (") + e + ")" : std::string());
+    } else {
+      const auto sym = [&](auto& fn, const char* name) {
+        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(h, name));
+        if (!fn && error.empty()) error = lib + " has no " + name;
+      };
+      sym(a.GetPlatformIDs, "clGetPlatformIDs");
+      sym(a.GetPlatformInfo, "clGetPlatformInfo");
+      sym(a.GetDeviceIDs, "clGetDeviceIDs");
+      sym(a.GetDeviceInfo, "clGetDeviceInfo");
+      sym(a.CreateContext, "clCreateContext");
+      sym(a.ReleaseContext, "clReleaseContext");
+      sym(a.CreateCommandQueue, "clCreateCommandQueue");
+      sym(a.ReleaseCommandQueue, "clReleaseCommandQueue");
+      sym(a.CreateProgramWithSource, "clCreateProgramWithSource");
+      sym(a.BuildProgram, "clBuildProgram");
+      sym(a.GetProgramBuildInfo, "clGetProgramBuildInfo");
+      sym(a.ReleaseProgram, "clReleaseProgram");
+      sym(a.CreateKernel, "clCreateKernel");
+      sym(a.ReleaseKernel, "clReleaseKernel");
+      sym(a.SetKernelArg, "clSetKernelArg");
+      sym(a.CreateBuffer, "clCreateBuffer");
+      sym(a.ReleaseMemObject, "clReleaseMemObject");
+      sym(a.EnqueueWriteBuffer, "clEnqueueWriteBuffer");
+      sym(a.EnqueueReadBuffer, "clEnqueueReadBuffer");
+      sym(a.EnqueueNDRangeKernel, "clEnqueueNDRangeKernel");
+      sym(a.Finish, "clFinish");
+      ok = error.empty();
+    }
+  }
+  why = error;
+  return ok ? &a : nullptr;
+}
+
+std::vector<cl_device_id> device_ids(const Api& a) {
+  std::vector<cl_device_id> out;
+  cl_uint np = 0;
+  if (a.GetPlatformIDs(0, nullptr, &np) != CL_SUCCESS || np == 0) return out;
+  std::vector<cl_platform_id> ps(np);
+  a.GetPlatformIDs(np, ps.data(), nullptr);
+  for (cl_uint p = 0; p < np; ++p) {
+    cl_uint nd = 0;
+    if (a.GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
+    std::vector<cl_device_id> ds(nd);
+    a.GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr);
+    out.insert(out.end(), ds.begin(), ds.end());
+  }
+  return out;
+}
+
+}  // namespace detail
+
 std::string install_hint() {
   return "install the OpenCL loader and a driver: on Debian ocl-icd-libopencl1 with pocl-opencl-icd (the CPU) or "
          "the GPU vendor's OpenCL driver";
@@ -86,7 +116,7 @@ std::string install_hint() {
 Inventory inventory() {
   Inventory inv;
   inv.library = library_name();
-  const Api* a = api(inv.library, inv.why);
+  const Api* a = detail::api(inv.why);
   if (!a) return inv;
   inv.loaded = true;
   cl_uint np = 0;

@@ -1,0 +1,48 @@
+// An OpenCL device ready for work: its context and in-order queue, programs built from the
+// embedded kernels, device buffers. Errors are runout::Error: no loader, no such device or a
+// kernel that does not build is Exit::usage naming what was asked and what there is (the
+// build log included); a failing call on the device is Exit::io naming the call and its code.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "opencl/runtime.hpp"
+
+namespace runout::opencl {
+
+class Program;
+
+class DeviceContext {
+ public:
+  // `which`: a device index of `runout devices`, or a substring of its name (first match)
+  explicit DeviceContext(const std::string& which);
+  ~DeviceContext();
+  DeviceContext(const DeviceContext&) = delete;
+  DeviceContext& operator=(const DeviceContext&) = delete;
+  const Device& device() const { return device_; }
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  Device device_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A program built from source for the context's device; `options` as clBuildProgram takes
+// them. Throws Error(usage) with the build log when it does not build.
+class Program {
+ public:
+  Program(const DeviceContext& ctx, const std::string& source, const std::string& options, const std::string& name);
+  ~Program();
+  Program(const Program&) = delete;
+  Program& operator=(const Program&) = delete;
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace runout::opencl

@@ -1,0 +1,131 @@
+// The OpenCL fluid against the CPU solver, on PoCL (scripts/deps installs it): the same
+// populations bit for bit, on odd-sized lattices that are no multiple of the work group.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/error.hpp"
+#include "lbm/fluid.hpp"
+#include "lbm/lattice.hpp"
+#include "opencl/assets.hpp"
+#include "opencl/device.hpp"
+#include "opencl/periodic_fluid.hpp"
+#include "opencl/runtime.hpp"
+
+using namespace runout;
+
+namespace {
+
+// the first device with doubles (PoCL's CPU device here); skips where there is none
+bool have_device() {
+  const auto inv = opencl::inventory();
+  return inv.loaded && !inv.devices.empty();
+}
+
+// a shear wave plus a density bump: every population moves
+void init(int nx, int ny, int, int x, int y, double& rho, double& ux, double& uy) {
+  const double k = 2.0 * std::numbers::pi / ny, q = 2.0 * std::numbers::pi / nx;
+  ux = 0.05 * std::sin(k * y);
+  uy = 0.02 * std::cos(q * x);
+  rho = 1.0 + 0.01 * std::cos(q * x) * std::sin(k * y);
+}
+
+// the unshifted populations f_i = g_i + w_i of the CPU solver, laid out as PeriodicFluid's
+// (f[k * nx * ny + x + nx * y]); its shifted state is not exposed, and f - w would round
+std::vector<double> cpu_populations(const lbm::Fluid& f, int nx, int ny) {
+  std::vector<double> out(std::size_t(9) * nx * ny);
+  double d[9];
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      f.distributions(x, y, d);
+      for (int k = 0; k < 9; ++k) out[std::size_t(k) * nx * ny + x + std::size_t(nx) * y] = d[k];
+    }
+  return out;
+}
+
+// the device's populations the same way: g + w, in double, as Fluid::distributions adds them
+std::vector<double> unshifted(std::vector<double> g, int nx, int ny) {
+  for (int k = 0; k < 9; ++k)
+    for (std::size_t i = 0; i < std::size_t(nx) * ny; ++i) g[std::size_t(k) * nx * ny + i] += lbm::w[k];
+  return g;
+}
+
+void compare(int nx, int ny, bool single, long steps) {
+  lbm::FluidParams p;
+  p.tau = 0.6;
+  p.collision = lbm::Collision::trt;
+  p.single_precision = single;
+  p.threads = 1;
+  auto cpu = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
+  cpu->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) { init(nx, ny, 0, x, y, rho, ux, uy); });
+  // the same start on the device: g = f_eq - w rounded to the storage type, as init_equilibrium does
+  std::vector<double> g0(std::size_t(9) * nx * ny);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      double rho, ux, uy;
+      init(nx, ny, 0, x, y, rho, ux, uy);
+      for (int k = 0; k < 9; ++k) {
+        const double g = lbm::equilibrium(k, rho, ux, uy) - lbm::w[k];
+        g0[std::size_t(k) * nx * ny + x + std::size_t(nx) * y] = single ? double(float(g)) : g;
+      }
+    }
+  opencl::DeviceContext ctx("0");
+  opencl::PeriodicFluid dev(ctx, nx, ny, p.tau, p.magic, single);
+  dev.set(g0);
+  ASSERT_EQ(cpu_populations(*cpu, nx, ny), unshifted(dev.get(), nx, ny)) << "the two start apart";
+  cpu->step(steps);
+  dev.step(steps);
+  const auto a = cpu_populations(*cpu, nx, ny), b = unshifted(dev.get(), nx, ny);
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t differ = 0, first = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i] && differ++ == 0) first = i;
+  EXPECT_EQ(differ, 0u) << nx << " x " << ny << (single ? " float" : " double") << ": first at population "
+                        << first / (std::size_t(nx) * ny) << ", node " << first % (std::size_t(nx) * ny) << ": cpu "
+                        << a[first] << ", device " << b[first];
+}
+
+}  // namespace
+
+TEST(OpenClFluid, PeriodicTrtMatchesTheCpuBitForBitInDouble) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  compare(61, 47, false, 50);
+  compare(16, 4, false, 7);
+}
+
+TEST(OpenClFluid, PeriodicTrtMatchesTheCpuBitForBitInFloat) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  compare(61, 47, true, 50);
+}
+
+TEST(OpenClFluid, AKernelThatDoesNotBuildIsAUsageErrorWithItsLog) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  opencl::DeviceContext ctx("0");
+  try {
+    opencl::Program bad(ctx, "__kernel void k(__global float* a) { a[0] = undeclared_name; }", "", "broken.cl");
+    FAIL() << "a broken kernel built";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::usage);
+    const std::string m = e.what();
+    EXPECT_NE(m.find("broken.cl does not build"), std::string::npos) << m;
+    EXPECT_NE(m.find("undeclared_name"), std::string::npos) << m;  // the compiler's log
+  }
+}
+
+TEST(OpenClFluid, AnUnknownDeviceNamesWhatThereIs) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  try {
+    opencl::DeviceContext ctx("no-such-device");
+    FAIL() << "found a device that does not exist";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::usage);
+    EXPECT_NE(std::string(e.what()).find("runout devices"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OpenClFluid, TheKernelsAreEmbedded) {
+  EXPECT_NE(opencl::asset("kernels/d2q9_trt.cl").find("trt_periodic"), std::string::npos);
+  EXPECT_THROW(opencl::asset("kernels/none.cl"), Error);
+}
