@@ -106,6 +106,11 @@ int main_cli(int argc, char** argv) {
   b->add_option("--field", bench.field, "render: background field")
       ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid", "none"}))
       ->capture_default_str();
+  b->add_option("--backend", bench.backend, "lbm: the CPU solver or the OpenCL device (periodic TRT)")
+      ->check(CLI::IsMember({"cpu", "opencl"}))
+      ->capture_default_str();
+  b->add_option("--device", bench.device, "with --backend opencl: device index or part of its name (runout devices)")
+      ->capture_default_str();
   b->add_flag("--json", bench.json, "print one JSON object");
 
   try {

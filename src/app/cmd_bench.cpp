@@ -9,6 +9,9 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "lbm/lattice.hpp"
+#include "opencl/device.hpp"
+#include "opencl/periodic_fluid.hpp"
 #include "scenario/solver_params.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
@@ -57,8 +60,48 @@ double timed_mlups(double cells, long steps, Step&& step) {
   return cells * double(steps) / s / 1e6;
 }
 
+// the same shear wave on the OpenCL device (periodic TRT, the kernel checked against the CPU
+// solver bit for bit); the device's memory traffic is two lattices read and written
+int bench_lbm_opencl(const BenchArgs& a, int nx, int ny) {
+  if (a.collision != "trt") throw config_error("bench lbm --backend opencl: --collision " + a.collision +
+                                               "; allowed: trt (the device has TRT only so far)");
+  opencl::DeviceContext ctx(a.device);
+  const double tau = 0.6, magic = 3.0 / 16.0;
+  opencl::PeriodicFluid fluid(ctx, nx, ny, tau, magic, a.single);
+  std::vector<double> g(std::size_t(9) * nx * ny);
+  const double k = 2.0 * std::numbers::pi / ny;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      for (int q = 0; q < 9; ++q)
+        g[std::size_t(q) * nx * ny + x + std::size_t(nx) * y] = lbm::equilibrium(q, 1.0, 0.05 * std::sin(k * y), 0.0) - lbm::w[q];
+  fluid.set(g);
+  fluid.step(4);  // warm up (the first launch builds nothing more, but maps the buffers)
+  const double cells = double(nx) * ny;
+  std::vector<double> mlups;
+  for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid.step(n); }));
+  for (double v : fluid.get())
+    if (!std::isfinite(v)) throw unstable_error("bench lbm: the lattice on the device went non-finite");
+  const double m = median(mlups);
+  const double bytes = 2.0 * lbm::Q * (a.single ? 4.0 : 8.0);
+  if (a.json) {
+    nlohmann::json j = {{"bench", "lbm"}, {"backend", "opencl"}, {"device_name", ctx.device().name},
+                        {"device_index", ctx.device().index}, {"nx", nx}, {"ny", ny}, {"steps", a.steps},
+                        {"repeat", a.repeat}, {"precision", a.single ? "float" : "double"}, {"collision", "trt"},
+                        {"mlups", m}, {"mlups_runs", mlups}, {"bytes_per_update", bytes},
+                        {"bandwidth_gbs", m * 1e6 * bytes / 1e9}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("lbm %dx%d on OpenCL device %d (%s), trt, %s, %ld steps x %d: median %.1f MLUPS (runs:", nx, ny,
+                ctx.device().index, ctx.device().name.c_str(), a.single ? "float" : "double", a.steps, a.repeat, m);
+    for (double v : mlups) std::printf(" %.1f", v);
+    std::printf(")\n  %.0f bytes/update -> %.1f GB/s\n", bytes, m * 1e6 * bytes / 1e9);
+  }
+  return 0;
+}
+
 int bench_lbm(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
+  if (a.backend == "opencl") return bench_lbm_opencl(a, nx, ny);
   auto fluid = shear_wave(nx, ny, scenario::lbm_collision(*parse_choice<Collision>(a.collision)), a.single, a.threads);
   const double cells = double(fluid->geometry().fluid_count());
   std::vector<double> mlups;
@@ -72,6 +115,7 @@ int bench_lbm(const BenchArgs& a) {
   const double fraction = achieved / update;
   if (a.json) {
     nlohmann::json j = {{"bench", "lbm"},
+                        {"backend", "cpu"},
                         {"nx", nx},
                         {"ny", ny},
                         {"steps", a.steps},
@@ -203,6 +247,9 @@ int bench_coupled(const BenchArgs& a) {
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
+  if (a.backend != "cpu" && a.what != "lbm")
+    throw config_error("bench " + a.what + " --backend " + a.backend +
+                       ": allowed: cpu (on the OpenCL device so far: bench lbm, the periodic fluid)");
   if (a.what == "lbm") return bench_lbm(a);
   if (a.what == "dem") return bench_dem(a);
   if (a.what == "coupled") return bench_coupled(a);

@@ -54,6 +54,8 @@ struct BenchArgs {
   bool single = false;
   std::string collision = "trt";
   bool json = false;
+  std::string backend = "cpu";  // bench lbm: "cpu" or "opencl"
+  std::string device = "0";     // with opencl: a device index or part of its name (runout devices)
   // bench render
   int width = 1920;
   int height = 1080;

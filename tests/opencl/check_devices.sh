@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # runout devices: the OpenCL loader is opened at run time, never linked; PoCL (installed by
 # scripts/deps) lists a CPU device with doubles; a missing loader and a machine with no
-# platform are states, not errors (exit 0, saying why).
+# platform are states, not errors (exit 0, saying why); bench lbm runs on the device.
 # usage: check_devices.sh RUNOUT PYTHON OUT_DIR
 set -euo pipefail
 runout=$1 python=$2 out=$3
@@ -40,3 +40,20 @@ j = json.load(open('$out/empty.json'))
 assert j['loaded'] is True and j['platforms'] == 0 and j['devices'] == [] and 'no OpenCL platform' in j['why'], j
 "
 echo "devices: no loader and no platform reported, exit 0"
+
+# bench lbm on the device: its JSON names the backend and the device; a device that is not
+# there is exit 2 naming what is
+"$runout" -q bench lbm --backend opencl --size 61x47 --steps 10 --repeat 1 --json > "$out/bench.json" ||
+  fail "bench lbm --backend opencl: exit $?"
+"$python" -c "
+import json
+j = json.load(open('$out/bench.json'))
+assert j['backend'] == 'opencl' and j['device_name'] and j['mlups'] > 0 and (j['nx'], j['ny']) == (61, 47), j
+"
+set +e
+"$runout" -q bench lbm --backend opencl --device no-such-device --size 61x47 --steps 2 --repeat 1 2> "$out/nodev.err"
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "an unknown device: exit $rc, expected 2"
+grep -q "no-such-device" "$out/nodev.err" || fail "an unknown device: $(cat "$out/nodev.err")"
+echo "devices: bench lbm on the device, an unknown device refused"
