@@ -1,22 +1,31 @@
-// D2Q9 TRT collide-and-stream on a fully periodic lattice, on shifted populations
-// g_i = f_i - w_i, two lattices: each node collides what it holds (the populations that
-// arrived at it, as the CPU solver's state holds them) and pushes each to its neighbour. The arithmetic is that of the CPU collider (src/lbm/collision.hpp,
-// Collider<T, Op::trt, false, false>) in the same order, with no contraction into fused
-// multiply-adds, so both give the same bits. REAL is float or double (-DREAL=...).
+// D2Q9 TRT collide-and-stream on shifted populations g_i = f_i - w_i, two lattices: each
+// fluid node collides what it holds (the populations that arrived at it, as the CPU solver's
+// state holds them) and pushes each to its neighbour; a population pushed into a wall comes
+// back to its node reversed (halfway bounce-back, wall at rest), one pushed across a periodic
+// side enters on the far side. The arithmetic is that of the CPU collider
+// (src/lbm/collision.hpp, Collider<T, Op::trt, false, Force>) in the same order, with no
+// contraction into fused multiply-adds, so both give the same bits. REAL is float or double
+// (-DREAL=...).
 #pragma OPENCL FP_CONTRACT OFF
 #ifdef REAL_IS_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #endif
 
 // directions: 0 rest, 1 +x, 2 +y, 3 -x, 4 -y, 5 (+1,+1), 6 (-1,+1), 7 (-1,-1), 8 (+1,-1);
-// population k of node (x, y) is g[k * n + x + nx * y]
+// population k of node (x, y) is g[k * nx * ny + x + nx * y]
 __constant int CX[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 __constant int CY[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
+__constant int OPP[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
 
-__kernel void trt_periodic(__global const REAL* src, __global REAL* dst, const int nx, const int ny,
-                           const REAL omega_p, const REAL omega_m) {
+// types: (nx + 2) x (ny + 2) padded nodes, 0 fluid, 1 wall (ghost layer included);
+// periodic: bit 0 along x, bit 1 along y; has_force: the body force (fx, fy) is on
+__kernel void trt_step(__global const REAL* src, __global REAL* dst, __global const uchar* types, const int nx,
+                       const int ny, const int periodic, const REAL omega_p, const REAL omega_m, const int has_force,
+                       const REAL fx, const REAL fy) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= nx || y >= ny) return;  // the launch is rounded up to whole work groups
+  const int sx = nx + 2;
+  if (types[(y + 1) * sx + x + 1] != 0) return;
   const long n = (long)nx * ny;
   REAL g[9];
   for (int k = 0; k < 9; ++k) g[k] = src[k * n + x + (long)nx * y];
@@ -25,7 +34,11 @@ __kernel void trt_periodic(__global const REAL* src, __global REAL* dst, const i
   const REAL jx = (g[1] - g[3]) + (g[5] - g[7]) + (g[8] - g[6]);
   const REAL jy = (g[2] - g[4]) + (g[5] - g[7]) + (g[6] - g[8]);
   const REAL inv_rho = (REAL)1 / rho;
-  const REAL ux = jx * inv_rho, uy = jy * inv_rho;
+  REAL ux = jx * inv_rho, uy = jy * inv_rho;
+  if (has_force) {
+    ux += (REAL)0.5 * fx * inv_rho;
+    uy += (REAL)0.5 * fy * inv_rho;
+  }
   const REAL w0 = (REAL)4 / (REAL)9, w1 = (REAL)1 / (REAL)9, w2 = (REAL)1 / (REAL)36;
   const REAL uu15 = (REAL)1.5 * (ux * ux + uy * uy);
   const REAL cu[4] = {ux, uy, ux + uy, uy - ux};
@@ -41,10 +54,24 @@ __kernel void trt_periodic(__global const REAL* src, __global REAL* dst, const i
     g[a[p]] -= omega_p * gp + omega_m * gm;
     g[b[p]] -= omega_p * gp - omega_m * gm;
   }
+  if (has_force) {
+    // Guo's source, symmetric part relaxed with (1 - w+/2), antisymmetric with (1 - w-/2)
+    const REAL kp = (REAL)1 - (REAL)0.5 * omega_p, km = (REAL)1 - (REAL)0.5 * omega_m;
+    const REAL uf3 = (REAL)3 * (ux * fx + uy * fy);
+    const REAL cf[4] = {fx, fy, fx + fy, fy - fx};
+    g[0] += kp * w0 * (-uf3);
+    for (int p = 0; p < 4; ++p) {
+      const REAL sp = wp[p] * ((REAL)9 * cu[p] * cf[p] - uf3);
+      const REAL sm = wp[p] * (REAL)3 * cf[p];
+      g[a[p]] += kp * sp + km * sm;
+      g[b[p]] += kp * sp - km * sm;
+    }
+  }
   for (int k = 0; k < 9; ++k) {
     int xd = x + CX[k], yd = y + CY[k];
-    xd = xd < 0 ? xd + nx : (xd >= nx ? xd - nx : xd);
-    yd = yd < 0 ? yd + ny : (yd >= ny ? yd - ny : yd);
-    dst[k * n + xd + (long)nx * yd] = g[k];
+    if (periodic & 1) xd = xd < 0 ? xd + nx : (xd >= nx ? xd - nx : xd);
+    if (periodic & 2) yd = yd < 0 ? yd + ny : (yd >= ny ? yd - ny : yd);
+    if (types[(yd + 1) * sx + xd + 1] != 0) dst[OPP[k] * n + x + (long)nx * y] = g[k];  // bounce back
+    else dst[k * n + xd + (long)nx * yd] = g[k];
   }
 }

@@ -89,7 +89,7 @@ add_custom_command(
   COMMENT "Embedding the OpenCL kernels"
   VERBATIM)
 runout_module(opencl
-  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/periodic_fluid.cpp opencl/assets.cpp "${RUNOUT_KERNELS_CPP}"
+  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/assets.cpp "${RUNOUT_KERNELS_CPP}"
   DEPS core
   LIBS ${CMAKE_DL_LIBS})
 

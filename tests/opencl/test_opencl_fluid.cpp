@@ -1,5 +1,6 @@
 // The OpenCL fluid against the CPU solver, on PoCL (scripts/deps installs it): the same
-// populations bit for bit, on odd-sized lattices that are no multiple of the work group.
+// populations bit for bit, on odd-sized lattices that are no multiple of the work group,
+// periodic, and with walls, an obstacle and a body force.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +12,7 @@
 #include "lbm/lattice.hpp"
 #include "opencl/assets.hpp"
 #include "opencl/device.hpp"
-#include "opencl/periodic_fluid.hpp"
+#include "opencl/lattice_fluid.hpp"
 #include "opencl/runtime.hpp"
 
 using namespace runout;
@@ -32,7 +33,7 @@ void init(int nx, int ny, int, int x, int y, double& rho, double& ux, double& uy
   rho = 1.0 + 0.01 * std::cos(q * x) * std::sin(k * y);
 }
 
-// the unshifted populations f_i = g_i + w_i of the CPU solver, laid out as PeriodicFluid's
+// the unshifted populations f_i = g_i + w_i of the CPU solver, laid out as LatticeFluid's
 // (f[k * nx * ny + x + nx * y]); its shifted state is not exposed, and f - w would round
 std::vector<double> cpu_populations(const lbm::Fluid& f, int nx, int ny) {
   std::vector<double> out(std::size_t(9) * nx * ny);
@@ -52,13 +53,22 @@ std::vector<double> unshifted(std::vector<double> g, int nx, int ny) {
   return g;
 }
 
-void compare(int nx, int ny, bool single, long steps) {
+// the CPU solver and the device from the same start on the same lattice, `steps` steps on;
+// `walls` marks nodes inside the domain as walls, and the sides that are not periodic are walls
+void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, double fx = 0, double fy = 0,
+             const std::vector<std::pair<int, int>>& walls = {}) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.collision = lbm::Collision::trt;
   p.single_precision = single;
   p.threads = 1;
-  auto cpu = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
+  p.force_x = fx;
+  p.force_y = fy;
+  lbm::Geometry geo(nx, ny, true, periodic_y);
+  for (auto [x, y] : walls) geo.set(x, y, lbm::Node::wall);
+  opencl::LatticeSpec spec{nx, ny, true, periodic_y, {}};
+  for (auto t : geo.types()) spec.types.push_back(t == lbm::Node::wall ? 1 : 0);
+  auto cpu = lbm::make_fluid(geo, p);
   cpu->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) { init(nx, ny, 0, x, y, rho, ux, uy); });
   // the same start on the device: g = f_eq - w rounded to the storage type, as init_equilibrium does
   std::vector<double> g0(std::size_t(9) * nx * ny);
@@ -72,12 +82,21 @@ void compare(int nx, int ny, bool single, long steps) {
       }
     }
   opencl::DeviceContext ctx("0");
-  opencl::PeriodicFluid dev(ctx, nx, ny, p.tau, p.magic, single);
+  opencl::LatticeFluid dev(ctx, spec, p.tau, p.magic, single);
+  dev.set_force(fx, fy);
   dev.set(g0);
-  ASSERT_EQ(cpu_populations(*cpu, nx, ny), unshifted(dev.get(), nx, ny)) << "the two start apart";
+  // the fluid nodes only (a wall node's populations mean nothing)
+  const auto fluid_only = [&](std::vector<double> v) {
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        if (geo.type(x, y) != lbm::Node::fluid)
+          for (int k = 0; k < 9; ++k) v[std::size_t(k) * nx * ny + x + std::size_t(nx) * y] = 0;
+    return v;
+  };
+  ASSERT_EQ(fluid_only(cpu_populations(*cpu, nx, ny)), fluid_only(unshifted(dev.get(), nx, ny))) << "the two start apart";
   cpu->step(steps);
   dev.step(steps);
-  const auto a = cpu_populations(*cpu, nx, ny), b = unshifted(dev.get(), nx, ny);
+  const auto a = fluid_only(cpu_populations(*cpu, nx, ny)), b = fluid_only(unshifted(dev.get(), nx, ny));
   ASSERT_EQ(a.size(), b.size());
   std::size_t differ = 0, first = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -98,6 +117,27 @@ TEST(OpenClFluid, PeriodicTrtMatchesTheCpuBitForBitInDouble) {
 TEST(OpenClFluid, PeriodicTrtMatchesTheCpuBitForBitInFloat) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   compare(61, 47, true, 50);
+}
+
+TEST(OpenClFluid, AChannelWithWallsAnObstacleAndABodyForceMatchesTheCpuBitForBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  // periodic along x, walls on the bed and the lid, a block of wall nodes inside, driven by
+  // a body force along x: the Poiseuille set-up with an obstacle in it
+  std::vector<std::pair<int, int>> block;
+  for (int x = 20; x < 26; ++x)
+    for (int y = 10; y < 17; ++y) block.push_back({x, y});
+  compare(61, 33, false, 200, false, 2e-6, 0.0, block);
+  compare(61, 33, true, 200, false, 2e-6, 1e-6, block);
+}
+
+TEST(OpenClFluid, NodeTypesTheDeviceCannotDoAreRefused) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  opencl::DeviceContext ctx("0");
+  opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0)};
+  spec.types[0] = 4;  // free slip
+  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
+  spec.types.resize(99);
+  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
 }
 
 TEST(OpenClFluid, AKernelThatDoesNotBuildIsAUsageErrorWithItsLog) {
@@ -126,6 +166,6 @@ TEST(OpenClFluid, AnUnknownDeviceNamesWhatThereIs) {
 }
 
 TEST(OpenClFluid, TheKernelsAreEmbedded) {
-  EXPECT_NE(opencl::asset("kernels/d2q9_trt.cl").find("trt_periodic"), std::string::npos);
+  EXPECT_NE(opencl::asset("kernels/d2q9_trt.cl").find("trt_step"), std::string::npos);
   EXPECT_THROW(opencl::asset("kernels/none.cl"), Error);
 }

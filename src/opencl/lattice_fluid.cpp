@@ -1,4 +1,4 @@
-#include "opencl/periodic_fluid.hpp"
+#include "opencl/lattice_fluid.hpp"
 
 #include <algorithm>
 #include <string>
@@ -10,20 +10,33 @@
 
 namespace runout::opencl {
 
-struct PeriodicFluid::Impl {
+struct LatticeFluid::Impl {
   const DeviceContext::Impl* c = nullptr;
   std::unique_ptr<Program> program;
   cl_kernel kernel = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
-  int nx = 0, ny = 0;
+  cl_mem types = nullptr;
+  int nx = 0, ny = 0, periodic = 0;
+  double fx = 0, fy = 0;
   bool single = false;
   double omega_p = 0, omega_m = 0;
   std::size_t bytes() const { return std::size_t(9) * std::size_t(nx) * std::size_t(ny) * (single ? 4 : 8); }
 };
 
-PeriodicFluid::PeriodicFluid(const DeviceContext& ctx, int nx, int ny, double tau, double magic, bool single)
+LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice, double tau, double magic, bool single)
     : impl_(std::make_unique<Impl>()) {
+  const int nx = lattice.nx, ny = lattice.ny;
   if (nx < 1 || ny < 1) throw config_error("OpenCL fluid: the lattice must have at least one node");
+  const std::size_t padded = std::size_t(nx + 2) * std::size_t(ny + 2);
+  std::vector<std::uint8_t> types = lattice.types;
+  if (types.empty()) {
+    types.assign(padded, 0);
+    for (int x = -1; x <= nx; ++x) types[std::size_t(x + 1)] = types[std::size_t(ny + 1) * (nx + 2) + (x + 1)] = 1;
+    for (int y = -1; y <= ny; ++y) types[std::size_t(y + 1) * (nx + 2)] = types[std::size_t(y + 1) * (nx + 2) + nx + 1] = 1;
+  }
+  if (types.size() != padded) throw config_error("OpenCL fluid: the node types must cover (nx + 2) x (ny + 2) nodes");
+  for (auto t : types)
+    if (t > 1) throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) + "; allowed on the device: 0 fluid, 1 wall");
   if (!(tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
   if (!single && !ctx.device().doubles)
     throw config_error("OpenCL device " + ctx.device().name + " has no doubles; allowed: fluid.precision = \"float\"");
@@ -32,6 +45,7 @@ PeriodicFluid::PeriodicFluid(const DeviceContext& ctx, int nx, int ny, double ta
   m.nx = nx;
   m.ny = ny;
   m.single = single;
+  m.periodic = (lattice.periodic_x ? 1 : 0) | (lattice.periodic_y ? 2 : 0);
   // as the CPU collider takes them (lbm/fluid.cpp): in double, then to the storage type
   m.omega_p = 1.0 / tau;
   m.omega_m = 1.0 / (0.5 + magic / (tau - 0.5));
@@ -40,8 +54,10 @@ PeriodicFluid::PeriodicFluid(const DeviceContext& ctx, int nx, int ny, double ta
                                      : "-DREAL=double -DREAL_IS_DOUBLE";
   m.program = std::make_unique<Program>(ctx, std::string(asset("kernels/d2q9_trt.cl")), options, "kernels/d2q9_trt.cl");
   cl_int e = CL_SUCCESS;
-  m.kernel = m.c->api->CreateKernel(m.program->impl().program, "trt_periodic", &e);
-  check(e, "clCreateKernel(trt_periodic)");
+  m.kernel = m.c->api->CreateKernel(m.program->impl().program, "trt_step", &e);
+  check(e, "clCreateKernel(trt_step)");
+  m.types = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, types.size(), types.data(), &e);
+  check(e, "clCreateBuffer(types)");
   for (auto& b : m.buf) {
     b = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_WRITE, m.bytes(), nullptr, &e);
     check(e, "clCreateBuffer");
@@ -49,14 +65,20 @@ PeriodicFluid::PeriodicFluid(const DeviceContext& ctx, int nx, int ny, double ta
   set(std::vector<double>(std::size_t(9) * std::size_t(nx) * std::size_t(ny), 0.0));
 }
 
-PeriodicFluid::~PeriodicFluid() {
+LatticeFluid::~LatticeFluid() {
   if (!impl_ || !impl_->c) return;
   for (auto& b : impl_->buf)
     if (b) impl_->c->api->ReleaseMemObject(b);
+  if (impl_->types) impl_->c->api->ReleaseMemObject(impl_->types);
   if (impl_->kernel) impl_->c->api->ReleaseKernel(impl_->kernel);
 }
 
-void PeriodicFluid::set(const std::vector<double>& g) {
+void LatticeFluid::set_force(double fx, double fy) {
+  impl_->fx = fx;
+  impl_->fy = fy;
+}
+
+void LatticeFluid::set(const std::vector<double>& g) {
   const Impl& m = *impl_;
   const std::size_t n = std::size_t(9) * std::size_t(m.nx) * std::size_t(m.ny);
   if (g.size() != n) throw config_error("OpenCL fluid: set() needs 9 nx ny populations");
@@ -70,7 +92,7 @@ void PeriodicFluid::set(const std::vector<double>& g) {
   }
 }
 
-std::vector<double> PeriodicFluid::get() const {
+std::vector<double> LatticeFluid::get() const {
   const Impl& m = *impl_;
   const std::size_t n = std::size_t(9) * std::size_t(m.nx) * std::size_t(m.ny);
   std::vector<double> g(n);
@@ -86,28 +108,34 @@ std::vector<double> PeriodicFluid::get() const {
   return g;
 }
 
-void PeriodicFluid::step(long n) {
+void LatticeFluid::step(long n) {
   Impl& m = *impl_;
   const auto* a = m.c->api;
-  const float opf = float(m.omega_p), omf = float(m.omega_m);
+  const float f32[4] = {float(m.omega_p), float(m.omega_m), float(m.fx), float(m.fy)};
+  const double f64[4] = {m.omega_p, m.omega_m, m.fx, m.fy};
+  const int has_force = m.fx != 0 || m.fy != 0;
   // the launch rounded up to whole work groups of 16 x 4 (the kernel skips the excess)
   const size_t local[2] = {16, 4};
   const size_t global[2] = {(size_t(m.nx) + 15) / 16 * 16, (size_t(m.ny) + 3) / 4 * 4};
+  const auto real_arg = [&](cl_uint i, int k) {
+    if (m.single) check(a->SetKernelArg(m.kernel, i, sizeof(float), &f32[k]), "clSetKernelArg");
+    else check(a->SetKernelArg(m.kernel, i, sizeof(double), &f64[k]), "clSetKernelArg");
+  };
+  check(a->SetKernelArg(m.kernel, 2, sizeof(cl_mem), &m.types), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 3, sizeof(int), &m.nx), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 4, sizeof(int), &m.ny), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 5, sizeof(int), &m.periodic), "clSetKernelArg");
+  real_arg(6, 0);
+  real_arg(7, 1);
+  check(a->SetKernelArg(m.kernel, 8, sizeof(int), &has_force), "clSetKernelArg");
+  real_arg(9, 2);
+  real_arg(10, 3);
   for (long s = 0; s < n; ++s) {
     cl_mem src = m.buf[steps_ & 1], dst = m.buf[(steps_ + 1) & 1];
     check(a->SetKernelArg(m.kernel, 0, sizeof(cl_mem), &src), "clSetKernelArg");
     check(a->SetKernelArg(m.kernel, 1, sizeof(cl_mem), &dst), "clSetKernelArg");
-    check(a->SetKernelArg(m.kernel, 2, sizeof(int), &m.nx), "clSetKernelArg");
-    check(a->SetKernelArg(m.kernel, 3, sizeof(int), &m.ny), "clSetKernelArg");
-    if (m.single) {
-      check(a->SetKernelArg(m.kernel, 4, sizeof(float), &opf), "clSetKernelArg");
-      check(a->SetKernelArg(m.kernel, 5, sizeof(float), &omf), "clSetKernelArg");
-    } else {
-      check(a->SetKernelArg(m.kernel, 4, sizeof(double), &m.omega_p), "clSetKernelArg");
-      check(a->SetKernelArg(m.kernel, 5, sizeof(double), &m.omega_m), "clSetKernelArg");
-    }
     check(a->EnqueueNDRangeKernel(m.c->queue, m.kernel, 2, nullptr, global, local, 0, nullptr, nullptr),
-          "clEnqueueNDRangeKernel(trt_periodic)");
+          "clEnqueueNDRangeKernel(trt_step)");
     ++steps_;
   }
   check(a->Finish(m.c->queue), "clFinish");
