@@ -39,11 +39,29 @@ runout_module(analysis
 runout_module(coupling
   SOURCES coupling/coupled.cpp
   DEPS core lbm dem)
+# OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
+# that sees OpenCL
+set(RUNOUT_KERNELS kernels/d2q9_trt.cl)
+set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
+list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
+add_custom_command(
+  OUTPUT "${RUNOUT_KERNELS_CPP}"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${RUNOUT_KERNELS_CPP}
+          "-DFILES=${RUNOUT_KERNELS}" -DMODULE=opencl -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${RUNOUT_KERNELS_ABS} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the OpenCL kernels"
+  VERBATIM)
+runout_module(opencl
+  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp opencl/assets.cpp
+          "${RUNOUT_KERNELS_CPP}"
+  DEPS core lbm
+  LIBS ${CMAKE_DL_LIBS})
+
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/drive.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/collapse.cpp scenario/dem_cases.cpp
           scenario/submerged.cpp scenario/frames.cpp scenario/observe.cpp
-  DEPS core lbm dem coupling setup analysis snapshot)
+  DEPS core lbm dem coupling setup analysis snapshot opencl)
 # the only module that sees HDF5
 runout_module(io
   SOURCES io/files.cpp io/h5.cpp io/run_file.cpp io/frame_writer.cpp
@@ -76,22 +94,6 @@ add_library(runout_render_glfw STATIC render/context_glfw.cpp)
 target_link_libraries(runout_render_glfw PUBLIC runout_render PkgConfig::GLFW3)
 runout_include_view(runout_render_glfw render_glfw render)
 
-# OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
-# that sees OpenCL
-set(RUNOUT_KERNELS kernels/d2q9_trt.cl)
-set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
-list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
-add_custom_command(
-  OUTPUT "${RUNOUT_KERNELS_CPP}"
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${RUNOUT_KERNELS_CPP}
-          "-DFILES=${RUNOUT_KERNELS}" -DMODULE=opencl -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
-  DEPENDS ${RUNOUT_KERNELS_ABS} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
-  COMMENT "Embedding the OpenCL kernels"
-  VERBATIM)
-runout_module(opencl
-  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/assets.cpp "${RUNOUT_KERNELS_CPP}"
-  DEPS core
-  LIBS ${CMAKE_DL_LIBS})
 
 # parameter sweeps: the cases of a sweep file, running them (child processes, ranks, SLURM)
 # and gathering their results

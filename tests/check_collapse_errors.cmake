@@ -20,6 +20,8 @@ expect_usage_error("Mach number too high" "fluid.max_mach" --set fluid.enabled=t
 expect_usage_error("tau at 1/2" "fluid.tau" --set fluid.enabled=true --set fluid.tau=0.5)
 expect_usage_error("bad steps_per_contact" "grains.steps_per_contact" --set grains.steps_per_contact=2)
 expect_usage_error("bad scenario" "run.scenario" --set run.scenario=colapse)
+expect_usage_error("collapse on the OpenCL device" "fluid.backend" --set fluid.enabled=true --set fluid.backend=opencl)
+expect_usage_error("bad backend" "fluid.backend" --set fluid.backend=cuda)
 expect_usage_error("tiny column" "column.length" --set column.length=0.001)
 expect_usage_error("negative radius" "grains.r_min" --set grains.r_min=-1e-3)
 expect_usage_error("inverted radii" "inverted" --set grains.r_min=2e-3 --set grains.r_max=1e-3)

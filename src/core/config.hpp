@@ -23,6 +23,7 @@ enum class Coupling { ibb, psm };                   // "ibb", "psm"
 enum class CheckpointClock { wall, sim };           // "wall", "sim"
 enum class FroudeDensity { bulk, grain };           // "bulk", "grain"
 enum class Scenario { collapse, cavity, poiseuille, taylor_green, cylinder };
+enum class Backend { cpu, opencl };                 // "cpu", "opencl"
 
 template <class E>
 struct Names;
@@ -45,6 +46,10 @@ struct Names<CheckpointClock> {
 template <>
 struct Names<FroudeDensity> {
   static constexpr std::array<const char*, 2> words{"bulk", "grain"};
+};
+template <>
+struct Names<Backend> {
+  static constexpr std::array<const char*, 2> words{"cpu", "opencl"};
 };
 template <>
 struct Names<Scenario> {
@@ -125,6 +130,8 @@ struct FluidConfig {
   double smagorinsky = 0.2;           // Smagorinsky constant C_s (0 = no LES); the laminar
                                       // validation flows run without it
   Precision precision = Precision::f64;  // storage of the distributions
+  Backend backend = Backend::cpu;     // where the fluid runs: the CPU solver or an OpenCL device
+  std::string device = "0";           // with opencl: a device index or part of its name (runout devices)
   double max_mach = 0.3;              // largest expected lattice Mach number accepted
   double domain_length = 2.0;         // the collapse's tank (dry or submerged): length, in L_i
   double domain_height = 2.0;         // and height, in H_i (the lattice spans it when submerged)
@@ -338,6 +345,12 @@ void describe(Config& c, V& v) {
     range("", "Smagorinsky constant C_s of the collapse's fluid (0: no LES; the laminar validation flows never use it)",
           0.0, 1.0, false, false));
   v("fluid.precision", c.fluid.precision, one_of("storage of the distributions", c.fluid.precision));
+  v("fluid.backend", c.fluid.backend,
+    one_of("where the fluid runs: the CPU solver, or an OpenCL device (so far TRT with walls at rest, periodic sides "
+           "and a body force: the poiseuille and taylor-green cases)", c.fluid.backend));
+  v("fluid.device", c.fluid.device,
+    KeySpec{"", "with fluid.backend = \"opencl\": a device index or part of its name (runout devices)", std::nullopt,
+            std::nullopt, false, false, {}});
   v("fluid.max_mach", c.fluid.max_mach,
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));
   v("fluid.domain_length", c.fluid.domain_length,

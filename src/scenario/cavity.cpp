@@ -53,7 +53,7 @@ CaseResult run_cavity(const Config& c, const ProgressFn& progress) {
   // every top node sees the lid on both diagonals and the lid adds no mass) moves along +x
   lbm::Geometry geo(n, n);
   geo.set_side('N', lbm::Node::velocity, {U, 0.0});
-  auto fluid = lbm::make_fluid(geo, fluid_params(c, tau, true));
+  auto fluid = make_fluid(c, geo, fluid_params(c, tau, true));
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   const double mass0 = fluid->total_mass();
 

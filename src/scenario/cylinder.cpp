@@ -52,7 +52,7 @@ CaseResult run_cylinder(const Config& c, const ProgressFn& progress) {
     geo.set(-1, y, lbm::Node::velocity, {4.0 * cc.u_max * s * (1 - s), 0.0});
     geo.set(nx, y, lbm::Node::pressure, {0.0, 0.0, 1.0});
   }
-  auto fluid = lbm::make_fluid(geo, fluid_params(c, tau, true));
+  auto fluid = make_fluid(c, geo, fluid_params(c, tau, true));
   fluid->init_equilibrium([&](int, int y, double&, double& ux, double&) {
     const double s = (y + 0.5) / ny;
     ux = 4.0 * cc.u_max * s * (1 - s);

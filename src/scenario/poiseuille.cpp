@@ -21,7 +21,7 @@ CaseResult run_poiseuille(const Config& c, const ProgressFn& progress) {
   lbm::Geometry geo(len, h, /*periodic_x=*/true, false);
   auto p = fluid_params(c, pc.tau, true);
   p.force_x = g;  // density 1: force density = acceleration
-  auto fluid = lbm::make_fluid(geo, p);
+  auto fluid = make_fluid(c, geo, p);
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   const double mass0 = fluid->total_mass();
 

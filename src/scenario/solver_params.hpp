@@ -2,9 +2,12 @@
 // (coupling::Params) and, in setup/column.hpp because the deposition needs it too, the grains'
 // (setup::material). The choices were parsed into enums when the config was loaded.
 #pragma once
+#include <memory>
+
 #include "core/config.hpp"
 #include "coupling/coupled.hpp"
 #include "lbm/fluid.hpp"
+#include "opencl/fluid_backend.hpp"
 
 namespace runout::scenario {
 
@@ -38,6 +41,12 @@ inline coupling::Params coupling_params(const Config& c, const FluidUnits& units
   return {.units = units,
           .hydro_radius = c.fluid.hydro_radius,
           .hold_mass_every = absorbing_layers ? 0 : c.fluid.hold_mass_every};
+}
+
+// The fluid on the backend the config names (fluid.backend, fluid.device).
+inline std::unique_ptr<lbm::Fluid> make_fluid(const Config& c, lbm::Geometry geo, const lbm::FluidParams& p) {
+  if (c.fluid.backend == Backend::opencl) return opencl::make_device_fluid(std::move(geo), p, c.fluid.device);
+  return lbm::make_fluid(std::move(geo), p);
 }
 
 // Bound on the relative drift of the total fluid mass in a closed or periodic domain:

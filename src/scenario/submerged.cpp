@@ -77,7 +77,7 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   lbm::BoundaryValue lid;
   lid.normal_axis = 1;
   geo.set_side('N', lbm::Node::free_slip, lid);
-  fluid = lbm::make_fluid(std::move(geo), fluid_params(c, c.fluid.tau));
+  fluid = make_fluid(c, std::move(geo), fluid_params(c, c.fluid.tau));
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
   // absorbing layers under the lid and before the end wall: the relaxation grows as the
   // square of the depth into them (a gradual layer reflects less than an abrupt one)

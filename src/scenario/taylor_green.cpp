@@ -18,7 +18,7 @@ CaseResult run_taylor_green(const Config& c, const ProgressFn& progress) {
   const double k = 2.0 * std::numbers::pi / n, U = tc.u0;
   const double nu = lattice_viscosity(tc.tau);
   lbm::Geometry geo(n, n, true, true);
-  auto fluid = lbm::make_fluid(geo, fluid_params(c, tc.tau, true));
+  auto fluid = make_fluid(c, geo, fluid_params(c, tc.tau, true));
   fluid->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) {
     ux = -U * std::cos(k * x) * std::sin(k * y);
     uy = U * std::sin(k * x) * std::cos(k * y);

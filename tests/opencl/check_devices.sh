@@ -57,3 +57,12 @@ set -e
 [ $rc -eq 2 ] || fail "an unknown device: exit $rc, expected 2"
 grep -q "no-such-device" "$out/nodev.err" || fail "an unknown device: $(cat "$out/nodev.err")"
 echo "devices: bench lbm on the device, an unknown device refused"
+
+# a case with boundaries the device does not do yet: exit 2 naming fluid.backend
+set +e
+"$runout" -q validate cavity --set fluid.backend=opencl --out "$out/cavity" 2> "$out/cavity.err"
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "cavity on the device: exit $rc, expected 2"
+grep -q 'fluid.backend' "$out/cavity.err" || fail "cavity on the device: $(cat "$out/cavity.err")"
+echo "devices: a lid-driven cavity on the device is refused, naming fluid.backend"
