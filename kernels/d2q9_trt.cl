@@ -1,14 +1,18 @@
 // D2Q9 TRT collide-and-stream on shifted populations g_i = f_i - w_i, two lattices: each
 // fluid node collides what it holds (the populations that arrived at it, as the CPU solver's
 // state holds them) and pushes each to its neighbour; a population pushed into a wall comes
-// back to its node reversed (halfway bounce-back, wall at rest), one pushed across a periodic
-// side enters on the far side. The arithmetic is that of the CPU collider
+// back to its node reversed (halfway bounce-back; from a moving wall with Ladd's momentum
+// term, f_opp = f*_k - 2 w_k rho (c_k . u_w) / c_s^2, rho of the node's post-collision
+// populations, in double as the CPU does it), one pushed across a periodic side enters on
+// the far side. The arithmetic is that of the CPU collider
 // (src/lbm/collision.hpp, Collider<T, Op::trt, false, Force>) in the same order, with no
 // contraction into fused multiply-adds, so both give the same bits. REAL is float or double
 // (-DREAL=...).
 #pragma OPENCL FP_CONTRACT OFF
-#ifdef REAL_IS_DOUBLE
+// doubles: the storage (REAL_IS_DOUBLE), or the moving walls' momentum term whatever REAL is
+#if defined(REAL_IS_DOUBLE) || defined(MOVING_WALLS)
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#define HAVE_DOUBLE
 #endif
 
 // directions: 0 rest, 1 +x, 2 +y, 3 -x, 4 -y, 5 (+1,+1), 6 (-1,+1), 7 (-1,-1), 8 (+1,-1);
@@ -17,11 +21,18 @@ __constant int CX[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 __constant int CY[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
 __constant int OPP[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
 
-// types: (nx + 2) x (ny + 2) padded nodes, 0 fluid, 1 wall (ghost layer included);
-// periodic: bit 0 along x, bit 1 along y; has_force: the body force (fx, fy) is on
-__kernel void trt_step(__global const REAL* src, __global REAL* dst, __global const uchar* types, const int nx,
-                       const int ny, const int periodic, const REAL omega_p, const REAL omega_m, const int has_force,
-                       const REAL fx, const REAL fy) {
+#ifdef HAVE_DOUBLE
+__constant double W[9] = {4.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36, 1.0 / 36, 1.0 / 36};
+#else
+#define double float  // the wall velocities' buffer is never read without MOVING_WALLS
+#endif
+
+// types: (nx + 2) x (ny + 2) padded nodes, 0 fluid, 1 wall at rest, 2 moving wall with the
+// velocity wall_u[2 p], wall_u[2 p + 1] (ghost layer included); periodic: bit 0 along x,
+// bit 1 along y; has_force: the body force (fx, fy) is on
+__kernel void trt_step(__global const REAL* src, __global REAL* dst, __global const uchar* types,
+                       __global const double* wall_u, const int nx, const int ny, const int periodic,
+                       const REAL omega_p, const REAL omega_m, const int has_force, const REAL fx, const REAL fy) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= nx || y >= ny) return;  // the launch is rounded up to whole work groups
   const int sx = nx + 2;
@@ -71,7 +82,20 @@ __kernel void trt_step(__global const REAL* src, __global REAL* dst, __global co
     int xd = x + CX[k], yd = y + CY[k];
     if (periodic & 1) xd = xd < 0 ? xd + nx : (xd >= nx ? xd - nx : xd);
     if (periodic & 2) yd = yd < 0 ? yd + ny : (yd >= ny ? yd - ny : yd);
-    if (types[(yd + 1) * sx + xd + 1] != 0) dst[OPP[k] * n + x + (long)nx * y] = g[k];  // bounce back
-    else dst[k * n + xd + (long)nx * yd] = g[k];
+    const int pd = (yd + 1) * sx + xd + 1;
+    const uchar t = types[pd];
+    if (t == 0) {
+      dst[k * n + xd + (long)nx * yd] = g[k];
+    } else if (t == 1) {
+      dst[OPP[k] * n + x + (long)nx * y] = g[k];  // bounce back
+    }
+#ifdef MOVING_WALLS
+    else {
+      double r = 1;
+      for (int q = 0; q < 9; ++q) r += (double)g[q];
+      dst[OPP[k] * n + x + (long)nx * y] =
+          (REAL)((double)g[k] - 6.0 * W[k] * r * ((double)CX[k] * wall_u[2 * pd] + (double)CY[k] * wall_u[2 * pd + 1]));
+    }
+#endif
   }
 }

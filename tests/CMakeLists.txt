@@ -122,6 +122,7 @@ runout_validation(taylor_green taylor-green)
 runout_validation(taylor_green_float taylor-green --set fluid.precision=float)
 # the same cases with the fluid on the OpenCL device (PoCL here): the same numbers as the CPU
 runout_validation(poiseuille_opencl poiseuille --set fluid.backend=opencl)
+runout_validation(cavity_opencl cavity --set fluid.backend=opencl --threads 2)
 runout_validation(taylor_green_opencl taylor-green --set fluid.backend=opencl)
 runout_validation(taylor_green_opencl_float taylor-green --set fluid.backend=opencl --set fluid.precision=float)
 # Schaefer-Turek 2D-1 at D = 20 nodes (CI size): C_D within 3 %, dp within 5 %; --full checks 1 % and 2 % at D = 40

@@ -67,7 +67,7 @@ int bench_lbm_opencl(const BenchArgs& a, int nx, int ny) {
                                                "; allowed: trt (the device has TRT only so far)");
   opencl::DeviceContext ctx(a.device);
   const double tau = 0.6, magic = 3.0 / 16.0;
-  opencl::LatticeFluid fluid(ctx, {nx, ny, true, true, {}}, tau, magic, a.single);
+  opencl::LatticeFluid fluid(ctx, {nx, ny, true, true, {}, {}}, tau, magic, a.single);
   std::vector<double> g(std::size_t(9) * nx * ny);
   const double k = 2.0 * std::numbers::pi / ny;
   for (int y = 0; y < ny; ++y)

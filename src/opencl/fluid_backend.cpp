@@ -18,7 +18,7 @@ namespace {
 }
 
 LatticeSpec spec_of(const lbm::Geometry& g) {
-  LatticeSpec s{g.nx(), g.ny(), g.periodic_x(), g.periodic_y(), {}};
+  LatticeSpec s{g.nx(), g.ny(), g.periodic_x(), g.periodic_y(), {}, {}};
   s.types.reserve(g.types().size());
   for (std::size_t p = 0; p < g.types().size(); ++p) {
     const lbm::Node t = g.types()[p];
@@ -27,6 +27,14 @@ LatticeSpec spec_of(const lbm::Geometry& g) {
     const bool periodic_image = ghost && ((x < 0 || x >= g.nx()) ? g.periodic_x() : g.periodic_y());
     if (t == lbm::Node::fluid || t == lbm::Node::wall || periodic_image) {
       s.types.push_back(t == lbm::Node::wall ? 1 : 0);
+      continue;
+    }
+    if (t == lbm::Node::velocity) {
+      const lbm::BoundaryValue* v = g.value(int(x), int(y));
+      if (s.wall_u.empty()) s.wall_u.assign(2 * g.types().size(), 0.0);
+      s.wall_u[2 * p] = v ? v->ux : 0.0;
+      s.wall_u[2 * p + 1] = v ? v->uy : 0.0;
+      s.types.push_back(2);
       continue;
     }
     const char* names[] = {"fluid", "wall", "a moving wall or inlet (velocity node)", "an open boundary (pressure node)",

@@ -15,7 +15,7 @@ struct LatticeFluid::Impl {
   std::unique_ptr<Program> program;
   cl_kernel kernel = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
-  cl_mem types = nullptr;
+  cl_mem types = nullptr, wall_u = nullptr;
   int nx = 0, ny = 0, periodic = 0;
   double fx = 0, fy = 0;
   bool single = false;
@@ -36,8 +36,16 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   }
   if (types.size() != padded) throw config_error("OpenCL fluid: the node types must cover (nx + 2) x (ny + 2) nodes");
   for (auto t : types)
-    if (t > 1) throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) + "; allowed on the device: 0 fluid, 1 wall");
+    if (t > 2)
+      throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) +
+                         "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall");
+  std::vector<double> wall_u = lattice.wall_u;
+  if (wall_u.empty()) wall_u.assign(2 * padded, 0.0);
+  if (wall_u.size() != 2 * padded) throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");
   if (!(tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
+  const bool moving = std::find(types.begin(), types.end(), std::uint8_t(2)) != types.end();
+  if (moving && !ctx.device().doubles)
+    throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the moving walls' momentum term needs");
   if (!single && !ctx.device().doubles)
     throw config_error("OpenCL device " + ctx.device().name + " has no doubles; allowed: fluid.precision = \"float\"");
   Impl& m = *impl_;
@@ -50,14 +58,17 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   m.omega_p = 1.0 / tau;
   m.omega_m = 1.0 / (0.5 + magic / (tau - 0.5));
   // float division and sqrt correctly rounded, as on the CPU
-  const std::string options = single ? "-DREAL=float -cl-fp32-correctly-rounded-divide-sqrt"
-                                     : "-DREAL=double -DREAL_IS_DOUBLE";
+  std::string options = single ? "-DREAL=float -cl-fp32-correctly-rounded-divide-sqrt" : "-DREAL=double -DREAL_IS_DOUBLE";
+  if (moving) options += " -DMOVING_WALLS";
   m.program = std::make_unique<Program>(ctx, std::string(asset("kernels/d2q9_trt.cl")), options, "kernels/d2q9_trt.cl");
   cl_int e = CL_SUCCESS;
   m.kernel = m.c->api->CreateKernel(m.program->impl().program, "trt_step", &e);
   check(e, "clCreateKernel(trt_step)");
   m.types = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, types.size(), types.data(), &e);
   check(e, "clCreateBuffer(types)");
+  m.wall_u = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, wall_u.size() * sizeof(double),
+                                    wall_u.data(), &e);
+  check(e, "clCreateBuffer(wall_u)");
   for (auto& b : m.buf) {
     b = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_WRITE, m.bytes(), nullptr, &e);
     check(e, "clCreateBuffer");
@@ -70,6 +81,7 @@ LatticeFluid::~LatticeFluid() {
   for (auto& b : impl_->buf)
     if (b) impl_->c->api->ReleaseMemObject(b);
   if (impl_->types) impl_->c->api->ReleaseMemObject(impl_->types);
+  if (impl_->wall_u) impl_->c->api->ReleaseMemObject(impl_->wall_u);
   if (impl_->kernel) impl_->c->api->ReleaseKernel(impl_->kernel);
 }
 
@@ -122,14 +134,15 @@ void LatticeFluid::step(long n) {
     else check(a->SetKernelArg(m.kernel, i, sizeof(double), &f64[k]), "clSetKernelArg");
   };
   check(a->SetKernelArg(m.kernel, 2, sizeof(cl_mem), &m.types), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 3, sizeof(int), &m.nx), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 4, sizeof(int), &m.ny), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 5, sizeof(int), &m.periodic), "clSetKernelArg");
-  real_arg(6, 0);
-  real_arg(7, 1);
-  check(a->SetKernelArg(m.kernel, 8, sizeof(int), &has_force), "clSetKernelArg");
-  real_arg(9, 2);
-  real_arg(10, 3);
+  check(a->SetKernelArg(m.kernel, 3, sizeof(cl_mem), &m.wall_u), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 4, sizeof(int), &m.nx), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 5, sizeof(int), &m.ny), "clSetKernelArg");
+  check(a->SetKernelArg(m.kernel, 6, sizeof(int), &m.periodic), "clSetKernelArg");
+  real_arg(7, 0);
+  real_arg(8, 1);
+  check(a->SetKernelArg(m.kernel, 9, sizeof(int), &has_force), "clSetKernelArg");
+  real_arg(10, 2);
+  real_arg(11, 3);
   for (long s = 0; s < n; ++s) {
     cl_mem src = m.buf[steps_ & 1], dst = m.buf[(steps_ + 1) & 1];
     check(a->SetKernelArg(m.kernel, 0, sizeof(cl_mem), &src), "clSetKernelArg");

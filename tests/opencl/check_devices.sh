@@ -60,9 +60,9 @@ echo "devices: bench lbm on the device, an unknown device refused"
 
 # a case with boundaries the device does not do yet: exit 2 naming fluid.backend
 set +e
-"$runout" -q validate cavity --set fluid.backend=opencl --out "$out/cavity" 2> "$out/cavity.err"
+"$runout" -q validate cylinder --set fluid.backend=opencl --out "$out/cylinder" 2> "$out/cylinder.err"
 rc=$?
 set -e
-[ $rc -eq 2 ] || fail "cavity on the device: exit $rc, expected 2"
-grep -q 'fluid.backend' "$out/cavity.err" || fail "cavity on the device: $(cat "$out/cavity.err")"
-echo "devices: a lid-driven cavity on the device is refused, naming fluid.backend"
+[ $rc -eq 2 ] || fail "cylinder on the device: exit $rc, expected 2"
+grep -q 'fluid.backend' "$out/cylinder.err" || fail "cylinder on the device: $(cat "$out/cylinder.err")"
+echo "devices: the cylinder (an open outlet) on the device is refused, naming fluid.backend"

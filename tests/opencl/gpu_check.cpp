@@ -60,7 +60,7 @@ json equivalence(const opencl::DeviceContext& ctx, bool single) {
   const int nx = 61, ny = 47;
   const long steps = 50;
   auto cpu = cpu_fluid(nx, ny, single, 1);
-  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}}, 0.6, 3.0 / 16.0, single);
+  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}, {}}, 0.6, 3.0 / 16.0, single);
   dev.set(shear_wave(nx, ny, single));
   cpu->step(steps);
   dev.step(steps);
@@ -92,7 +92,7 @@ double mlups(double cells, long steps, Step&& step) {
 }
 
 json speed(const opencl::DeviceContext& ctx, int nx, int ny, long steps, bool single) {
-  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}}, 0.6, 3.0 / 16.0, single);
+  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}, {}}, 0.6, 3.0 / 16.0, single);
   dev.set(shear_wave(nx, ny, single));
   dev.step(4);
   std::vector<double> runs;

@@ -56,7 +56,7 @@ std::vector<double> unshifted(std::vector<double> g, int nx, int ny) {
 // the CPU solver and the device from the same start on the same lattice, `steps` steps on;
 // `walls` marks nodes inside the domain as walls, and the sides that are not periodic are walls
 void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, double fx = 0, double fy = 0,
-             const std::vector<std::pair<int, int>>& walls = {}) {
+             const std::vector<std::pair<int, int>>& walls = {}, bool lid = false) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.collision = lbm::Collision::trt;
@@ -64,10 +64,19 @@ void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, do
   p.threads = 1;
   p.force_x = fx;
   p.force_y = fy;
-  lbm::Geometry geo(nx, ny, true, periodic_y);
+  lbm::Geometry geo(nx, ny, !lid, periodic_y);
   for (auto [x, y] : walls) geo.set(x, y, lbm::Node::wall);
-  opencl::LatticeSpec spec{nx, ny, true, periodic_y, {}};
-  for (auto t : geo.types()) spec.types.push_back(t == lbm::Node::wall ? 1 : 0);
+  if (lid) geo.set_side('N', lbm::Node::velocity, {0.08, 0.01});
+  opencl::LatticeSpec spec{nx, ny, !lid, periodic_y, {}, {}};
+  for (std::size_t q = 0; q < geo.types().size(); ++q) {
+    const auto t = geo.types()[q];
+    spec.types.push_back(t == lbm::Node::wall ? 1 : t == lbm::Node::velocity ? 2 : 0);
+    if (t == lbm::Node::velocity) {
+      if (spec.wall_u.empty()) spec.wall_u.assign(2 * geo.types().size(), 0.0);
+      spec.wall_u[2 * q] = 0.08;
+      spec.wall_u[2 * q + 1] = 0.01;
+    }
+  }
   auto cpu = lbm::make_fluid(geo, p);
   cpu->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) { init(nx, ny, 0, x, y, rho, ux, uy); });
   // the same start on the device: g = f_eq - w rounded to the storage type, as init_equilibrium does
@@ -130,10 +139,17 @@ TEST(OpenClFluid, AChannelWithWallsAnObstacleAndABodyForceMatchesTheCpuBitForBit
   compare(61, 33, true, 200, false, 2e-6, 1e-6, block);
 }
 
+TEST(OpenClFluid, ABoxWithAMovingLidMatchesTheCpuBitForBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  // walls on three sides, the lid moving (with a normal component, so every term counts)
+  compare(37, 29, false, 300, false, 0.0, 0.0, {}, true);
+  compare(37, 29, true, 300, false, 0.0, 0.0, {}, true);
+}
+
 TEST(OpenClFluid, NodeTypesTheDeviceCannotDoAreRefused) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
-  opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0)};
+  opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0), {}};
   spec.types[0] = 4;  // free slip
   EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
   spec.types.resize(99);
