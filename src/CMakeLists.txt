@@ -52,7 +52,7 @@ add_custom_command(
   COMMENT "Embedding the OpenCL kernels"
   VERBATIM)
 runout_module(opencl
-  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp opencl/assets.cpp
+  SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp
           "${RUNOUT_KERNELS_CPP}"
   DEPS core lbm
   LIBS ${CMAKE_DL_LIBS})
@@ -83,7 +83,7 @@ add_custom_command(
   COMMENT "Embedding shaders and colormaps"
   VERBATIM)
 runout_module(render
-  SOURCES render/gl.cpp render/context_osmesa.cpp render/assets.cpp render/style.cpp
+  SOURCES render/gl.cpp render/context_osmesa.cpp render/style.cpp
           render/renderer.cpp render/draw_lists.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
   DEPS core snapshot
   LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
