@@ -3,8 +3,9 @@
 // state holds them) and pushes each to its neighbour; a population pushed into a wall comes
 // back to its node reversed (halfway bounce-back; from a moving wall with Ladd's momentum
 // term, f_opp = f*_k - 2 w_k rho (c_k . u_w) / c_s^2, rho of the node's post-collision
-// populations, in double as the CPU does it), one pushed across a periodic side enters on
-// the far side. The arithmetic is that of the CPU collider
+// populations, in double as the CPU does it), one pushed into a free-slip wall is reflected
+// specularly onto the node beside it along the wall (bounced back where that node is not
+// fluid, at a corner), one pushed across a periodic side enters on the far side. The arithmetic is that of the CPU collider
 // (src/lbm/collision.hpp, Collider<T, Op::trt, false, Force>) in the same order, with no
 // contraction into fused multiply-adds, so both give the same bits. REAL is float or double
 // (-DREAL=...).
@@ -28,7 +29,8 @@ __constant double W[9] = {4.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 36,
 #endif
 
 // types: (nx + 2) x (ny + 2) padded nodes, 0 fluid, 1 wall at rest, 2 moving wall with the
-// velocity wall_u[2 p], wall_u[2 p + 1] (ghost layer included); periodic: bit 0 along x,
+// velocity wall_u[2 p], wall_u[2 p + 1], 3 free slip with its normal along y, 4 free slip
+// with its normal along x (ghost layer included); periodic: bit 0 along x,
 // bit 1 along y; has_force: the body force (fx, fy) is on
 __kernel void trt_step(__global const REAL* src, __global REAL* dst, __global const uchar* types,
                        __global const double* wall_u, const int nx, const int ny, const int periodic,
@@ -88,6 +90,21 @@ __kernel void trt_step(__global const REAL* src, __global REAL* dst, __global co
       dst[k * n + xd + (long)nx * yd] = g[k];
     } else if (t == 1) {
       dst[OPP[k] * n + x + (long)nx * y] = g[k];  // bounce back
+    } else if (t >= 3) {
+      // the reflected population: the normal part of c_k reversed, onto the node one step
+      // along the wall
+      int xr = x, yr = y, kr = 0;
+      if (t == 3) xr += CX[k];
+      else yr += CY[k];
+      if (periodic & 1) xr = xr < 0 ? xr + nx : (xr >= nx ? xr - nx : xr);
+      if (periodic & 2) yr = yr < 0 ? yr + ny : (yr >= ny ? yr - ny : yr);
+      const int rx = t == 3 ? CX[k] : -CX[k], ry = t == 3 ? -CY[k] : CY[k];
+      for (int q = 0; q < 9; ++q)
+        if (CX[q] == rx && CY[q] == ry) kr = q;
+      if (xr >= 0 && yr >= 0 && xr < nx && yr < ny && types[(yr + 1) * sx + xr + 1] == 0)
+        dst[kr * n + xr + (long)nx * yr] = g[k];
+      else
+        dst[OPP[k] * n + x + (long)nx * y] = g[k];  // a corner: bounce back, as the CPU does
     }
 #ifdef MOVING_WALLS
     else {

@@ -29,6 +29,11 @@ LatticeSpec spec_of(const lbm::Geometry& g) {
       s.types.push_back(t == lbm::Node::wall ? 1 : 0);
       continue;
     }
+    if (t == lbm::Node::free_slip) {
+      const lbm::BoundaryValue* v = g.value(int(x), int(y));
+      s.types.push_back(v && v->normal_axis == 0 ? 4 : 3);
+      continue;
+    }
     if (t == lbm::Node::velocity) {
       const lbm::BoundaryValue* v = g.value(int(x), int(y));
       if (s.wall_u.empty()) s.wall_u.assign(2 * g.types().size(), 0.0);

@@ -36,9 +36,9 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   }
   if (types.size() != padded) throw config_error("OpenCL fluid: the node types must cover (nx + 2) x (ny + 2) nodes");
   for (auto t : types)
-    if (t > 2)
+    if (t > 4)
       throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) +
-                         "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall");
+                         "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall, 3 and 4 free slip");
   std::vector<double> wall_u = lattice.wall_u;
   if (wall_u.empty()) wall_u.assign(2 * padded, 0.0);
   if (wall_u.size() != 2 * padded) throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");

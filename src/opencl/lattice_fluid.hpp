@@ -1,7 +1,8 @@
 // The D2Q9 TRT fluid on an OpenCL device (kernels/d2q9_trt.cl): periodic sides, walls at
-// rest or moving (halfway bounce-back, Ladd's term) anywhere on the lattice and its ghost
-// layer, a uniform body force; checked against the CPU solver population by population.
-// Open boundaries, free slip, LES, MRT and the moving discs are not on the device yet.
+// rest or moving (halfway bounce-back, Ladd's term) and free-slip walls anywhere on the
+// lattice and its ghost layer, a uniform body force; checked against the CPU solver
+// population by population. Open boundaries, LES, MRT and the moving discs are not on the
+// device yet.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -12,8 +13,9 @@
 namespace runout::opencl {
 
 // The lattice's node types: (nx + 2) x (ny + 2) padded nodes, row-major from (-1, -1) as
-// lbm::Geometry lays them out; 0 fluid, 1 wall at rest, 2 wall moving at wall_u. Along a
-// periodic direction the ghost layer is not read.
+// lbm::Geometry lays them out; 0 fluid, 1 wall at rest, 2 wall moving at wall_u, 3 free slip
+// with its normal along y, 4 free slip with its normal along x. Along a periodic direction
+// the ghost layer is not read.
 struct LatticeSpec {
   int nx = 0, ny = 0;
   bool periodic_x = true, periodic_y = true;

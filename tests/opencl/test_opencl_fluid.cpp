@@ -56,7 +56,7 @@ std::vector<double> unshifted(std::vector<double> g, int nx, int ny) {
 // the CPU solver and the device from the same start on the same lattice, `steps` steps on;
 // `walls` marks nodes inside the domain as walls, and the sides that are not periodic are walls
 void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, double fx = 0, double fy = 0,
-             const std::vector<std::pair<int, int>>& walls = {}, bool lid = false) {
+             const std::vector<std::pair<int, int>>& walls = {}, bool lid = false, bool free_slip = false) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.collision = lbm::Collision::trt;
@@ -64,13 +64,25 @@ void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, do
   p.threads = 1;
   p.force_x = fx;
   p.force_y = fy;
-  lbm::Geometry geo(nx, ny, !lid, periodic_y);
+  lbm::Geometry geo(nx, ny, !lid && !free_slip, periodic_y);
   for (auto [x, y] : walls) geo.set(x, y, lbm::Node::wall);
   if (lid) geo.set_side('N', lbm::Node::velocity, {0.08, 0.01});
-  opencl::LatticeSpec spec{nx, ny, !lid, periodic_y, {}, {}};
+  if (free_slip) {
+    lbm::BoundaryValue top;
+    top.normal_axis = 1;
+    geo.set_side('N', lbm::Node::free_slip, top);
+    lbm::BoundaryValue side;
+    side.normal_axis = 0;
+    geo.set_side('E', lbm::Node::free_slip, side);
+  }
+  opencl::LatticeSpec spec{nx, ny, !lid && !free_slip, periodic_y, {}, {}};
   for (std::size_t q = 0; q < geo.types().size(); ++q) {
     const auto t = geo.types()[q];
-    spec.types.push_back(t == lbm::Node::wall ? 1 : t == lbm::Node::velocity ? 2 : 0);
+    const lbm::BoundaryValue* v = geo.value(int(q % geo.stride()) - 1, int(q / geo.stride()) - 1);
+    spec.types.push_back(t == lbm::Node::wall       ? 1
+                         : t == lbm::Node::velocity  ? 2
+                         : t == lbm::Node::free_slip ? (v && v->normal_axis == 0 ? 4 : 3)
+                                                     : 0);
     if (t == lbm::Node::velocity) {
       if (spec.wall_u.empty()) spec.wall_u.assign(2 * geo.types().size(), 0.0);
       spec.wall_u[2 * q] = 0.08;
@@ -146,11 +158,22 @@ TEST(OpenClFluid, ABoxWithAMovingLidMatchesTheCpuBitForBit) {
   compare(37, 29, true, 300, false, 0.0, 0.0, {}, true);
 }
 
+TEST(OpenClFluid, FreeSlipWallsMatchTheCpuBitForBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  // a free-slip lid (the collapse's) and a free-slip end wall, walls elsewhere, an obstacle
+  // and a diagonal force, so populations reach the free-slip corners too
+  std::vector<std::pair<int, int>> block;
+  for (int x = 10; x < 14; ++x)
+    for (int y = 3; y < 9; ++y) block.push_back({x, y});
+  compare(41, 23, false, 300, false, 2e-6, 1e-6, block, false, true);
+  compare(41, 23, true, 300, false, 2e-6, 1e-6, block, false, true);
+}
+
 TEST(OpenClFluid, NodeTypesTheDeviceCannotDoAreRefused) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
   opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0), {}};
-  spec.types[0] = 4;  // free slip
+  spec.types[0] = 5;  // a disc's node
   EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
   spec.types.resize(99);
   EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
