@@ -13,7 +13,6 @@
 // doubles: the storage (REAL_IS_DOUBLE), or the moving walls' momentum term whatever REAL is
 #if defined(REAL_IS_DOUBLE) || defined(MOVING_WALLS)
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#define HAVE_DOUBLE
 #endif
 
 // directions: 0 rest, 1 +x, 2 +y, 3 -x, 4 -y, 5 (+1,+1), 6 (-1,+1), 7 (-1,-1), 8 (+1,-1);
@@ -22,18 +21,16 @@ __constant int CX[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 __constant int CY[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
 __constant int OPP[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
 
-#ifdef HAVE_DOUBLE
+#ifdef MOVING_WALLS
 __constant double W[9] = {4.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36, 1.0 / 36, 1.0 / 36};
-#else
-#define double float  // the wall velocities' buffer is never read without MOVING_WALLS
 #endif
 
-// types: (nx + 2) x (ny + 2) padded nodes, 0 fluid, 1 wall at rest, 2 moving wall with the
-// velocity wall_u[2 p], wall_u[2 p + 1], 3 free slip with its normal along y, 4 free slip
-// with its normal along x (ghost layer included); periodic: bit 0 along x,
-// bit 1 along y; has_force: the body force (fx, fy) is on
+// types: (nx + 2) x (ny + 2) padded nodes (the ghost layer included): 0 fluid, 1 wall at
+// rest, 2 moving wall with the velocity u[2 p], u[2 p + 1] (wall_u holds doubles and is read
+// only with MOVING_WALLS), 3 free slip with its normal along y, 4 free slip with its normal
+// along x; periodic: bit 0 along x, bit 1 along y; has_force: the body force (fx, fy) is on
 __kernel void trt_step(__global const REAL* src, __global REAL* dst, __global const uchar* types,
-                       __global const double* wall_u, const int nx, const int ny, const int periodic,
+                       __global const uchar* wall_u, const int nx, const int ny, const int periodic,
                        const REAL omega_p, const REAL omega_m, const int has_force, const REAL fx, const REAL fy) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= nx || y >= ny) return;  // the launch is rounded up to whole work groups
@@ -108,10 +105,11 @@ __kernel void trt_step(__global const REAL* src, __global REAL* dst, __global co
     }
 #ifdef MOVING_WALLS
     else {
+      __global const double* u = (__global const double*)wall_u;
       double r = 1;
       for (int q = 0; q < 9; ++q) r += (double)g[q];
       dst[OPP[k] * n + x + (long)nx * y] =
-          (REAL)((double)g[k] - 6.0 * W[k] * r * ((double)CX[k] * wall_u[2 * pd] + (double)CY[k] * wall_u[2 * pd + 1]));
+          (REAL)((double)g[k] - 6.0 * W[k] * r * ((double)CX[k] * u[2 * pd] + (double)CY[k] * u[2 * pd + 1]));
     }
 #endif
   }

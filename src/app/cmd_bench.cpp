@@ -10,8 +10,8 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "lbm/lattice.hpp"
-#include "opencl/device.hpp"
-#include "opencl/lattice_fluid.hpp"
+#include "opencl/fluid_backend.hpp"
+#include "opencl/runtime.hpp"
 #include "scenario/solver_params.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
@@ -38,14 +38,18 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// pure fluid, fully periodic, a decaying shear wave so every node does real work
-std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, lbm::Collision collision, bool single, int threads) {
+// pure fluid, fully periodic, a decaying shear wave so every node does real work; on the
+// CPU, or on the OpenCL device `device` names (its description into `chosen`)
+std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, lbm::Collision collision, bool single, int threads,
+                                       const std::string& device = "", opencl::Device* chosen = nullptr) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.collision = collision;
   p.single_precision = single;
   p.threads = threads;
-  auto fluid = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
+  lbm::Geometry geo(nx, ny, true, true);
+  auto fluid = device.empty() ? lbm::make_fluid(std::move(geo), p)
+                              : opencl::make_device_fluid(std::move(geo), p, device, chosen);
   const double k = 2.0 * std::numbers::pi / ny;
   fluid->init_equilibrium([&](int, int y, double&, double& ux, double&) { ux = 0.05 * std::sin(k * y); });
   fluid->step(4);  // warm up
@@ -60,39 +64,28 @@ double timed_mlups(double cells, long steps, Step&& step) {
   return cells * double(steps) / s / 1e6;
 }
 
-// the same shear wave on the OpenCL device (periodic TRT, the kernel checked against the CPU
-// solver bit for bit); the device's memory traffic is two lattices read and written
+// the same shear wave on the OpenCL device (its fluid checked against the CPU solver bit for
+// bit); the device's memory traffic is two lattices read and written
 int bench_lbm_opencl(const BenchArgs& a, int nx, int ny) {
-  if (a.collision != "trt") throw config_error("bench lbm --backend opencl: --collision " + a.collision +
-                                               "; allowed: trt (the device has TRT only so far)");
-  opencl::DeviceContext ctx(a.device);
-  const double tau = 0.6, magic = 3.0 / 16.0;
-  opencl::LatticeFluid fluid(ctx, {nx, ny, true, true, {}, {}}, tau, magic, a.single);
-  std::vector<double> g(std::size_t(9) * nx * ny);
-  const double k = 2.0 * std::numbers::pi / ny;
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x)
-      for (int q = 0; q < 9; ++q)
-        g[std::size_t(q) * nx * ny + x + std::size_t(nx) * y] = lbm::equilibrium(q, 1.0, 0.05 * std::sin(k * y), 0.0) - lbm::w[q];
-  fluid.set(g);
-  fluid.step(4);  // warm up (the first launch builds nothing more, but maps the buffers)
+  opencl::Device dev;
+  auto fluid = shear_wave(nx, ny, scenario::lbm_collision(*parse_choice<Collision>(a.collision)), a.single, a.threads,
+                          a.device, &dev);
   const double cells = double(nx) * ny;
   std::vector<double> mlups;
-  for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid.step(n); }));
-  for (double v : fluid.get())
-    if (!std::isfinite(v)) throw unstable_error("bench lbm: the lattice on the device went non-finite");
+  for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid->step(n); }));
+  if (!fluid->finite()) throw unstable_error("bench lbm: the lattice on the device went non-finite");
   const double m = median(mlups);
   const double bytes = 2.0 * lbm::Q * (a.single ? 4.0 : 8.0);
   if (a.json) {
-    nlohmann::json j = {{"bench", "lbm"}, {"backend", "opencl"}, {"device_name", ctx.device().name},
-                        {"device_index", ctx.device().index}, {"nx", nx}, {"ny", ny}, {"steps", a.steps},
-                        {"repeat", a.repeat}, {"precision", a.single ? "float" : "double"}, {"collision", "trt"},
+    nlohmann::json j = {{"bench", "lbm"}, {"backend", "opencl"}, {"device_name", dev.name},
+                        {"device_index", dev.index}, {"nx", nx}, {"ny", ny}, {"steps", a.steps},
+                        {"repeat", a.repeat}, {"precision", a.single ? "float" : "double"}, {"collision", a.collision},
                         {"mlups", m}, {"mlups_runs", mlups}, {"bytes_per_update", bytes},
                         {"bandwidth_gbs", m * 1e6 * bytes / 1e9}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("lbm %dx%d on OpenCL device %d (%s), trt, %s, %ld steps x %d: median %.1f MLUPS (runs:", nx, ny,
-                ctx.device().index, ctx.device().name.c_str(), a.single ? "float" : "double", a.steps, a.repeat, m);
+    std::printf("lbm %dx%d on OpenCL device %d (%s), %s, %s, %ld steps x %d: median %.1f MLUPS (runs:", nx, ny,
+                dev.index, dev.name.c_str(), a.collision.c_str(), a.single ? "float" : "double", a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
     std::printf(")\n  %.0f bytes/update -> %.1f GB/s\n", bytes, m * 1e6 * bytes / 1e9);
   }

@@ -192,6 +192,7 @@ class MovingDiscs {
     for (std::size_t n = 0; n < discs_.size(); ++n) forces_[n] = {fv[3 * n], fv[3 * n + 1], fv[3 * n + 2]};
   }
 
+ private:
   // the planned mass correction, added to the fluid nodes now (PSM's pass over its nodes
   // reads and writes populations between steps, where the sweep would have added it)
   void settle() {
@@ -213,7 +214,6 @@ class MovingDiscs {
     s_.add.fill(T(0));
   }
 
- private:
   // PSM: the nodes each disc overlaps, with their weight B and the solid's velocity there
   void set_psm(const std::vector<Disc>& discs) {
     settle();  // PSM's nodes read and write populations here

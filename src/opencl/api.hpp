@@ -5,6 +5,7 @@
 #include <CL/cl.h>
 
 #include <string>
+#include <vector>
 
 namespace runout::opencl::detail {
 
@@ -39,7 +40,9 @@ struct Api {
 
 // the loader's entry points, or null with `why` (opened once per process)
 const Api* api(std::string& why);
-// the devices of every platform, in inventory order
+// the platforms, the devices of one, and the devices of every platform in inventory order
+std::vector<cl_platform_id> platform_ids(const Api& a);
+std::vector<cl_device_id> platform_devices(const Api& a, cl_platform_id p);
 std::vector<cl_device_id> device_ids(const Api& a);
 
 }  // namespace runout::opencl::detail

@@ -66,6 +66,7 @@ class DeviceFluid final : public lbm::Fluid {
     cached_ = false;
   }
   long steps() const override { return fluid_->steps(); }
+  const Device& device() const { return ctx_->device(); }
   const lbm::Geometry& geometry() const override { return geo_; }
   const lbm::FluidParams& params() const override { return p_; }
   void set_force(double fx, double fy) override {
@@ -182,8 +183,10 @@ class DeviceFluid final : public lbm::Fluid {
 }  // namespace
 
 std::unique_ptr<lbm::Fluid> make_device_fluid(lbm::Geometry geometry, const lbm::FluidParams& params,
-                                              const std::string& device) {
-  return std::make_unique<DeviceFluid>(std::move(geometry), params, device);
+                                              const std::string& device, Device* chosen) {
+  auto f = std::make_unique<DeviceFluid>(std::move(geometry), params, device);
+  if (chosen) *chosen = f->device();
+  return f;
 }
 
 }  // namespace runout::opencl

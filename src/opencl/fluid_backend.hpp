@@ -9,11 +9,13 @@
 #include <string>
 
 #include "lbm/fluid.hpp"
+#include "opencl/runtime.hpp"
 
 namespace runout::opencl {
 
-// `device`: an index of `runout devices` or a part of its name
+// `device`: an index of `runout devices` or a part of its name; the one chosen is described
+// in `chosen` when given
 std::unique_ptr<lbm::Fluid> make_device_fluid(lbm::Geometry geometry, const lbm::FluidParams& params,
-                                              const std::string& device);
+                                              const std::string& device, Device* chosen = nullptr);
 
 }  // namespace runout::opencl

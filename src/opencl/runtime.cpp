@@ -90,17 +90,26 @@ const Api* api(std::string& why) {
   return ok ? &a : nullptr;
 }
 
-std::vector<cl_device_id> device_ids(const Api& a) {
-  std::vector<cl_device_id> out;
-  cl_uint np = 0;
-  if (a.GetPlatformIDs(0, nullptr, &np) != CL_SUCCESS || np == 0) return out;
+std::vector<cl_platform_id> platform_ids(const Api& a) {
+  cl_uint np = 0;  // (the loader says -1001, CL_PLATFORM_NOT_FOUND_KHR, when it finds none)
+  if (a.GetPlatformIDs(0, nullptr, &np) != CL_SUCCESS || np == 0) return {};
   std::vector<cl_platform_id> ps(np);
   a.GetPlatformIDs(np, ps.data(), nullptr);
-  for (cl_uint p = 0; p < np; ++p) {
-    cl_uint nd = 0;
-    if (a.GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
-    std::vector<cl_device_id> ds(nd);
-    a.GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr);
+  return ps;
+}
+
+std::vector<cl_device_id> platform_devices(const Api& a, cl_platform_id p) {
+  cl_uint nd = 0;
+  if (a.GetDeviceIDs(p, CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) return {};
+  std::vector<cl_device_id> ds(nd);
+  a.GetDeviceIDs(p, CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr);
+  return ds;
+}
+
+std::vector<cl_device_id> device_ids(const Api& a) {
+  std::vector<cl_device_id> out;
+  for (cl_platform_id p : platform_ids(a)) {
+    const auto ds = platform_devices(a, p);
     out.insert(out.end(), ds.begin(), ds.end());
   }
   return out;
@@ -119,21 +128,15 @@ Inventory inventory() {
   const Api* a = detail::api(inv.why);
   if (!a) return inv;
   inv.loaded = true;
-  cl_uint np = 0;
-  const cl_int e = a->GetPlatformIDs(0, nullptr, &np);
-  if (e != CL_SUCCESS || np == 0) {  // (the loader says -1001, CL_PLATFORM_NOT_FOUND_KHR, when it found none)
+  const auto ps = detail::platform_ids(*a);
+  if (ps.empty()) {
     inv.why = "no OpenCL platform (no driver is registered in /etc/OpenCL/vendors, or $OCL_ICD_VENDORS)";
     return inv;
   }
-  std::vector<cl_platform_id> ps(np);
-  a->GetPlatformIDs(np, ps.data(), nullptr);
-  inv.platforms = int(np);
-  for (cl_uint p = 0; p < np; ++p) {
-    cl_uint nd = 0;
-    if (a->GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS || nd == 0) continue;
-    std::vector<cl_device_id> ds(nd);
-    a->GetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr);
-    for (cl_uint k = 0; k < nd; ++k) {
+  inv.platforms = int(ps.size());
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    const auto ds = detail::platform_devices(*a, ps[p]);
+    for (std::size_t k = 0; k < ds.size(); ++k) {
       Device d;
       d.index = int(inv.devices.size());
       d.platform = int(p);
@@ -156,7 +159,7 @@ Inventory inventory() {
       inv.devices.push_back(d);
     }
   }
-  if (inv.devices.empty()) inv.why = std::to_string(np) + " OpenCL platform(s), but no device";
+  if (inv.devices.empty()) inv.why = std::to_string(ps.size()) + " OpenCL platform(s), but no device";
   return inv;
 }
 

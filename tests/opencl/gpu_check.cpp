@@ -17,8 +17,7 @@
 #include "core/error.hpp"
 #include "lbm/fluid.hpp"
 #include "lbm/lattice.hpp"
-#include "opencl/device.hpp"
-#include "opencl/lattice_fluid.hpp"
+#include "opencl/fluid_backend.hpp"
 #include "opencl/runtime.hpp"
 
 using namespace runout;
@@ -26,27 +25,14 @@ using json = nlohmann::json;
 
 namespace {
 
-std::vector<double> shear_wave(int nx, int ny, bool single) {
-  std::vector<double> g(std::size_t(9) * nx * ny);
-  const double k = 2.0 * std::numbers::pi / ny, q = 2.0 * std::numbers::pi / nx;
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x)
-      for (int i = 0; i < 9; ++i) {
-        const double v = lbm::equilibrium(i, 1.0 + 0.01 * std::cos(q * x) * std::sin(k * y), 0.05 * std::sin(k * y),
-                                          0.02 * std::cos(q * x)) - lbm::w[i];
-        g[std::size_t(i) * nx * ny + x + std::size_t(nx) * y] = single ? double(float(v)) : v;
-      }
-  return g;
-}
-
-// the CPU solver from the same shifted populations (through its equilibrium initialiser,
-// which rounds them the same way)
-std::unique_ptr<lbm::Fluid> cpu_fluid(int nx, int ny, bool single, int threads) {
+// the CPU solver (device empty) or the device's fluid, periodic, from the same shear wave
+std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, bool single, const std::string& device, int threads = 1) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.single_precision = single;
   p.threads = threads;
-  auto f = lbm::make_fluid(lbm::Geometry(nx, ny, true, true), p);
+  lbm::Geometry geo(nx, ny, true, true);
+  auto f = device.empty() ? lbm::make_fluid(std::move(geo), p) : opencl::make_device_fluid(std::move(geo), p, device);
   const double k = 2.0 * std::numbers::pi / ny, q = 2.0 * std::numbers::pi / nx;
   f->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) {
     rho = 1.0 + 0.01 * std::cos(q * x) * std::sin(k * y);
@@ -56,32 +42,27 @@ std::unique_ptr<lbm::Fluid> cpu_fluid(int nx, int ny, bool single, int threads) 
   return f;
 }
 
-json equivalence(const opencl::DeviceContext& ctx, bool single) {
+// the device's fluid against the CPU solver's after 50 steps on 61 x 47, population by population
+json equivalence(const std::string& device, bool single) {
   const int nx = 61, ny = 47;
   const long steps = 50;
-  auto cpu = cpu_fluid(nx, ny, single, 1);
-  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}, {}}, 0.6, 3.0 / 16.0, single);
-  dev.set(shear_wave(nx, ny, single));
+  auto cpu = shear_wave(nx, ny, single, ""), dev = shear_wave(nx, ny, single, device);
   cpu->step(steps);
-  dev.step(steps);
-  const auto g = dev.get();
+  dev->step(steps);
   long differ = 0;
-  double worst = 0;
-  double f[9];
+  double worst = 0, a[9], b[9];
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
-      cpu->distributions(x, y, f);
-      for (int i = 0; i < 9; ++i) {
-        const double d = g[std::size_t(i) * nx * ny + x + std::size_t(nx) * y] + lbm::w[i];
-        if (d != f[i]) {
+      cpu->distributions(x, y, a);
+      dev->distributions(x, y, b);
+      for (int i = 0; i < 9; ++i)
+        if (a[i] != b[i]) {
           ++differ;
-          worst = std::max(worst, std::fabs(d - f[i]));
+          worst = std::max(worst, std::fabs(a[i] - b[i]));
         }
-      }
     }
-  return {{"lattice", std::to_string(nx) + "x" + std::to_string(ny)}, {"steps", steps},
-          {"precision", single ? "float" : "double"}, {"populations_differing", differ}, {"largest_difference", worst},
-          {"pass", differ == 0}};
+  return {{"lattice", "61x47"}, {"steps", steps}, {"precision", single ? "float" : "double"},
+          {"populations_differing", differ}, {"largest_difference", worst}, {"pass", differ == 0}};
 }
 
 template <class Step>
@@ -91,16 +72,17 @@ double mlups(double cells, long steps, Step&& step) {
   return cells * double(steps) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 1e6;
 }
 
-json speed(const opencl::DeviceContext& ctx, int nx, int ny, long steps, bool single) {
-  opencl::LatticeFluid dev(ctx, {nx, ny, true, true, {}, {}}, 0.6, 3.0 / 16.0, single);
-  dev.set(shear_wave(nx, ny, single));
-  dev.step(4);
+// median of three timings of `steps` steps after four to warm up
+json speed(lbm::Fluid& f, long steps, const char* precision) {
+  const double cells = double(f.geometry().nx()) * f.geometry().ny();
+  f.step(4);
   std::vector<double> runs;
-  for (int r = 0; r < 3; ++r) runs.push_back(mlups(double(nx) * ny, steps, [&](long n) { dev.step(n); }));
+  for (int r = 0; r < 3; ++r) runs.push_back(mlups(cells, steps, [&](long n) { f.step(n); }));
   std::sort(runs.begin(), runs.end());
-  return {{"lattice", std::to_string(nx) + "x" + std::to_string(ny)}, {"precision", single ? "float" : "double"},
-          {"steps", steps}, {"mlups", runs[1]}, {"mlups_runs", runs},
-          {"bandwidth_gbs", runs[1] * 1e6 * 2.0 * 9 * (single ? 4 : 8) / 1e9}};
+  const double bytes = 2.0 * 9 * (std::string(precision) == "float" ? 4 : 8);
+  return {{"lattice", std::to_string(f.geometry().nx()) + "x" + std::to_string(f.geometry().ny())},
+          {"precision", precision}, {"steps", steps}, {"mlups", runs[1]}, {"mlups_runs", runs},
+          {"bandwidth_gbs", runs[1] * 1e6 * bytes / 1e9}};
 }
 
 }  // namespace
@@ -130,23 +112,24 @@ int main(int argc, char** argv) {
   const long steps = argc > 4 ? std::atol(argv[4]) : 200;
   int rc = 0;
   try {
-    opencl::DeviceContext ctx(which);
-    out["device"] = ctx.device().name;
+    opencl::Device dev;
+    opencl::make_device_fluid(lbm::Geometry(8, 8, true, true), lbm::FluidParams{}, which, &dev);
+    out["device"] = dev.name;
     out["equivalence"] = json::array();
     for (bool single : {false, true}) {
-      if (!single && !ctx.device().doubles) continue;
-      out["equivalence"].push_back(equivalence(ctx, single));
+      if (!single && !dev.doubles) continue;
+      out["equivalence"].push_back(equivalence(which, single));
       if (!out["equivalence"].back()["pass"].get<bool>()) rc = 1;
     }
     out["speed"] = json::array();
     for (bool single : {true, false}) {
-      if (!single && !ctx.device().doubles) continue;
-      out["speed"].push_back(speed(ctx, nx, ny, steps, single));
+      if (!single && !dev.doubles) continue;
+      auto f = shear_wave(nx, ny, single, which);
+      out["speed"].push_back(speed(*f, steps, single ? "float" : "double"));
     }
     // the CPU solver beside it, float, on this machine's threads
-    auto cpu = cpu_fluid(nx, ny, true, omp_get_max_threads());
-    cpu->step(4);
-    out["cpu_float_mlups"] = mlups(double(nx) * ny, std::max(1L, steps / 10), [&](long n) { cpu->step(n); });
+    auto cpu = shear_wave(nx, ny, true, "", omp_get_max_threads());
+    out["cpu_float"] = speed(*cpu, std::max(1L, steps / 10), "float");
   } catch (const Error& e) {
     out["error"] = e.what();
     rc = 2;
