@@ -68,7 +68,7 @@ double timed_mlups(double cells, long steps, Step&& step) {
 // bit); the device's memory traffic is two lattices read and written
 int bench_lbm_opencl(const BenchArgs& a, int nx, int ny) {
   opencl::Device dev;
-  auto fluid = shear_wave(nx, ny, scenario::lbm_collision(*parse_choice<Collision>(a.collision)), a.single, a.threads,
+  auto fluid = shear_wave(nx, ny, *parse_choice<Collision>(a.collision), a.single, a.threads,
                           a.device, &dev);
   const double cells = double(nx) * ny;
   std::vector<double> mlups;
@@ -95,7 +95,7 @@ int bench_lbm_opencl(const BenchArgs& a, int nx, int ny) {
 int bench_lbm(const BenchArgs& a) {
   const auto [nx, ny] = parse_size(a.size.empty() ? "2048x2048" : a.size);
   if (a.backend == "opencl") return bench_lbm_opencl(a, nx, ny);
-  auto fluid = shear_wave(nx, ny, scenario::lbm_collision(*parse_choice<Collision>(a.collision)), a.single, a.threads);
+  auto fluid = shear_wave(nx, ny, *parse_choice<Collision>(a.collision), a.single, a.threads);
   const double cells = double(fluid->geometry().fluid_count());
   std::vector<double> mlups;
   for (int r = 0; r < a.repeat; ++r) mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { fluid->step(n); }));

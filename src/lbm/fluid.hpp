@@ -17,12 +17,14 @@
 #include <vector>
 
 #include "core/archive.hpp"
+#include "core/config.hpp"
 #include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"
 
 namespace runout::lbm {
 
-enum class Collision { bgk, trt, mrt };
+// the collision operator, as the config names it (core/config.hpp)
+using runout::Collision;
 
 struct FluidParams {
   double tau = 0.8;             // relaxation time (shear viscosity nu = (tau - 1/2)/3)

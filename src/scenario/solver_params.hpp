@@ -11,22 +11,13 @@
 
 namespace runout::scenario {
 
-inline lbm::Collision lbm_collision(Collision c) {
-  switch (c) {
-    case Collision::mrt: return lbm::Collision::mrt;
-    case Collision::bgk: return lbm::Collision::bgk;
-    case Collision::trt: break;
-  }
-  return lbm::Collision::trt;
-}
-
 // The fluid's parameters from the config at relaxation time tau. `laminar`: a validation flow
 // compared with a laminar reference (cavity, Poiseuille, Taylor-Green, cylinder), run without
 // the Smagorinsky model whatever fluid.smagorinsky says: that key is the collapse's sub-grid
 // model, as each case's own tau replaces fluid.tau.
 inline lbm::FluidParams fluid_params(const Config& c, double tau, bool laminar = false) {
   return {.tau = tau,
-          .collision = lbm_collision(c.fluid.collision),
+          .collision = c.fluid.collision,
           .magic = c.fluid.magic,
           .smagorinsky = laminar ? 0.0 : c.fluid.smagorinsky,
           .single_precision = c.fluid.precision == Precision::f32,
