@@ -41,7 +41,7 @@ runout_module(coupling
   DEPS core lbm dem)
 # OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
 # that sees OpenCL
-set(RUNOUT_KERNELS kernels/d2q9_trt.cl)
+set(RUNOUT_KERNELS kernels/d2q9_step.cl kernels/discs.cl)
 set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
 list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
 add_custom_command(

@@ -1,5 +1,6 @@
 #include "opencl/fluid_backend.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -25,8 +26,8 @@ LatticeSpec spec_of(const lbm::Geometry& g) {
     const std::int64_t x = std::int64_t(p) % g.stride() - 1, y = std::int64_t(p) / g.stride() - 1;
     const bool ghost = x < 0 || y < 0 || x >= g.nx() || y >= g.ny();
     const bool periodic_image = ghost && ((x < 0 || x >= g.nx()) ? g.periodic_x() : g.periodic_y());
-    if (t == lbm::Node::fluid || t == lbm::Node::wall || periodic_image) {
-      s.types.push_back(t == lbm::Node::wall ? 1 : 0);
+    if (t == lbm::Node::fluid || t == lbm::Node::object || t == lbm::Node::wall || periodic_image) {
+      s.types.push_back(t == lbm::Node::wall ? 1 : 0);  // (covered nodes: the discs' owners say)
       continue;
     }
     if (t == lbm::Node::free_slip) {
@@ -49,25 +50,47 @@ LatticeSpec spec_of(const lbm::Geometry& g) {
   return s;
 }
 
+// lbm::Fluid on an OpenCL device. The populations live on the device; what reads them on
+// the host (moments, distributions, the mass, a checkpoint) reads them back once per state.
+// The mass correction and the absorbing layer run between steps in the CPU solver's order.
+// Checkpoints are the CPU solver's (FluidT::save): either backend resumes the other's.
 class DeviceFluid final : public lbm::Fluid {
  public:
   DeviceFluid(lbm::Geometry g, const lbm::FluidParams& p, const std::string& device) : geo_(std::move(g)), p_(p) {
-    if (p_.collision != lbm::Collision::trt) not_yet("a collision operator other than TRT");
-    if (p_.smagorinsky > 0) not_yet("the Smagorinsky model (fluid.smagorinsky > 0)");
-    if (p_.psm) not_yet("partially saturated cells");
+    if (p_.psm) not_yet("partially saturated cells (fluid.coupling = \"psm\")");
     geo_.finalize();
     ctx_ = std::make_unique<DeviceContext>(device);
-    fluid_ = std::make_unique<LatticeFluid>(*ctx_, spec_of(geo_), p_.tau, p_.magic, p_.single_precision);
-    fluid_->set_force(p_.force_x, p_.force_y);
+    fluid_ = std::make_unique<LatticeFluid>(*ctx_, spec_of(geo_), p_);
   }
 
   void step(long n) override {
-    fluid_->step(n);
+    if (hold_every_ == 0 && !sponge_) {
+      fluid_->step(n);
+    } else {
+      for (long s = 0; s < n; ++s) {
+        fluid_->step(1);
+        if (hold_every_ > 0 && fluid_->steps() % hold_every_ == 0) correct_mass();
+        if (sponge_) fluid_->sponge();
+      }
+    }
     cached_ = false;
   }
   long steps() const override { return fluid_->steps(); }
   const Device& device() const { return ctx_->device(); }
-  const lbm::Geometry& geometry() const override { return geo_; }
+  const lbm::Geometry& geometry() const override {
+    if (covered_stale_) {
+      const auto owner = fluid_->owners();
+      for (int y = 0; y < geo_.ny(); ++y)
+        for (int x = 0; x < geo_.nx(); ++x) {
+          const std::int64_t p = geo_.index(x, y);
+          const bool covered = owner[std::size_t(p)] >= 0, was = geo_.type_at(p) == lbm::Node::object;
+          if (covered != was) geo_.set_covered(p, covered);
+        }
+      geo_.refresh();
+      covered_stale_ = false;
+    }
+    return geo_;
+  }
   const lbm::FluidParams& params() const override { return p_; }
   void set_force(double fx, double fy) override {
     p_.force_x = fx;
@@ -76,22 +99,25 @@ class DeviceFluid final : public lbm::Fluid {
   }
 
   void init_equilibrium(const InitFn& init) override {
-    const int nx = geo_.nx(), ny = geo_.ny();
-    std::vector<double> g(std::size_t(9) * nx * ny, 0.0);
+    const lbm::Geometry& geo = geometry();
+    const int nx = geo.nx(), ny = geo.ny();
+    std::vector<double> g = populations();  // (covered nodes keep theirs)
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
-        if (geo_.type(x, y) != lbm::Node::fluid) continue;
+        if (geo.type(x, y) != lbm::Node::fluid) continue;
         double rho = 1, ux = 0, uy = 0;
         init(x, y, rho, ux, uy);
         for (int k = 0; k < 9; ++k) g[at(k, x, y)] = lbm::equilibrium(k, rho, ux, uy) - lbm::w[k];
       }
     fluid_->set(g);
+    fluid_->set_pending(std::vector<double>(9, 0.0));  // a correction planned for the state this replaces
     cached_ = false;
   }
 
   void moments(lbm::Moments& m) const override {
     const auto& g = populations();
-    const int nx = geo_.nx(), ny = geo_.ny();
+    const lbm::Geometry& geo = geometry();
+    const int nx = geo.nx(), ny = geo.ny();
     m.nx = nx;
     m.ny = ny;
     m.rho.assign(std::size_t(nx) * ny, 1.0);
@@ -99,9 +125,9 @@ class DeviceFluid final : public lbm::Fluid {
     m.uy.assign(std::size_t(nx) * ny, 0.0);
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
-        if (geo_.type(x, y) != lbm::Node::fluid) continue;
+        if (geo.type(x, y) != lbm::Node::fluid) continue;
         double rho, jx, jy;
-        lbm::sum_moments([&](int k) { return g[at(k, x, y)]; }, rho, jx, jy);
+        lbm::sum_moments([&](int k) { return corrected(g, k, x, y); }, rho, jx, jy);
         const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
         m.rho[o] = rho;
         m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
@@ -110,19 +136,13 @@ class DeviceFluid final : public lbm::Fluid {
   }
   void distributions(int x, int y, double* f) const override {
     const auto& g = populations();
-    for (int k = 0; k < 9; ++k) f[k] = g[at(k, x, y)] + lbm::w[k];
+    for (int k = 0; k < 9; ++k) f[k] = corrected(g, k, x, y) + lbm::w[k];
   }
   double total_mass() const override {
-    const auto& g = populations();
-    double mass = 0;
-    for (int y = 0; y < geo_.ny(); ++y)
-      for (int x = 0; x < geo_.nx(); ++x) {
-        if (geo_.type(x, y) != lbm::Node::fluid) continue;
-        double rho = 1;
-        for (int k = 0; k < 9; ++k) rho += g[at(k, x, y)];
-        mass += rho;
-      }
-    return mass;
+    const auto [mass, count] = fluid_->mass();
+    double pending = 0;
+    for (double a : fluid_->pending()) pending += a * double(count);
+    return mass + pending;
   }
   bool finite() const override {
     for (double v : populations())
@@ -130,38 +150,125 @@ class DeviceFluid final : public lbm::Fluid {
     return true;
   }
   void set_discs(const std::vector<lbm::Disc>& discs) override {
-    if (!discs.empty()) not_yet("moving discs");
+    if (geo_.ny() > 0xffff)  // as the CPU solver (its links keep a row in 16 bits): the same runs on both
+      throw std::invalid_argument("lbm: moving discs need a lattice of at most 65535 rows (ny = " +
+                                  std::to_string(geo_.ny()) + ")");
+    fluid_->set_discs(discs);
+    discs_ = discs;
+    covered_stale_ = true;
+    cached_ = false;
   }
-  const std::vector<lbm::DiscForce>& disc_forces() const override { return no_forces_; }
-  void fill_covered(double) override {}  // no disc covers a node here
+  const std::vector<lbm::DiscForce>& disc_forces() const override { return fluid_->disc_forces(); }
+  void fill_covered(double value) override {
+    fluid_->fill_covered(value);
+    cached_ = false;
+  }
   void hold_mass(int every) override {
-    if (every > 0) not_yet("the mass correction (fluid.hold_mass_every)");
+    hold_every_ = every;
+    mass_target_ = total_mass();
   }
   void set_sponge(const std::function<double(int, int)>& sigma) override {
-    if (sigma) not_yet("absorbing layers");
+    std::vector<std::int32_t> nodes;
+    std::vector<double> frac;
+    if (sigma)
+      for (int y = 0; y < geo_.ny(); ++y)
+        for (int x = 0; x < geo_.nx(); ++x) {
+          const double s = sigma(x, y);
+          if (s > 0) {
+            nodes.push_back(std::int32_t(x + std::int64_t(geo_.nx()) * y));
+            frac.push_back(std::min(1.0, s));
+          }
+        }
+    fluid_->set_sponge(nodes, frac);
+    sponge_ = !nodes.empty();
   }
-  double mass_corrected() const override { return 0.0; }
+  double mass_corrected() const override { return mass_corrected_; }
   std::uint64_t hash() const override {
     const auto& g = populations();
+    const lbm::Geometry& geo = geometry();
     Fnv1a f;
-    for (int y = 0; y < geo_.ny(); ++y)
-      for (int x = 0; x < geo_.nx(); ++x)
-        if (geo_.type(x, y) == lbm::Node::fluid)
+    for (int y = 0; y < geo.ny(); ++y)
+      for (int x = 0; x < geo.nx(); ++x)
+        if (geo.type(x, y) == lbm::Node::fluid)
           for (int k = 0; k < 9; ++k) {
-            if (p_.single_precision) f.value(float(g[at(k, x, y)]));
-            else f.value(g[at(k, x, y)]);
+            if (p_.single_precision) f.value(float(corrected(g, k, x, y)));
+            else f.value(corrected(g, k, x, y));
           }
     return f.h;
   }
   std::size_t storage_bytes() const override {
     return 2 * std::size_t(9) * std::size_t(geo_.nx()) * geo_.ny() * (p_.single_precision ? 4 : 8);
   }
-  void save(Archive&, const std::string&) const override { not_yet("a checkpoint of the fluid"); }
-  void load(const Archive&, const std::string&) override { not_yet("resuming the fluid from a checkpoint"); }
+
+  // the CPU solver's checkpoint (lbm/fluid.cpp, FluidT::save): its one array of nine
+  // populations over the padded nodes in the AA pattern's layout at this step's parity, the
+  // node types, the solid map and the discs, the counters
+  void save(Archive& a, const std::string& pre) const override {
+    if (p_.single_precision) save_populations<float>(a, pre);
+    else save_populations<double>(a, pre);
+    const lbm::Geometry& geo = geometry();
+    std::vector<std::uint8_t> types(geo.types().size());
+    for (std::size_t p = 0; p < types.size(); ++p) types[p] = std::uint8_t(geo.types()[p]);
+    a.put(pre + "types", types);
+    a.put(pre + "owner", fluid_->owners());
+    std::vector<double> discs, forces;
+    for (const lbm::Disc& d : discs_) discs.insert(discs.end(), {d.x, d.y, d.r, d.ux, d.uy, d.omega});
+    for (const lbm::DiscForce& f : fluid_->disc_forces()) forces.insert(forces.end(), {f.fx, f.fy, f.torque});
+    a.put(pre + "discs", discs);
+    a.put(pre + "disc_forces", forces);
+    a.put_int(pre + "steps", fluid_->steps());
+    a.put_int(pre + "hold_every", hold_every_);
+    a.put(pre + "mass_target", mass_target_);
+    a.put(pre + "mass_corrected", mass_corrected_);
+    a.put(pre + "mass_pending", fluid_->pending());
+    a.put(pre + "force", std::vector<double>{p_.force_x, p_.force_y});
+    a.put_int(pre + "precision_bytes", p_.single_precision ? 4 : 8);
+  }
+
+  void load(const Archive& a, const std::string& pre) override {
+    if (a.get_int(pre + "precision_bytes") != (p_.single_precision ? 4 : 8))
+      throw io_error("checkpoint: the fluid was saved with another fluid.precision");
+    const auto types8 = a.get<std::uint8_t>(pre + "types", geo_.types().size());
+    std::vector<lbm::Node> types(types8.size());
+    for (std::size_t p = 0; p < types.size(); ++p) types[p] = lbm::Node(types8[p]);
+    if (!geo_.restore_covered(types)) throw io_error("checkpoint: the saved fluid has another geometry");
+    const long steps = long(a.get_int(pre + "steps"));
+    fluid_->set_steps(steps);
+    if (p_.single_precision) load_populations<float>(a, pre, steps);
+    else load_populations<double>(a, pre, steps);
+    hold_every_ = int(a.get_int(pre + "hold_every"));
+    mass_target_ = a.get_double(pre + "mass_target");
+    mass_corrected_ = a.get_double(pre + "mass_corrected");
+    fluid_->set_pending(a.has(pre + "mass_pending") ? a.get<double>(pre + "mass_pending", 9) : std::vector<double>(9, 0.0));
+    const auto force = a.get<double>(pre + "force", 2);
+    set_force(force[0], force[1]);
+    const auto dv = a.get<double>(pre + "discs");
+    if (dv.size() % 6) throw io_error("checkpoint: entry '" + pre + "discs' is malformed");
+    std::vector<lbm::Disc> discs(dv.size() / 6);
+    for (std::size_t n = 0; n < discs.size(); ++n)
+      discs[n] = {dv[6 * n], dv[6 * n + 1], dv[6 * n + 2], dv[6 * n + 3], dv[6 * n + 4], dv[6 * n + 5]};
+    const auto fv = a.get<double>(pre + "disc_forces", 3 * discs.size());
+    std::vector<lbm::DiscForce> forces(discs.size());
+    for (std::size_t n = 0; n < discs.size(); ++n) forces[n] = {fv[3 * n], fv[3 * n + 1], fv[3 * n + 2]};
+    auto owner = a.get<std::int32_t>(pre + "owner");
+    if (owner.empty()) owner.assign(std::size_t(geo_.padded_size()), -1);  // (no discs were ever placed)
+    if (owner.size() != std::size_t(geo_.padded_size()))
+      throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
+    fluid_->restore(owner, discs, forces);
+    discs_ = discs;
+    covered_stale_ = true;
+    cached_ = false;
+  }
 
  private:
   std::size_t at(int k, int x, int y) const {
     return std::size_t(k) * std::size_t(geo_.nx()) * geo_.ny() + std::size_t(x) + std::size_t(geo_.nx()) * y;
+  }
+  // population k of (x, y) as the next step reads it, the pending correction added in the
+  // storage's precision
+  double corrected(const std::vector<double>& g, int k, int x, int y) const {
+    const double a = fluid_->pending()[std::size_t(k)];
+    return p_.single_precision ? double(float(float(g[at(k, x, y)]) + float(a))) : g[at(k, x, y)] + a;
   }
   // the device's populations, read back once per state
   const std::vector<double>& populations() const {
@@ -171,11 +278,53 @@ class DeviceFluid final : public lbm::Fluid {
     }
     return g_;
   }
-  lbm::Geometry geo_;
+
+  // the mass deficit spread over the fluid nodes by the next step (FluidT::correct_mass)
+  void correct_mass() {
+    const auto [mass, count] = fluid_->mass();
+    const double deficit = mass_target_ - mass;
+    const double drho = deficit / double(count);
+    mass_corrected_ += deficit;
+    std::vector<double> add(9);
+    for (int k = 0; k < 9; ++k) add[std::size_t(k)] = lbm::w[k] * drho;
+    fluid_->set_pending(add);
+  }
+
+  // the padded layout of the CPU solver: population k of padded node i at f[k][i] after an
+  // even number of steps, at f[opp(k)][i - off(k)] after an odd one (FluidState::in_slot)
+  std::int64_t cpu_stride() const { return (geo_.padded_size() + 15) / 16 * 16; }
+  std::int64_t cpu_slot(int k, std::int64_t i, long steps) const {
+    const std::int64_t off = lbm::cx[k] + std::int64_t(lbm::cy[k]) * geo_.stride();
+    return (steps & 1) ? lbm::opp[k] * cpu_stride() + i - off : k * cpu_stride() + i;
+  }
+  template <class T>
+  void save_populations(Archive& a, const std::string& pre) const {
+    const auto& g = populations();
+    std::vector<T> f(std::size_t(9 * cpu_stride()), T(0));
+    for (int y = 0; y < geo_.ny(); ++y)
+      for (int x = 0; x < geo_.nx(); ++x)
+        for (int k = 0; k < 9; ++k) f[std::size_t(cpu_slot(k, geo_.index(x, y), fluid_->steps()))] = T(g[at(k, x, y)]);
+    a.put(pre + "f", f);
+  }
+  template <class T>
+  void load_populations(const Archive& a, const std::string& pre, long steps) {
+    const auto f = a.get<T>(pre + "f", std::size_t(9 * cpu_stride()));
+    std::vector<double> g(std::size_t(9) * geo_.nx() * geo_.ny());
+    for (int y = 0; y < geo_.ny(); ++y)
+      for (int x = 0; x < geo_.nx(); ++x)
+        for (int k = 0; k < 9; ++k) g[at(k, x, y)] = double(f[std::size_t(cpu_slot(k, geo_.index(x, y), steps))]);
+    fluid_->set(g);
+  }
+
+  mutable lbm::Geometry geo_;  // its covered nodes follow the device's solid map when asked for
   lbm::FluidParams p_;
   std::unique_ptr<DeviceContext> ctx_;
   std::unique_ptr<LatticeFluid> fluid_;
-  std::vector<lbm::DiscForce> no_forces_;
+  std::vector<lbm::Disc> discs_;
+  int hold_every_ = 0;
+  double mass_target_ = 0, mass_corrected_ = 0;
+  bool sponge_ = false;
+  mutable bool covered_stale_ = false;
   mutable std::vector<double> g_;
   mutable bool cached_ = false;
 };

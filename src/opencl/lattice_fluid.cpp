@@ -1,33 +1,175 @@
 #include "opencl/lattice_fluid.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "lbm/lattice.hpp"
 #include "opencl/assets.hpp"
 #include "opencl/internal.hpp"
 
 namespace runout::opencl {
+namespace {
+
+constexpr int kLinkGroup = 64;  // work items a disc (a power of two; kernels/discs.cl)
+constexpr int kParams = 18;     // the step's parameters (kernels/d2q9_step.cl: P_OMEGA_P .. P_ADD + 8)
+
+}  // namespace
 
 struct LatticeFluid::Impl {
+  const DeviceContext* ctx = nullptr;
   const DeviceContext::Impl* c = nullptr;
-  std::unique_ptr<Program> program;
-  cl_kernel kernel = nullptr;
+  std::string options;  // REAL, the collision
+  bool moving = false, discs_on = false;
+  std::unique_ptr<Program> step_program, disc_program;
+  cl_kernel step = nullptr;
+  cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
+            mass = nullptr, sponge = nullptr, fill = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
-  cl_mem types = nullptr, wall_u = nullptr;
+  cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
+  cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
+  cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
+  cl_mem sponge_node = nullptr, sponge_sigma = nullptr;
+  std::size_t disc_capacity = 0;
+  int n_discs = 0, sponge_count = 0;
   int nx = 0, ny = 0, periodic = 0;
-  double fx = 0, fy = 0;
   bool single = false;
-  double omega_p = 0, omega_m = 0;
-  std::size_t bytes() const { return std::size_t(9) * std::size_t(nx) * std::size_t(ny) * (single ? 4 : 8); }
+  double P[kParams] = {};
+  std::size_t nodes() const { return std::size_t(nx) * std::size_t(ny); }
+  std::size_t padded() const { return std::size_t(nx + 2) * std::size_t(ny + 2); }
+  std::size_t real() const { return single ? 4 : 8; }
+  std::size_t bytes() const { return 9 * nodes() * real(); }
+
+  ~Impl() {
+    if (!c) return;
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill})
+      if (k) c->api->ReleaseKernel(k);
+    for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
+                     count_col, sponge_node, sponge_sigma})
+      if (b) c->api->ReleaseMemObject(b);
+  }
+
+  cl_mem buffer(std::size_t bytes, const void* init = nullptr) const {
+    cl_int e = CL_SUCCESS;
+    cl_mem b = c->api->CreateBuffer(c->context, CL_MEM_READ_WRITE | (init ? CL_MEM_COPY_HOST_PTR : 0),
+                                    std::max<std::size_t>(bytes, 8), const_cast<void*>(init), &e);
+    check(e, "clCreateBuffer");
+    return b;
+  }
+  void write(cl_mem b, const void* p, std::size_t bytes) const {
+    if (bytes) check(c->api->EnqueueWriteBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueWriteBuffer");
+  }
+  void read(cl_mem b, void* p, std::size_t bytes) const {
+    if (bytes) check(c->api->EnqueueReadBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+  }
+  cl_kernel kernel(const Program& p, const char* name) const {
+    cl_int e = CL_SUCCESS;
+    cl_kernel k = c->api->CreateKernel(p.impl().program, name, &e);
+    check(e, ("clCreateKernel(" + std::string(name) + ")").c_str());
+    return k;
+  }
+  template <class... A>
+  void args(cl_kernel k, const A&... a) const {
+    cl_uint i = 0;
+    (check(c->api->SetKernelArg(k, i++, sizeof(A), &a), "clSetKernelArg"), ...);
+  }
+  // a REAL argument at index i
+  void real_arg(cl_kernel k, cl_uint i, double v) const {
+    const float f = float(v);
+    if (single) check(c->api->SetKernelArg(k, i, sizeof(float), &f), "clSetKernelArg");
+    else check(c->api->SetKernelArg(k, i, sizeof(double), &v), "clSetKernelArg");
+  }
+  // over the lattice, rounded up to whole work groups of 16 x 4 (the kernels skip the excess)
+  void launch_lattice(cl_kernel k, const char* what) const {
+    const size_t local[2] = {16, 4};
+    const size_t global[2] = {(size_t(nx) + 15) / 16 * 16, (size_t(ny) + 3) / 4 * 4};
+    check(c->api->EnqueueNDRangeKernel(c->queue, k, 2, nullptr, global, local, 0, nullptr, nullptr), what);
+  }
+  // one work group of kLinkGroup items a disc
+  void launch_discs(cl_kernel k, int count, const char* what) const {
+    if (count <= 0) return;
+    const size_t local = kLinkGroup, global = size_t(count) * kLinkGroup;
+    check(c->api->EnqueueNDRangeKernel(c->queue, k, 1, nullptr, &global, &local, 0, nullptr, nullptr), what);
+  }
+  void launch_1d(cl_kernel k, std::size_t items, const char* what) const {
+    if (items == 0) return;
+    const size_t local = 64, global = (items + 63) / 64 * 64;
+    check(c->api->EnqueueNDRangeKernel(c->queue, k, 1, nullptr, &global, &local, 0, nullptr, nullptr), what);
+  }
+  void write_params() const {
+    if (single) {
+      float f[kParams];
+      for (int i = 0; i < kParams; ++i) f[i] = float(P[i]);
+      write(params, f, sizeof f);
+    } else {
+      write(params, P, sizeof P);
+    }
+  }
+  void build_step() {
+    if (step) c->api->ReleaseKernel(step);
+    step = nullptr;
+    std::string o = options;
+    if (moving) o += " -DMOVING_WALLS";
+    if (discs_on) o += " -DDISCS";
+    step_program = std::make_unique<Program>(*ctx, std::string(asset("kernels/d2q9_step.cl")), o, "kernels/d2q9_step.cl");
+    step = kernel(*step_program, "d2q9_step");
+  }
+  // the kernels of discs.cl and their buffers, on first use
+  void ensure_aux() {
+    if (disc_program) return;
+    if (!ctx->device().doubles)
+      throw config_error("OpenCL device " + ctx->device().name +
+                         " has no doubles, which the discs, the mass correction and the absorbing layers need; allowed: "
+                         "fluid.backend = \"cpu\"");
+    disc_program = std::make_unique<Program>(*ctx, std::string(asset("kernels/discs.cl")),
+                                             options + " -DLINK_GROUP=" + std::to_string(kLinkGroup), "kernels/discs.cl");
+    links = kernel(*disc_program, "disc_links");
+    release = kernel(*disc_program, "solid_release");
+    claim = kernel(*disc_program, "solid_claim");
+    commit = kernel(*disc_program, "solid_commit");
+    refill = kernel(*disc_program, "solid_refill");
+    forget = kernel(*disc_program, "solid_forget");
+    mass = kernel(*disc_program, "fluid_mass");
+    sponge = kernel(*disc_program, "sponge");
+    fill = kernel(*disc_program, "fill_covered");
+    mass_col = buffer(sizeof(double) * std::size_t(nx));
+    count_col = buffer(sizeof(cl_int) * std::size_t(nx));
+  }
+  void ensure_discs(std::size_t n) {
+    ensure_aux();
+    if (!discs_on) {
+      discs_on = true;
+      build_step();
+      const std::vector<cl_int> none(padded(), -1), free(padded(), INT_MAX);
+      claims = buffer(free.size() * sizeof(cl_int), free.data());
+      was = buffer(none.size() * sizeof(cl_int), none.data());
+    }
+    if (n > disc_capacity) {
+      const std::size_t cap = std::max<std::size_t>(n, 2 * disc_capacity);
+      std::vector<double> old(6 * std::size_t(n_discs));
+      if (n_discs) read(discs[0], old.data(), old.size() * sizeof(double));
+      for (cl_mem& b : discs) {
+        if (b) c->api->ReleaseMemObject(b);
+        b = buffer(6 * cap * sizeof(double));
+      }
+      if (forces) c->api->ReleaseMemObject(forces);
+      forces = buffer(3 * cap * sizeof(double));
+      write(discs[0], old.data(), old.size() * sizeof(double));
+      disc_capacity = cap;
+    }
+  }
 };
 
-LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice, double tau, double magic, bool single)
-    : impl_(std::make_unique<Impl>()) {
+LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice, const lbm::FluidParams& p)
+    : impl_(std::make_unique<Impl>()), add_(9, 0.0) {
   const int nx = lattice.nx, ny = lattice.ny;
   if (nx < 1 || ny < 1) throw config_error("OpenCL fluid: the lattice must have at least one node");
   const std::size_t padded = std::size_t(nx + 2) * std::size_t(ny + 2);
+  if (padded > std::size_t(INT_MAX))
+    throw config_error("OpenCL fluid: the lattice has " + std::to_string(padded) + " nodes with its ghost layer; allowed: < 2^31");
   std::vector<std::uint8_t> types = lattice.types;
   if (types.empty()) {
     types.assign(padded, 0);
@@ -42,116 +184,210 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   std::vector<double> wall_u = lattice.wall_u;
   if (wall_u.empty()) wall_u.assign(2 * padded, 0.0);
   if (wall_u.size() != 2 * padded) throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");
-  if (!(tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
-  const bool moving = std::find(types.begin(), types.end(), std::uint8_t(2)) != types.end();
-  if (moving && !ctx.device().doubles)
-    throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the moving walls' momentum term needs");
-  if (!single && !ctx.device().doubles)
-    throw config_error("OpenCL device " + ctx.device().name + " has no doubles; allowed: fluid.precision = \"float\"");
+  if (!(p.tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
   Impl& m = *impl_;
+  m.moving = std::find(types.begin(), types.end(), std::uint8_t(2)) != types.end();
+  if (m.moving && !ctx.device().doubles)
+    throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the moving walls' momentum term needs");
+  if (!p.single_precision && !ctx.device().doubles)
+    throw config_error("OpenCL device " + ctx.device().name + " has no doubles; allowed: fluid.precision = \"float\"");
+  m.ctx = &ctx;
   m.c = &ctx.impl();
   m.nx = nx;
   m.ny = ny;
-  m.single = single;
+  m.single = p.single_precision;
   m.periodic = (lattice.periodic_x ? 1 : 0) | (lattice.periodic_y ? 2 : 0);
-  // as the CPU collider takes them (lbm/fluid.cpp): in double, then to the storage type
-  m.omega_p = 1.0 / tau;
-  m.omega_m = 1.0 / (0.5 + magic / (tau - 0.5));
+  // as the CPU collider takes them (lbm/fluid.cpp, FluidT::run): in double, then to the
+  // storage type
+  const double tau = p.tau;
+  m.P[0] = 1.0 / tau;
+  m.P[1] = p.collision == lbm::Collision::bgk ? m.P[0] : 1.0 / (0.5 + p.magic / (tau - 0.5));
+  m.P[2] = tau;
+  m.P[3] = p.magic;
+  m.P[4] = 18.0 * std::sqrt(2.0) * p.smagorinsky * p.smagorinsky;
+  m.P[5] = p.mrt_s_e;
+  m.P[6] = p.mrt_s_eps;
+  m.P[7] = p.force_x;
+  m.P[8] = p.force_y;
   // float division and sqrt correctly rounded, as on the CPU
-  std::string options = single ? "-DREAL=float -cl-fp32-correctly-rounded-divide-sqrt" : "-DREAL=double -DREAL_IS_DOUBLE";
-  if (moving) options += " -DMOVING_WALLS";
-  m.program = std::make_unique<Program>(ctx, std::string(asset("kernels/d2q9_trt.cl")), options, "kernels/d2q9_trt.cl");
-  cl_int e = CL_SUCCESS;
-  m.kernel = m.c->api->CreateKernel(m.program->impl().program, "trt_step", &e);
-  check(e, "clCreateKernel(trt_step)");
-  m.types = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, types.size(), types.data(), &e);
-  check(e, "clCreateBuffer(types)");
-  m.wall_u = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, wall_u.size() * sizeof(double),
-                                    wall_u.data(), &e);
-  check(e, "clCreateBuffer(wall_u)");
-  for (auto& b : m.buf) {
-    b = m.c->api->CreateBuffer(m.c->context, CL_MEM_READ_WRITE, m.bytes(), nullptr, &e);
-    check(e, "clCreateBuffer");
-  }
-  set(std::vector<double>(std::size_t(9) * std::size_t(nx) * std::size_t(ny), 0.0));
+  m.options = m.single ? "-DREAL=float -cl-fp32-correctly-rounded-divide-sqrt" : "-DREAL=double -DREAL_IS_DOUBLE";
+  m.options += p.collision == lbm::Collision::bgk ? " -DOP_BGK" : p.collision == lbm::Collision::mrt ? " -DOP_MRT" : " -DOP_TRT";
+  if (p.smagorinsky > 0) m.options += " -DLES";
+  m.build_step();
+  m.types = m.buffer(types.size(), types.data());
+  m.wall_u = m.buffer(wall_u.size() * sizeof(double), wall_u.data());
+  const std::vector<cl_int> none(padded, -1);
+  m.owner = m.buffer(none.size() * sizeof(cl_int), none.data());
+  m.params = m.buffer(kParams * m.real());
+  m.write_params();
+  for (auto& b : m.buf) b = m.buffer(m.bytes());
+  set(std::vector<double>(9 * m.nodes(), 0.0));
 }
 
-LatticeFluid::~LatticeFluid() {
-  if (!impl_ || !impl_->c) return;
-  for (auto& b : impl_->buf)
-    if (b) impl_->c->api->ReleaseMemObject(b);
-  if (impl_->types) impl_->c->api->ReleaseMemObject(impl_->types);
-  if (impl_->wall_u) impl_->c->api->ReleaseMemObject(impl_->wall_u);
-  if (impl_->kernel) impl_->c->api->ReleaseKernel(impl_->kernel);
-}
+LatticeFluid::~LatticeFluid() = default;
 
 void LatticeFluid::set_force(double fx, double fy) {
-  impl_->fx = fx;
-  impl_->fy = fy;
+  impl_->P[7] = fx;
+  impl_->P[8] = fy;
+  impl_->write_params();
+}
+
+void LatticeFluid::set_pending(const std::vector<double>& add) {
+  if (add.size() != 9) throw config_error("OpenCL fluid: set_pending() needs 9 values");
+  add_ = add;
+  for (int k = 0; k < 9; ++k) impl_->P[9 + k] = impl_->single ? double(float(add[std::size_t(k)])) : add[std::size_t(k)];
+  impl_->write_params();
 }
 
 void LatticeFluid::set(const std::vector<double>& g) {
   const Impl& m = *impl_;
-  const std::size_t n = std::size_t(9) * std::size_t(m.nx) * std::size_t(m.ny);
-  if (g.size() != n) throw config_error("OpenCL fluid: set() needs 9 nx ny populations");
+  if (g.size() != 9 * m.nodes()) throw config_error("OpenCL fluid: set() needs 9 nx ny populations");
   if (m.single) {
-    std::vector<float> f(g.begin(), g.end());
-    check(m.c->api->EnqueueWriteBuffer(m.c->queue, m.buf[steps_ & 1], CL_TRUE, 0, m.bytes(), f.data(), 0, nullptr, nullptr),
-          "clEnqueueWriteBuffer");
+    const std::vector<float> f(g.begin(), g.end());
+    m.write(m.buf[steps_ & 1], f.data(), m.bytes());
   } else {
-    check(m.c->api->EnqueueWriteBuffer(m.c->queue, m.buf[steps_ & 1], CL_TRUE, 0, m.bytes(), g.data(), 0, nullptr, nullptr),
-          "clEnqueueWriteBuffer");
+    m.write(m.buf[steps_ & 1], g.data(), m.bytes());
   }
 }
 
 std::vector<double> LatticeFluid::get() const {
   const Impl& m = *impl_;
-  const std::size_t n = std::size_t(9) * std::size_t(m.nx) * std::size_t(m.ny);
-  std::vector<double> g(n);
+  std::vector<double> g(9 * m.nodes());
   if (m.single) {
-    std::vector<float> f(n);
-    check(m.c->api->EnqueueReadBuffer(m.c->queue, m.buf[steps_ & 1], CL_TRUE, 0, m.bytes(), f.data(), 0, nullptr, nullptr),
-          "clEnqueueReadBuffer");
+    std::vector<float> f(g.size());
+    m.read(m.buf[steps_ & 1], f.data(), m.bytes());
     std::copy(f.begin(), f.end(), g.begin());
   } else {
-    check(m.c->api->EnqueueReadBuffer(m.c->queue, m.buf[steps_ & 1], CL_TRUE, 0, m.bytes(), g.data(), 0, nullptr, nullptr),
-          "clEnqueueReadBuffer");
+    m.read(m.buf[steps_ & 1], g.data(), m.bytes());
   }
   return g;
 }
 
 void LatticeFluid::step(long n) {
   Impl& m = *impl_;
-  const auto* a = m.c->api;
-  const float f32[4] = {float(m.omega_p), float(m.omega_m), float(m.fx), float(m.fy)};
-  const double f64[4] = {m.omega_p, m.omega_m, m.fx, m.fy};
-  const int has_force = m.fx != 0 || m.fy != 0;
-  // the launch rounded up to whole work groups of 16 x 4 (the kernel skips the excess)
-  const size_t local[2] = {16, 4};
-  const size_t global[2] = {(size_t(m.nx) + 15) / 16 * 16, (size_t(m.ny) + 3) / 4 * 4};
-  const auto real_arg = [&](cl_uint i, int k) {
-    if (m.single) check(a->SetKernelArg(m.kernel, i, sizeof(float), &f32[k]), "clSetKernelArg");
-    else check(a->SetKernelArg(m.kernel, i, sizeof(double), &f64[k]), "clSetKernelArg");
-  };
-  check(a->SetKernelArg(m.kernel, 2, sizeof(cl_mem), &m.types), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 3, sizeof(cl_mem), &m.wall_u), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 4, sizeof(int), &m.nx), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 5, sizeof(int), &m.ny), "clSetKernelArg");
-  check(a->SetKernelArg(m.kernel, 6, sizeof(int), &m.periodic), "clSetKernelArg");
-  real_arg(7, 0);
-  real_arg(8, 1);
-  check(a->SetKernelArg(m.kernel, 9, sizeof(int), &has_force), "clSetKernelArg");
-  real_arg(10, 2);
-  real_arg(11, 3);
   for (long s = 0; s < n; ++s) {
     cl_mem src = m.buf[steps_ & 1], dst = m.buf[(steps_ + 1) & 1];
-    check(a->SetKernelArg(m.kernel, 0, sizeof(cl_mem), &src), "clSetKernelArg");
-    check(a->SetKernelArg(m.kernel, 1, sizeof(cl_mem), &dst), "clSetKernelArg");
-    check(a->EnqueueNDRangeKernel(m.c->queue, m.kernel, 2, nullptr, global, local, 0, nullptr, nullptr),
-          "clEnqueueNDRangeKernel(trt_step)");
+    m.args(m.step, src, dst, m.types, m.wall_u, m.owner, m.params, m.nx, m.ny, m.periodic);
+    m.launch_lattice(m.step, "clEnqueueNDRangeKernel(d2q9_step)");
+    if (m.n_discs > 0) {
+      m.args(m.links, dst, m.types, m.owner, m.discs[0], m.forces, m.nx, m.ny, m.periodic);
+      m.launch_discs(m.links, m.n_discs, "clEnqueueNDRangeKernel(disc_links)");
+    }
     ++steps_;
+    if (std::any_of(add_.begin(), add_.end(), [](double v) { return v != 0.0; }))
+      set_pending(std::vector<double>(9, 0.0));  // the step added it
   }
-  check(a->Finish(m.c->queue), "clFinish");
+  if (m.n_discs > 0 && n > 0) {
+    std::vector<double> f(3 * std::size_t(m.n_discs));
+    m.read(m.forces, f.data(), f.size() * sizeof(double));
+    for (std::size_t d = 0; d < forces_.size(); ++d) forces_[d] = {f[3 * d], f[3 * d + 1], f[3 * d + 2]};
+  }
+  check(m.c->api->Finish(m.c->queue), "clFinish");
+}
+
+void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
+  Impl& m = *impl_;
+  if (discs.empty() && m.n_discs == 0) return;
+  if (discs.size() > std::size_t(INT_MAX / kLinkGroup)) throw config_error("OpenCL fluid: too many discs");
+  m.ensure_discs(discs.size());
+  std::vector<double> d;
+  d.reserve(6 * discs.size());
+  for (const lbm::Disc& q : discs) d.insert(d.end(), {q.x, q.y, q.r, q.ux, q.uy, q.omega});
+  m.write(m.discs[1], d.data(), d.size() * sizeof(double));
+  const int n_old = m.n_discs, n_new = int(discs.size());
+  cl_mem f = m.buf[steps_ & 1];
+  if (n_old > 0) {
+    m.args(m.release, m.owner, m.was, m.discs[0], m.discs[1], n_new, m.nx, m.ny);
+    m.launch_discs(m.release, n_old, "clEnqueueNDRangeKernel(solid_release)");
+  }
+  m.args(m.claim, m.owner, m.claims, m.types, m.discs[1], m.nx, m.ny);
+  m.launch_discs(m.claim, n_new, "clEnqueueNDRangeKernel(solid_claim)");
+  m.args(m.commit, m.owner, m.claims, m.discs[1], m.nx, m.ny);
+  m.launch_discs(m.commit, n_new, "clEnqueueNDRangeKernel(solid_commit)");
+  if (n_old > 0) {
+    m.args(m.refill, f, m.owner, m.was, m.types, m.discs[0], m.discs[1], n_new, m.params, m.nx, m.ny);
+    m.launch_discs(m.refill, n_old, "clEnqueueNDRangeKernel(solid_refill)");
+    m.args(m.forget, m.was, m.discs[0], m.nx, m.ny);
+    m.launch_discs(m.forget, n_old, "clEnqueueNDRangeKernel(solid_forget)");
+  }
+  std::swap(m.discs[0], m.discs[1]);
+  m.n_discs = n_new;
+  forces_.assign(discs.size(), lbm::DiscForce{});
+  check(m.c->api->Finish(m.c->queue), "clFinish");
+}
+
+std::vector<std::int32_t> LatticeFluid::owners() const {
+  const Impl& m = *impl_;
+  std::vector<std::int32_t> o(m.padded());
+  m.read(m.owner, o.data(), o.size() * sizeof(std::int32_t));
+  return o;
+}
+
+void LatticeFluid::restore(const std::vector<std::int32_t>& owners, const std::vector<lbm::Disc>& discs,
+                           const std::vector<lbm::DiscForce>& forces) {
+  Impl& m = *impl_;
+  if (owners.size() != m.padded()) throw config_error("OpenCL fluid: restore() needs an owner for every padded node");
+  if (!discs.empty()) m.ensure_discs(discs.size());
+  m.write(m.owner, owners.data(), owners.size() * sizeof(std::int32_t));
+  std::vector<double> d;
+  for (const lbm::Disc& q : discs) d.insert(d.end(), {q.x, q.y, q.r, q.ux, q.uy, q.omega});
+  if (!d.empty()) m.write(m.discs[0], d.data(), d.size() * sizeof(double));
+  m.n_discs = int(discs.size());
+  forces_ = forces;
+  forces_.resize(discs.size());
+}
+
+void LatticeFluid::fill_covered(double value) {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  m.args(m.fill, m.buf[steps_ & 1], m.owner);
+  m.real_arg(m.fill, 2, value);
+  check(m.c->api->SetKernelArg(m.fill, 3, sizeof(int), &m.nx), "clSetKernelArg");
+  check(m.c->api->SetKernelArg(m.fill, 4, sizeof(int), &m.ny), "clSetKernelArg");
+  m.launch_lattice(m.fill, "clEnqueueNDRangeKernel(fill_covered)");
+  check(m.c->api->Finish(m.c->queue), "clFinish");
+}
+
+std::pair<double, std::int64_t> LatticeFluid::mass() const {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  m.args(m.mass, m.buf[steps_ & 1], m.types, m.owner, m.mass_col, m.count_col, m.nx, m.ny);
+  m.launch_1d(m.mass, std::size_t(m.nx), "clEnqueueNDRangeKernel(fluid_mass)");
+  std::vector<double> col(std::size_t(m.nx));
+  std::vector<cl_int> cnt(std::size_t(m.nx));
+  m.read(m.mass_col, col.data(), col.size() * sizeof(double));
+  m.read(m.count_col, cnt.data(), cnt.size() * sizeof(cl_int));
+  double total = 0;
+  std::int64_t count = 0;
+  for (std::size_t x = 0; x < col.size(); ++x) {
+    total += col[x];
+    count += cnt[x];
+  }
+  return {total, count};
+}
+
+void LatticeFluid::set_sponge(const std::vector<std::int32_t>& nodes, const std::vector<double>& sigma) {
+  Impl& m = *impl_;
+  if (nodes.size() != sigma.size()) throw config_error("OpenCL fluid: set_sponge() needs a fraction for every node");
+  for (cl_mem* b : {&m.sponge_node, &m.sponge_sigma})
+    if (*b) {
+      m.c->api->ReleaseMemObject(*b);
+      *b = nullptr;
+    }
+  m.sponge_count = int(nodes.size());
+  if (nodes.empty()) return;
+  m.ensure_aux();
+  m.sponge_node = m.buffer(nodes.size() * sizeof(std::int32_t), nodes.data());
+  m.sponge_sigma = m.buffer(sigma.size() * sizeof(double), sigma.data());
+}
+
+void LatticeFluid::sponge() {
+  Impl& m = *impl_;
+  if (m.sponge_count == 0) return;
+  m.args(m.sponge, m.buf[steps_ & 1], m.owner, m.types, m.sponge_node, m.sponge_sigma, m.sponge_count, m.params, m.nx,
+         m.ny);
+  m.launch_1d(m.sponge, std::size_t(m.sponge_count), "clEnqueueNDRangeKernel(sponge)");
+  check(m.c->api->Finish(m.c->queue), "clFinish");
 }
 
 }  // namespace runout::opencl

@@ -1,13 +1,18 @@
-// The D2Q9 TRT fluid on an OpenCL device (kernels/d2q9_trt.cl): periodic sides, walls at
-// rest or moving (halfway bounce-back, Ladd's term) and free-slip walls anywhere on the
-// lattice and its ghost layer, a uniform body force; checked against the CPU solver
-// population by population. Open boundaries, LES, MRT and the moving discs are not on the
-// device yet.
+// The D2Q9 fluid on an OpenCL device (kernels/d2q9_step.cl, kernels/discs.cl): BGK, TRT or
+// MRT with optional Smagorinsky, periodic sides, walls at rest or moving (halfway
+// bounce-back, Ladd's term) and free-slip walls anywhere on the lattice and its ghost layer, a
+// uniform body force; the moving discs (solid map, interpolated bounce-back links, momentum
+// exchange, refill), the fluid's mass and its correction, absorbing layers. Checked against
+// the CPU solver population by population (tests/opencl). Open boundaries (pressure nodes)
+// are not on the device.
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
+#include "lbm/disc.hpp"
+#include "lbm/fluid.hpp"
 #include "opencl/device.hpp"
 
 namespace runout::opencl {
@@ -25,22 +30,48 @@ struct LatticeSpec {
 
 class LatticeFluid {
  public:
-  // a lattice at relaxation time tau and TRT magic parameter `magic`, populations stored in
-  // float (`single`) or double (the device must support doubles)
-  LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice, double tau, double magic, bool single);
+  // a lattice with the collision, relaxation, force and precision of `p` (its threads, psm
+  // and keep_links are the CPU solver's and not read here); doubles on the device are needed
+  // for double storage, moving walls and discs
+  LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice, const lbm::FluidParams& p);
   ~LatticeFluid();
   // a uniform body force density, lattice units (0, 0: none)
   void set_force(double fx, double fy);
-  // shifted populations g_i = f_i - w_i, g[k * nx * ny + x + nx * y]
+  // shifted populations g_i = f_i - w_i, g[k * nx * ny + x + nx * y], as the next step reads them
   void set(const std::vector<double>& g);
   std::vector<double> get() const;
+  // the next step adds add[k] to population k of every fluid node as it reads it (a mass
+  // correction); after that step it is zero again
+  void set_pending(const std::vector<double>& add);
+  const std::vector<double>& pending() const { return add_; }
   void step(long n = 1);
   long steps() const { return steps_; }
+  void set_steps(long s) { steps_ = s; }
+
+  // Replace the discs: the solid map follows them, the nodes they left are refilled.
+  void set_discs(const std::vector<lbm::Disc>& discs);
+  // force and torque on each disc from the last step
+  const std::vector<lbm::DiscForce>& disc_forces() const { return forces_; }
+  // the disc covering each padded node, -1 for none; set_owners restores them (and the discs
+  // with it, as a checkpoint left them) without refilling anything
+  std::vector<std::int32_t> owners() const;
+  void restore(const std::vector<std::int32_t>& owners, const std::vector<lbm::Disc>& discs,
+               const std::vector<lbm::DiscForce>& forces);
+  // every population of the covered nodes set to `value`
+  void fill_covered(double value);
+  // the mass of the fluid nodes (sum of rho, the pending correction left out) and their count
+  std::pair<double, std::int64_t> mass() const;
+  // an absorbing layer over these nodes (x + nx y) with these fractions (empty: none),
+  // applied by sponge() on the populations as the next step reads them
+  void set_sponge(const std::vector<std::int32_t>& nodes, const std::vector<double>& sigma);
+  void sponge();
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   long steps_ = 0;
+  std::vector<double> add_;
+  std::vector<lbm::DiscForce> forces_;
 };
 
 }  // namespace runout::opencl

@@ -12,6 +12,7 @@
 #include "lbm/lattice.hpp"
 #include "opencl/assets.hpp"
 #include "opencl/device.hpp"
+#include "opencl/fluid_backend.hpp"
 #include "opencl/lattice_fluid.hpp"
 #include "opencl/runtime.hpp"
 
@@ -46,20 +47,20 @@ std::vector<double> cpu_populations(const lbm::Fluid& f, int nx, int ny) {
   return out;
 }
 
-// the device's populations the same way: g + w, in double, as Fluid::distributions adds them
-std::vector<double> unshifted(std::vector<double> g, int nx, int ny) {
-  for (int k = 0; k < 9; ++k)
-    for (std::size_t i = 0; i < std::size_t(nx) * ny; ++i) g[std::size_t(k) * nx * ny + i] += lbm::w[k];
-  return g;
-}
-
 // the CPU solver and the device from the same start on the same lattice, `steps` steps on;
 // `walls` marks nodes inside the domain as walls, and the sides that are not periodic are walls
+struct Case {
+  lbm::Collision collision = lbm::Collision::trt;
+  double smagorinsky = 0;
+  double tau = 0.6;
+};
 void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, double fx = 0, double fy = 0,
-             const std::vector<std::pair<int, int>>& walls = {}, bool lid = false, bool free_slip = false) {
+             const std::vector<std::pair<int, int>>& walls = {}, bool lid = false, bool free_slip = false,
+             const Case& op = {}) {
   lbm::FluidParams p;
-  p.tau = 0.6;
-  p.collision = lbm::Collision::trt;
+  p.tau = op.tau;
+  p.collision = op.collision;
+  p.smagorinsky = op.smagorinsky;
   p.single_precision = single;
   p.threads = 1;
   p.force_x = fx;
@@ -75,37 +76,11 @@ void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, do
     side.normal_axis = 0;
     geo.set_side('E', lbm::Node::free_slip, side);
   }
-  opencl::LatticeSpec spec{nx, ny, !lid && !free_slip, periodic_y, {}, {}};
-  for (std::size_t q = 0; q < geo.types().size(); ++q) {
-    const auto t = geo.types()[q];
-    const lbm::BoundaryValue* v = geo.value(int(q % geo.stride()) - 1, int(q / geo.stride()) - 1);
-    spec.types.push_back(t == lbm::Node::wall       ? 1
-                         : t == lbm::Node::velocity  ? 2
-                         : t == lbm::Node::free_slip ? (v && v->normal_axis == 0 ? 4 : 3)
-                                                     : 0);
-    if (t == lbm::Node::velocity) {
-      if (spec.wall_u.empty()) spec.wall_u.assign(2 * geo.types().size(), 0.0);
-      spec.wall_u[2 * q] = 0.08;
-      spec.wall_u[2 * q + 1] = 0.01;
-    }
-  }
   auto cpu = lbm::make_fluid(geo, p);
-  cpu->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) { init(nx, ny, 0, x, y, rho, ux, uy); });
-  // the same start on the device: g = f_eq - w rounded to the storage type, as init_equilibrium does
-  std::vector<double> g0(std::size_t(9) * nx * ny);
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) {
-      double rho, ux, uy;
-      init(nx, ny, 0, x, y, rho, ux, uy);
-      for (int k = 0; k < 9; ++k) {
-        const double g = lbm::equilibrium(k, rho, ux, uy) - lbm::w[k];
-        g0[std::size_t(k) * nx * ny + x + std::size_t(nx) * y] = single ? double(float(g)) : g;
-      }
-    }
-  opencl::DeviceContext ctx("0");
-  opencl::LatticeFluid dev(ctx, spec, p.tau, p.magic, single);
-  dev.set_force(fx, fy);
-  dev.set(g0);
+  auto dev = opencl::make_device_fluid(geo, p, "0");
+  const auto start = [&](int x, int y, double& rho, double& ux, double& uy) { init(nx, ny, 0, x, y, rho, ux, uy); };
+  cpu->init_equilibrium(start);
+  dev->init_equilibrium(start);
   // the fluid nodes only (a wall node's populations mean nothing)
   const auto fluid_only = [&](std::vector<double> v) {
     for (int y = 0; y < ny; ++y)
@@ -114,17 +89,19 @@ void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, do
           for (int k = 0; k < 9; ++k) v[std::size_t(k) * nx * ny + x + std::size_t(nx) * y] = 0;
     return v;
   };
-  ASSERT_EQ(fluid_only(cpu_populations(*cpu, nx, ny)), fluid_only(unshifted(dev.get(), nx, ny))) << "the two start apart";
+  ASSERT_EQ(fluid_only(cpu_populations(*cpu, nx, ny)), fluid_only(cpu_populations(*dev, nx, ny))) << "the two start apart";
   cpu->step(steps);
-  dev.step(steps);
-  const auto a = fluid_only(cpu_populations(*cpu, nx, ny)), b = fluid_only(unshifted(dev.get(), nx, ny));
+  dev->step(steps);
+  const auto a = fluid_only(cpu_populations(*cpu, nx, ny)), b = fluid_only(cpu_populations(*dev, nx, ny));
   ASSERT_EQ(a.size(), b.size());
   std::size_t differ = 0, first = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     if (a[i] != b[i] && differ++ == 0) first = i;
-  EXPECT_EQ(differ, 0u) << nx << " x " << ny << (single ? " float" : " double") << ": first at population "
+  EXPECT_EQ(differ, 0u) << nx << " x " << ny << (single ? " float" : " double") << ", " << name(op.collision)
+                        << (op.smagorinsky > 0 ? " LES" : "") << ": first at population "
                         << first / (std::size_t(nx) * ny) << ", node " << first % (std::size_t(nx) * ny) << ": cpu "
                         << a[first] << ", device " << b[first];
+  EXPECT_EQ(cpu->hash(), dev->hash());
 }
 
 }  // namespace
@@ -169,14 +146,40 @@ TEST(OpenClFluid, FreeSlipWallsMatchTheCpuBitForBit) {
   compare(41, 23, true, 300, false, 2e-6, 1e-6, block, false, true);
 }
 
+TEST(OpenClFluid, EveryCollisionOperatorAndTheSmagorinskyModelMatchTheCpuBitForBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  std::vector<std::pair<int, int>> block;
+  for (int x = 10; x < 14; ++x)
+    for (int y = 3; y < 9; ++y) block.push_back({x, y});
+  for (const auto op : {lbm::Collision::bgk, lbm::Collision::trt, lbm::Collision::mrt})
+    for (const double les : {0.0, 0.2})
+      for (const bool single : {false, true}) {
+        // near tau = 1/2 (the collapse's) where the sub-grid viscosity matters
+        compare(41, 23, single, 200, false, 2e-6, 1e-6, block, false, true, {op, les, 0.52});
+        compare(29, 31, single, 100, true, 0.0, 0.0, {}, false, false, {op, les, 0.6});
+      }
+}
+
 TEST(OpenClFluid, NodeTypesTheDeviceCannotDoAreRefused) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
   opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0), {}};
   spec.types[0] = 5;  // a disc's node
-  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
+  lbm::FluidParams p;
+  p.single_precision = true;
+  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, p), Error);
   spec.types.resize(99);
-  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, 0.6, 3.0 / 16.0, true), Error);
+  EXPECT_THROW(opencl::LatticeFluid(ctx, spec, p), Error);
+  // an open boundary through lbm::Fluid: a usage error naming the key
+  lbm::Geometry geo(8, 8);
+  geo.set_side('E', lbm::Node::pressure, {});
+  try {
+    opencl::make_device_fluid(geo, p, "0");
+    FAIL() << "a pressure node on the device";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), Exit::usage);
+    EXPECT_NE(std::string(e.what()).find("fluid.backend"), std::string::npos) << e.what();
+  }
 }
 
 TEST(OpenClFluid, AKernelThatDoesNotBuildIsAUsageErrorWithItsLog) {
@@ -205,6 +208,7 @@ TEST(OpenClFluid, AnUnknownDeviceNamesWhatThereIs) {
 }
 
 TEST(OpenClFluid, TheKernelsAreEmbedded) {
-  EXPECT_NE(opencl::asset("kernels/d2q9_trt.cl").find("trt_step"), std::string::npos);
+  EXPECT_NE(opencl::asset("kernels/d2q9_step.cl").find("d2q9_step"), std::string::npos);
+  EXPECT_NE(opencl::asset("kernels/discs.cl").find("disc_links"), std::string::npos);
   EXPECT_THROW(opencl::asset("kernels/none.cl"), Error);
 }

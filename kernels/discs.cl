@@ -1,0 +1,302 @@
+// The moving discs on the device: the solid map (which disc covers each node), the discs'
+// interpolated bounce-back links and the momentum they exchange, the refill of the nodes a
+// disc uncovers, and the passes between steps (the fluid's mass, the absorbing layer, the
+// covered nodes' slots). The rules and the arithmetic are the CPU solver's
+// (src/lbm/moving_discs.hpp, links.hpp, fluid.cpp), in the same order where one node's
+// result depends on it; a disc's force is summed by its work group in a fixed order, so it
+// is the same every run. REAL as in d2q9_step.cl; doubles are required.
+#pragma OPENCL FP_CONTRACT OFF
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+
+__constant int CX[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
+__constant int CY[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
+__constant int OPP[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
+__constant double W[9] = {4.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36, 1.0 / 36, 1.0 / 36};
+
+// A disc is six doubles (x, y, r, ux, uy, omega) in lattice units, node (x, y) at (x, y). Its
+// box: the domain nodes of its bounding box grown by `margin` (lbm::detail::for_box).
+typedef struct {
+  int x0, y0, w, h;
+} Box;
+
+Box box_of(__global const double* D, int n, int margin, int nx, int ny) {
+  const double x = D[6 * n], y = D[6 * n + 1], r = D[6 * n + 2];
+  Box b;
+  b.x0 = max(0, (int)floor(x - r) - margin);
+  b.y0 = max(0, (int)floor(y - r) - margin);
+  b.w = min(nx - 1, (int)ceil(x + r) + margin) - b.x0 + 1;
+  b.h = min(ny - 1, (int)ceil(y + r) + margin) - b.y0 + 1;
+  return b;
+}
+
+int padded(int x, int y, int nx) { return (y + 1) * (nx + 2) + x + 1; }
+int wrap(int v, int n, int on) { return on ? (v < 0 ? v + n : (v >= n ? v - n : v)) : v; }
+
+// (x, y) is fluid now: a domain node of type fluid that no disc covers
+bool fluid_at(int x, int y, int nx, int ny, __global const uchar* types, __global const int* owner) {
+  if (x < 0 || y < 0 || x >= nx || y >= ny) return false;
+  const int p = padded(x, y, nx);
+  return types[p] == 0 && owner[p] < 0;
+}
+
+double equilibrium(int i, double rho, double ux, double uy) {
+  const double cu = (double)CX[i] * ux + (double)CY[i] * uy;
+  const double uu = ux * ux + uy * uy;
+  return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+}
+
+// ---- the solid map: release, claim, commit, refill, forget, in this order ----
+// The nodes a disc covers (centre strictly inside r) belong to it; a node already owned
+// keeps its owner while that disc covers it, a free node goes to the lowest index of the
+// discs that cover it; domain walls stay walls. `was` holds, until `forget`, the disc a node
+// was given up by (-1: none).
+
+// each old disc n (a work group) gives up the nodes it owns that its new position (the
+// same index in the new list, if any) no longer covers
+__kernel void solid_release(__global int* owner, __global int* was, __global const double* old_d,
+                            __global const double* new_d, const int n_new, const int nx, const int ny) {
+  const int n = get_group_id(0);
+  const Box b = box_of(old_d, n, 1, nx, ny);
+  for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
+    const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
+    if (owner[p] != n) continue;
+    bool covered = false;
+    if (n < n_new) {
+      const double dx = x - new_d[6 * n], dy = y - new_d[6 * n + 1], r = new_d[6 * n + 2];
+      covered = dx * dx + dy * dy < r * r;
+    }
+    if (!covered) {
+      owner[p] = -1;
+      was[p] = n;
+    }
+  }
+}
+
+// each new disc claims the free fluid nodes it covers (claim[p]: the lowest claimant, INT_MAX
+// for none)
+__kernel void solid_claim(__global const int* owner, __global int* claim, __global const uchar* types,
+                          __global const double* D, const int nx, const int ny) {
+  const int n = get_group_id(0);
+  const Box b = box_of(D, n, 1, nx, ny);
+  const double cxd = D[6 * n], cyd = D[6 * n + 1], r = D[6 * n + 2];
+  for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
+    const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
+    const double dx = x - cxd, dy = y - cyd;
+    if (dx * dx + dy * dy < r * r && types[p] == 0 && owner[p] < 0) atomic_min(&claim[p], n);
+  }
+}
+
+// the claims become owners (and the claims are cleared for the next move)
+__kernel void solid_commit(__global int* owner, __global int* claim, __global const double* D, const int nx,
+                           const int ny) {
+  const int n = get_group_id(0);
+  const Box b = box_of(D, n, 1, nx, ny);
+  for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
+    const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
+    const int c = atomic_xchg(&claim[p], INT_MAX);
+    if (c != INT_MAX) owner[p] = c;
+  }
+}
+
+// Nodes a disc has left (given up and not claimed again): equilibrium at the disc's wall
+// velocity and the mean density of their fluid neighbours, plus the regularized
+// non-equilibrium part (its viscous stress) of the fluid neighbour furthest from the disc
+// (MovingDiscs::refill). f: the populations the next step reads; P as d2q9_step takes it,
+// P[9 + k] the pending mass correction (read with it, written without it).
+__kernel void solid_refill(__global REAL* f, __global const int* owner, __global const int* was,
+                           __global const uchar* types, __global const double* old_d, __global const double* new_d,
+                           const int n_new, __constant const REAL* P, const int nx, const int ny) {
+  __constant const REAL* add = P + 9;
+  const int n = get_group_id(0);
+  const Box b = box_of(old_d, n, 1, nx, ny);
+  const long N = (long)nx * ny;
+  for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
+    const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
+    if (was[p] != n || owner[p] >= 0 || types[p] != 0) continue;
+    const long i = x + (long)nx * y;
+    if (n >= n_new) {  // that disc is gone: the node at rest
+      for (int m = 0; m < 9; ++m) f[m * N + i] = (REAL)0;
+      continue;
+    }
+    const double dcx = new_d[6 * n], dcy = new_d[6 * n + 1], om = new_d[6 * n + 5];
+    const double ux = new_d[6 * n + 3] - om * (y - dcy), uy = new_d[6 * n + 4] + om * (x - dcx);
+    double rho_sum = 0, best = -1e300;
+    int count = 0, xb = -1, yb = -1;
+    for (int k = 1; k < 9; ++k) {
+      const int xn = x + CX[k], yn = y + CY[k];
+      if (!fluid_at(xn, yn, nx, ny, types, owner)) continue;
+      const int pn = padded(xn, yn, nx);
+      if (was[pn] >= 0) continue;  // uncovered too
+      const long in = xn + (long)nx * yn;
+      double rho = 1;
+      for (int m = 0; m < 9; ++m) rho += (double)(f[m * N + in] + add[m]);
+      rho_sum += rho;
+      ++count;
+      const double dot = ((double)CX[k] * (x - dcx) + (double)CY[k] * (y - dcy)) / sqrt((double)(CX[k] * CX[k] + CY[k] * CY[k]));
+      if (dot > best) {
+        best = dot;
+        xb = xn;
+        yb = yn;
+      }
+    }
+    const double rho = count ? rho_sum / count : 1.0;
+    double neq[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    if (xb >= 0) {
+      const long ib = xb + (long)nx * yb;
+      double gb[9];
+      for (int m = 0; m < 9; ++m) gb[m] = (double)(f[m * N + ib] + add[m]);
+      double r = 1, jx = 0, jy = 0;
+      for (int m = 0; m < 9; ++m) {
+        r += gb[m];
+        jx += gb[m] * (double)CX[m];
+        jy += gb[m] * (double)CY[m];
+      }
+      double pxx = 0, pyy = 0, pxy = 0;
+      for (int m = 0; m < 9; ++m) {
+        const double fm = gb[m] + W[m] - equilibrium(m, r, jx / r, jy / r);
+        pxx += fm * (double)(CX[m] * CX[m]);
+        pyy += fm * (double)(CY[m] * CY[m]);
+        pxy += fm * (double)(CX[m] * CY[m]);
+      }
+      const double cs2 = 1.0 / 3.0;
+      for (int m = 0; m < 9; ++m)
+        neq[m] = 4.5 * W[m] *
+                 (((double)(CX[m] * CX[m]) - cs2) * pxx + ((double)(CY[m] * CY[m]) - cs2) * pyy +
+                  2.0 * (double)CX[m] * (double)CY[m] * pxy);
+    }
+    for (int m = 0; m < 9; ++m) f[m * N + i] = (REAL)((REAL)(equilibrium(m, rho, ux, uy) - W[m] + neq[m]) - add[m]);
+  }
+}
+
+// the given-up marks cleared
+__kernel void solid_forget(__global int* was, __global const double* old_d, const int nx, const int ny) {
+  const int n = get_group_id(0);
+  const Box b = box_of(old_d, n, 1, nx, ny);
+  for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) was[padded(b.x0 + q % b.w, b.y0 + q / b.w, nx)] = -1;
+}
+
+// ---- the links ----
+// After d2q9_step into f: each fluid node within r + 1.42 of disc n's centre, each direction
+// i into a node the disc owns, gets population opp(i) by interpolated bounce-back (Bouzidi,
+// Firdaouss & Lallemand 2001) with Ladd's moving-wall term; the momentum exchanged, in the
+// Galilean-invariant form on the shifted populations (lbm::detail::apply_links), is summed
+// into F[3 n ..] (fx, fy, torque). d2q9_step left post-collision f_i of the node in the
+// covered node's slot i, its f_opp(i) in its own slot opp(i), and f_i of the node behind it
+// in its slot i when that node is fluid. A work group a disc, LINK_GROUP items (a power of
+// two): each sums its nodes in order, then the group adds the parts in a fixed tree.
+__kernel __attribute__((reqd_work_group_size(LINK_GROUP, 1, 1))) void disc_links(
+    __global REAL* f, __global const uchar* types, __global const int* owner, __global const double* D,
+    __global double* F, const int nx, const int ny, const int periodic) {
+  __local double part[3 * LINK_GROUP];
+  const int n = get_group_id(0), lid = get_local_id(0);
+  const long N = (long)nx * ny;
+  const double dx_ = D[6 * n], dy_ = D[6 * n + 1], dr = D[6 * n + 2];
+  const Box b = box_of(D, n, 2, nx, ny);
+  const double fx0 = floor(dx_), fy0 = floor(dy_);
+  const int x0 = (int)fx0, y0 = (int)fy0;
+  const REAL dxf = (REAL)(dx_ - fx0), dyf = (REAL)(dy_ - fy0), r2 = (REAL)(dr * dr);
+  const REAL ux = (REAL)D[6 * n + 3], uy = (REAL)D[6 * n + 4], om = (REAL)D[6 * n + 5];
+  const double hi = dr + 1.42;
+  double sfx = 0, sfy = 0, st = 0;
+  for (int q = lid; q < b.w * b.h; q += LINK_GROUP) {
+    const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
+    const double ex_ = x - dx_, ey_ = y - dy_;
+    if (ex_ * ex_ + ey_ * ey_ > hi * hi || types[p] != 0 || owner[p] >= 0) continue;
+    const long i0 = x + (long)nx * y;
+    for (int i = 1; i < 9; ++i) {
+      const int xd = wrap(x + CX[i], nx, periodic & 1), yd = wrap(y + CY[i], ny, periodic & 2);
+      if (xd < -1 || yd < -1 || xd > nx || yd > ny || owner[padded(xd, yd, nx)] != n) continue;
+      const int o = OPP[i];
+      const int xb = wrap(x - CX[i], nx, periodic & 1), yb = wrap(y - CY[i], ny, periodic & 2);
+      const bool second = fluid_at(xb, yb, nx, ny, types, owner);
+      const REAL ex = (REAL)CX[i], ey = (REAL)CY[i];
+      const REAL diag = (REAL)(CX[i] * CX[i] + CY[i] * CY[i] - 1), len2 = 1 + diag;
+      const REAL w6 = (REAL)(6 * W[1]) - diag * (REAL)(6 * W[1] - 6 * W[5]);
+      const REAL ddx = (REAL)(x - x0) - dxf, ddy = (REAL)(y - y0) - dyf;
+      const REAL bq = 2 * (ddx * ex + ddy * ey), c = ddx * ddx + ddy * ddy - r2;
+      const REAL b2 = bq * bq - 4 * len2 * c, disc = b2 > 0 ? b2 : (REAL)0;
+      const REAL t = 2 * c / (sqrt(disc) - bq), qw = t < (REAL)1e-6 ? (REAL)1e-6 : t < 1 ? t : (REAL)1;
+      const REAL bx = ddx + qw * ex, by = ddy + qw * ey;
+      const REAL uwx = ux - om * by, uwy = uy + om * bx;
+      const REAL fi = f[i * N + xd + (long)nx * yd], fj = f[o * N + i0], fb = second ? f[i * N + i0] : fi;
+      const REAL cu6 = w6 * (ex * uwx + ey * uwy);
+      const REAL q2 = 2 * qw, far = qw >= (REAL)0.5 ? (REAL)1 : (REAL)0;
+      const REAL g_far = (fi + (q2 - 1) * fj - cu6) / q2;
+      const REAL g_near = q2 * fi + (1 - q2) * fb - cu6;
+      const REAL value = far * g_far + (1 - far) * g_near;
+      f[o * N + i0] = value;
+      const REAL fo = fi, fin = value;
+      const REAL lfx = (fo + fin) * ex - (fo - fin) * uwx;
+      const REAL lfy = (fo + fin) * ey - (fo - fin) * uwy;
+      sfx += (double)lfx;
+      sfy += (double)lfy;
+      st += (double)(bx * lfy - by * lfx);
+    }
+  }
+  part[lid] = sfx;
+  part[LINK_GROUP + lid] = sfy;
+  part[2 * LINK_GROUP + lid] = st;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (int s = LINK_GROUP / 2; s > 0; s >>= 1) {
+    if (lid < s)
+      for (int c = 0; c < 3; ++c) part[c * LINK_GROUP + lid] += part[c * LINK_GROUP + lid + s];
+    barrier(CLK_LOCAL_MEM_FENCE);
+  }
+  if (lid == 0)
+    for (int c = 0; c < 3; ++c) F[3 * n + c] = part[c * LINK_GROUP];
+}
+
+// ---- between steps ----
+// the fluid's mass column by column (rho of each fluid node, in double, summed up the
+// column) and the fluid nodes counted; the host adds the columns in order
+__kernel void fluid_mass(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                         __global double* mass, __global int* count, const int nx, const int ny) {
+  const int x = get_global_id(0);
+  if (x >= nx) return;
+  const long N = (long)nx * ny;
+  double m = 0;
+  int c = 0;
+  for (int y = 0; y < ny; ++y) {
+    if (!fluid_at(x, y, nx, ny, types, owner)) continue;
+    const long i = x + (long)nx * y;
+    double g[9];
+    for (int k = 0; k < 9; ++k) g[k] = (double)f[k * N + i];
+    m += 1.0 + ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
+    ++c;
+  }
+  mass[x] = m;
+  count[x] = c;
+}
+
+// the absorbing layer: node node[j] relaxed towards density 1 by sigma[j], its velocity
+// kept (Fluid::set_sponge), on the populations with the pending correction P[9 + k] added
+__kernel void sponge(__global REAL* f, __global const int* owner, __global const uchar* types,
+                     __global const int* node, __global const double* sigma, const int count,
+                     __constant const REAL* P, const int nx, const int ny) {
+  __constant const REAL* add = P + 9;
+  const int j = get_global_id(0);
+  if (j >= count) return;
+  const int x = node[j] % nx, y = node[j] / nx;
+  if (!fluid_at(x, y, nx, ny, types, owner)) return;  // covered by a grain now
+  const long N = (long)nx * ny, i = node[j];
+  double g[9], rho = 0, jx = 0, jy = 0;
+  for (int k = 0; k < 9; ++k) {
+    g[k] = (double)(f[k * N + i] + add[k]) + W[k];
+    rho += g[k];
+    jx += (double)CX[k] * g[k];
+    jy += (double)CY[k] * g[k];
+  }
+  const double ux = jx / rho, uy = jy / rho, s = sigma[j];
+  for (int k = 0; k < 9; ++k) {
+    const double d = equilibrium(k, rho, ux, uy) - equilibrium(k, 1.0, ux, uy);
+    f[k * N + i] = (REAL)(g[k] - s * d - W[k] - (double)add[k]);
+  }
+}
+
+// every population of the covered nodes set to `value`
+__kernel void fill_covered(__global REAL* f, __global const int* owner, const REAL value, const int nx, const int ny) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= nx || y >= ny || owner[padded(x, y, nx)] < 0) return;
+  const long N = (long)nx * ny, i = x + (long)nx * y;
+  for (int k = 0; k < 9; ++k) f[k * N + i] = value;
+}
