@@ -52,16 +52,18 @@ double equilibrium(int i, double rho, double ux, double uy) {
 // was given up by (-1: none).
 
 // each old disc n (a work group) gives up the nodes it owns that its new position (the
-// same index in the new list, if any) no longer covers
+// same index in the new list, if any) no longer covers, or with `all` every node it owns
+// (the solid map starts over, as the CPU's does when the discs jumped or changed in number)
 __kernel void solid_release(__global int* owner, __global int* was, __global const double* old_d,
-                            __global const double* new_d, const int n_new, const int nx, const int ny) {
+                            __global const double* new_d, const int n_new, const int all, const int nx,
+                            const int ny) {
   const int n = get_group_id(0);
   const Box b = box_of(old_d, n, 1, nx, ny);
   for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
     const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);
     if (owner[p] != n) continue;
     bool covered = false;
-    if (n < n_new) {
+    if (n < n_new && !all) {
       const double dx = x - new_d[6 * n], dy = y - new_d[6 * n + 1], r = new_d[6 * n + 2];
       covered = dx * dx + dy * dy < r * r;
     }
@@ -115,7 +117,7 @@ __kernel void solid_refill(__global REAL* f, __global const int* owner, __global
     if (was[p] != n || owner[p] >= 0 || types[p] != 0) continue;
     const long i = x + (long)nx * y;
     if (n >= n_new) {  // that disc is gone: the node at rest
-      for (int m = 0; m < 9; ++m) f[m * N + i] = (REAL)0;
+      for (int m = 0; m < 9; ++m) f[m * N + i] = -add[m];
       continue;
     }
     const double dcx = new_d[6 * n], dcy = new_d[6 * n + 1], om = new_d[6 * n + 5];

@@ -267,7 +267,10 @@ class MovingDiscs {
       if (geo.is_fluid(p)) uncovered.insert(p);
     for (const auto& [p, o] : old) {
       if (!geo.is_fluid(p)) continue;
-      if (std::size_t(o) >= discs_.size()) continue;  // that disc is gone: keep rest values
+      if (std::size_t(o) >= discs_.size()) {  // that disc is gone: the node at rest (what it held is no population)
+        for (int m = 0; m < Q; ++m) s_.in_slot(m, p) = T(-s_.add[std::size_t(m)]);
+        continue;
+      }
       const Disc& d = discs_[std::size_t(o)];
       const double x = double(p % geo.stride() - 1), y = double(p / geo.stride() - 1);
       const double ux = d.ux - d.omega * (y - d.y), uy = d.uy + d.omega * (x - d.x);

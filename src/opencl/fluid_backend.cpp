@@ -145,8 +145,13 @@ class DeviceFluid final : public lbm::Fluid {
     return mass + pending;
   }
   bool finite() const override {
-    for (double v : populations())
-      if (!std::isfinite(v)) return false;
+    const auto& g = populations();
+    const lbm::Geometry& geo = geometry();
+    for (int y = 0; y < geo.ny(); ++y)
+      for (int x = 0; x < geo.nx(); ++x)
+        if (geo.type(x, y) == lbm::Node::fluid)
+          for (int k = 0; k < 9; ++k)
+            if (!std::isfinite(g[at(k, x, y)])) return false;
     return true;
   }
   void set_discs(const std::vector<lbm::Disc>& discs) override {

@@ -296,8 +296,16 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   m.write(m.discs[1], d.data(), d.size() * sizeof(double));
   const int n_old = m.n_discs, n_new = int(discs.size());
   cl_mem f = m.buf[steps_ & 1];
+  // incremental when every disc is still there and moved less than a cell along each axis
+  // (lbm::detail::SolidMap::move): only nodes near its edge change hands; otherwise the map
+  // starts over and the lowest index takes a node two discs cover
+  bool incremental = discs.size() == discs_.size();
+  for (std::size_t n = 0; incremental && n < discs.size(); ++n)
+    incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
+                  std::abs(discs[n].r - discs_[n].r) < 0.5;
+  const int all = incremental ? 0 : 1;
   if (n_old > 0) {
-    m.args(m.release, m.owner, m.was, m.discs[0], m.discs[1], n_new, m.nx, m.ny);
+    m.args(m.release, m.owner, m.was, m.discs[0], m.discs[1], n_new, all, m.nx, m.ny);
     m.launch_discs(m.release, n_old, "clEnqueueNDRangeKernel(solid_release)");
   }
   m.args(m.claim, m.owner, m.claims, m.types, m.discs[1], m.nx, m.ny);
@@ -312,6 +320,7 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   }
   std::swap(m.discs[0], m.discs[1]);
   m.n_discs = n_new;
+  discs_ = discs;
   forces_.assign(discs.size(), lbm::DiscForce{});
   check(m.c->api->Finish(m.c->queue), "clFinish");
 }
@@ -333,6 +342,7 @@ void LatticeFluid::restore(const std::vector<std::int32_t>& owners, const std::v
   for (const lbm::Disc& q : discs) d.insert(d.end(), {q.x, q.y, q.r, q.ux, q.uy, q.omega});
   if (!d.empty()) m.write(m.discs[0], d.data(), d.size() * sizeof(double));
   m.n_discs = int(discs.size());
+  discs_ = discs;
   forces_ = forces;
   forces_.resize(discs.size());
 }

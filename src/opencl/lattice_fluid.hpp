@@ -71,6 +71,7 @@ class LatticeFluid {
   std::unique_ptr<Impl> impl_;
   long steps_ = 0;
   std::vector<double> add_;
+  std::vector<lbm::Disc> discs_;  // as the solid map has them
   std::vector<lbm::DiscForce> forces_;
 };
 
