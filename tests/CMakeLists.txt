@@ -168,6 +168,11 @@ add_test(NAME opencl_devices
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_devices.sh $<TARGET_FILE:runout> ${RUNOUT_PYTHON}
                  ${CMAKE_CURRENT_BINARY_DIR}/opencl_devices)
 set_tests_properties(opencl_devices PROPERTIES LABELS unit TIMEOUT 120)
+# configs/tiny.toml on the OpenCL device and on the CPU, and a run switched between them
+add_test(NAME opencl_collapse_tiny
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_tiny.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/opencl_collapse_tiny ${RUNOUT_PYTHON})
+set_tests_properties(opencl_collapse_tiny PROPERTIES LABELS validation TIMEOUT 300)
 
 # checkpoints, kill -9, SIGTERM and --resume on a shortened configs/tiny.toml (label `smoke`)
 add_test(NAME smoke_resume

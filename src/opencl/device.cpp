@@ -10,29 +10,27 @@
 
 namespace runout::opencl {
 
-DeviceContext::DeviceContext(const std::string& which) {
+Device find_device(const std::string& which) {
   const Inventory inv = inventory();
   if (!inv.loaded) throw config_error("OpenCL: " + inv.why + "; " + install_hint());
   if (inv.devices.empty()) throw config_error("OpenCL: " + inv.why + "; " + install_hint());
-  const Device* pick = nullptr;
   char* end = nullptr;
   const long k = std::strtol(which.c_str(), &end, 10);
   if (!which.empty() && end && *end == '\0') {
-    if (k >= 0 && std::size_t(k) < inv.devices.size()) pick = &inv.devices[std::size_t(k)];
+    if (k >= 0 && std::size_t(k) < inv.devices.size()) return inv.devices[std::size_t(k)];
   } else {
     for (const auto& d : inv.devices)
-      if (d.name.find(which) != std::string::npos) {
-        pick = &d;
-        break;
-      }
+      if (d.name.find(which) != std::string::npos) return d;
   }
-  if (!pick) {
-    std::string have;
-    for (const auto& d : inv.devices) have += (have.empty() ? "" : ", ") + std::to_string(d.index) + ": " + d.name;
-    throw config_error("OpenCL device '" + which + "' not found; allowed: an index or a part of a name of " + have +
-                       " (runout devices)");
-  }
-  device_ = *pick;
+  std::string have;
+  for (const auto& d : inv.devices) have += (have.empty() ? "" : ", ") + std::to_string(d.index) + ": " + d.name;
+  throw config_error("OpenCL device '" + which + "' (fluid.device, --device) not found; allowed: an index or a part of a name of " +
+                     have + " (runout devices)");
+}
+
+DeviceContext::DeviceContext(const std::string& which) {
+  const Device pick = find_device(which);
+  device_ = pick;
   impl_ = std::make_unique<Impl>();
   std::string why;
   impl_->api = detail::api(why);

@@ -13,6 +13,11 @@ namespace runout::opencl {
 
 class Program;
 
+// the device `which` names: an index of `runout devices`, or a substring of its name (first
+// match); Error(usage) saying what there is when none does, or what to install when there is
+// no OpenCL at all
+Device find_device(const std::string& which);
+
 class DeviceContext {
  public:
   // `which`: a device index of `runout devices`, or a substring of its name (first match)

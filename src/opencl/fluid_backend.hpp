@@ -1,9 +1,8 @@
 // The fluid on an OpenCL device behind the CPU solver's interface (lbm::Fluid), so a case
-// picks its backend in one place (fluid.backend). What the device does so far: TRT, walls at
-// rest and moving, free slip, periodic sides, a body force (opencl/lattice_fluid.hpp). What it
-// does not do yet is refused with a config error naming fluid.backend: other collision
-// operators, LES, open boundaries, moving discs, the mass correction, absorbing layers,
-// checkpoints.
+// picks its backend in one place (fluid.backend): everything the collapse and the
+// validation cases use (opencl/lattice_fluid.hpp) but open boundaries (pressure nodes) and
+// partially saturated cells, which are refused with a config error naming fluid.backend.
+// Its checkpoints are the CPU solver's: either backend resumes the other's.
 #pragma once
 #include <memory>
 #include <string>

@@ -6,6 +6,7 @@
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
 #include "dem/dem.hpp"
+#include "opencl/device.hpp"
 #include "scenario/drive.hpp"
 #include "scenario/observe.hpp"
 #include "scenario/submerged.hpp"
@@ -19,9 +20,12 @@ void check_collapse_config(const Config& c) {
     throw config_error("config keys column.length/height (or column.area/aspect_ratio) give L_i = " +
                        fmt(cs.length_si) + " m, H_i = " + fmt(cs.height_si) +
                        " m; allowed: both >= 4 grains.r_max = " + fmt(4 * c.grains.r_max) + " m");
-  if (c.fluid.enabled && c.fluid.backend == Backend::opencl)
-    throw config_error("config key fluid.backend = \"opencl\": the collapse needs the moving discs, which are not "
-                       "on the OpenCL device yet; allowed: \"cpu\"");
+  if (c.fluid.enabled && c.fluid.backend == Backend::opencl) {
+    if (c.fluid.coupling == Coupling::psm)
+      throw config_error("config key fluid.coupling = \"psm\" is not on the OpenCL device (fluid.backend = \"opencl\"); "
+                         "allowed: \"ibb\", or fluid.backend = \"cpu\"");
+    opencl::find_device(c.fluid.device);  // before anything is written
+  }
   if (c.fluid.enabled) fluid_domain(c, cs.length_si, cs.height_si);
 }
 
