@@ -5,17 +5,19 @@
 // f_opp = f*_k - 2 w_k rho (c_k . u_w) / c_s^2, rho of the node's post-collision
 // populations, in double as the CPU does it), one pushed into a free-slip wall is reflected
 // specularly onto the node beside it along the wall (bounced back where that node is not
-// fluid, at a corner), one pushed across a periodic side enters on the far side. With
+// fluid, at a corner), one pushed into an open boundary comes back by anti-bounce-back, one
+// pushed across a periodic side enters on the far side. With
 // DISCS, a node a disc covers (owner[p] >= 0) is skipped, and a population pushed into one
 // lands in that node's slot with the node's own opposite population beside it, unchanged,
 // in the slot the disc's link will overwrite (discs.cl, disc_links).
 //
 // The arithmetic is that of the CPU collider (src/lbm/collision.hpp) in the same order, with
 // no contraction into fused multiply-adds, so both give the same bits. Compile-time choices:
-// REAL float or double; OP_BGK, OP_TRT or OP_MRT; LES (Smagorinsky); MOVING_WALLS; DISCS.
+// REAL float or double; OP_BGK, OP_TRT or OP_MRT; LES (Smagorinsky); MOVING_WALLS;
+// PRESSURE_NODES; DISCS.
 #pragma OPENCL FP_CONTRACT OFF
 // doubles: the storage (REAL_IS_DOUBLE), or the moving walls' momentum term whatever REAL is
-#if defined(REAL_IS_DOUBLE) || defined(MOVING_WALLS)
+#if defined(REAL_IS_DOUBLE) || defined(MOVING_WALLS) || defined(PRESSURE_NODES)
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #endif
 
@@ -25,7 +27,7 @@ __constant int CX[9] = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 __constant int CY[9] = {0, 0, 1, 0, -1, 1, 1, -1, -1};
 __constant int OPP[9] = {0, 3, 4, 1, 2, 7, 8, 5, 6};
 
-#ifdef MOVING_WALLS
+#if defined(MOVING_WALLS) || defined(PRESSURE_NODES)
 __constant double W[9] = {4.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36, 1.0 / 36, 1.0 / 36};
 #endif
 
@@ -169,7 +171,8 @@ void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const RE
 // types: (nx + 2) x (ny + 2) padded nodes (the ghost layer included): 0 fluid, 1 wall at
 // rest, 2 moving wall with the velocity u[2 p], u[2 p + 1] (wall_u holds doubles and is read
 // only with MOVING_WALLS), 3 free slip with its normal along y, 4 free slip with its normal
-// along x; owner: the disc covering each padded node or -1 (read only with DISCS); P: the
+// along x, 5 open boundary at the density wall_u[2 p] (read only with PRESSURE_NODES);
+// owner: the disc covering each padded node or -1 (read only with DISCS); P: the
 // parameters above, P[P_ADD + k] the mass correction added to population k as it is read
 // (zeros: none); periodic: bit 0 along x, bit 1 along y
 __kernel void d2q9_step(__global const REAL* src, __global REAL* dst, __global const uchar* types,
@@ -213,7 +216,7 @@ __kernel void d2q9_step(__global const REAL* src, __global REAL* dst, __global c
 #endif
     } else if (t == 1) {
       dst[OPP[k] * n + i0] = g[k];  // bounce back
-    } else if (t >= 3) {
+    } else if (t == 3 || t == 4) {
       // the reflected population: the normal part of c_k reversed, onto the node one step
       // along the wall
       int xr = x, yr = y, kr = 0;
@@ -235,12 +238,30 @@ __kernel void d2q9_step(__global const REAL* src, __global REAL* dst, __global c
         dst[OPP[k] * n + i0] = g[k];  // a corner: bounce back, as the CPU does
     }
 #ifdef MOVING_WALLS
-    else {
+    else if (t == 2) {
       __global const double* u = (__global const double*)wall_u;
       double r = 1;
       for (int q = 0; q < 9; ++q) r += (double)g[q];
       dst[OPP[k] * n + i0] =
           (REAL)((double)g[k] - 6.0 * W[k] * r * ((double)CX[k] * u[2 * pd] + (double)CY[k] * u[2 * pd + 1]));
+    }
+#endif
+#ifdef PRESSURE_NODES
+    else if (t == 5) {
+      // anti-bounce-back at density rho_w = wall_u[2 pd] (Ginzburg, Verhaeghe & d'Humieres
+      // 2008): f_opp = -f*_k + 2 w_k rho_w [1 + (c_k.u)^2 / (2 c_s^4) - u^2 / (2 c_s^2)], u of
+      // the node's post-collision populations, in double as the CPU does it
+      __global const double* u = (__global const double*)wall_u;
+      double r = 1, jx = 0, jy = 0;
+      for (int q = 0; q < 9; ++q) {
+        const double v = (double)g[q];
+        r += v;
+        jx += v * (double)CX[q];
+        jy += v * (double)CY[q];
+      }
+      const double ux = jx / r, uy = jy / r, cu = (double)CX[k] * ux + (double)CY[k] * uy;
+      const double feq2 = 2.0 * W[k] * u[2 * pd] * (1.0 + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
+      dst[OPP[k] * n + i0] = (REAL)(-((double)g[k] + W[k]) + feq2 - W[k]);
     }
 #endif
   }

@@ -43,9 +43,14 @@ LatticeSpec spec_of(const lbm::Geometry& g) {
       s.types.push_back(2);
       continue;
     }
-    const char* names[] = {"fluid", "wall", "a moving wall or inlet (velocity node)", "an open boundary (pressure node)",
-                           "a free-slip wall", "a disc", "a partially covered node"};
-    not_yet(std::string(names[int(t)]));
+    if (t == lbm::Node::pressure) {
+      const lbm::BoundaryValue* v = g.value(int(x), int(y));
+      if (s.wall_u.empty()) s.wall_u.assign(2 * g.types().size(), 0.0);
+      s.wall_u[2 * p] = v ? v->rho : 1.0;
+      s.types.push_back(5);
+      continue;
+    }
+    not_yet("a partially covered node");
   }
   return s;
 }

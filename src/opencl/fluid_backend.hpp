@@ -1,7 +1,7 @@
 // The fluid on an OpenCL device behind the CPU solver's interface (lbm::Fluid), so a case
 // picks its backend in one place (fluid.backend): everything the collapse and the
-// validation cases use (opencl/lattice_fluid.hpp) but open boundaries (pressure nodes) and
-// partially saturated cells, which are refused with a config error naming fluid.backend.
+// validation cases use (opencl/lattice_fluid.hpp) but partially saturated cells, which are
+// refused with a config error naming fluid.backend.
 // Its checkpoints are the CPU solver's: either backend resumes the other's.
 #pragma once
 #include <memory>

@@ -23,7 +23,7 @@ struct LatticeFluid::Impl {
   const DeviceContext* ctx = nullptr;
   const DeviceContext::Impl* c = nullptr;
   std::string options;  // REAL, the collision
-  bool moving = false, discs_on = false;
+  bool moving = false, pressure = false, discs_on = false;
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
@@ -113,6 +113,7 @@ struct LatticeFluid::Impl {
     step = nullptr;
     std::string o = options;
     if (moving) o += " -DMOVING_WALLS";
+    if (pressure) o += " -DPRESSURE_NODES";
     if (discs_on) o += " -DDISCS";
     step_program = std::make_unique<Program>(*ctx, std::string(asset("kernels/d2q9_step.cl")), o, "kernels/d2q9_step.cl");
     step = kernel(*step_program, "d2q9_step");
@@ -178,17 +179,19 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   }
   if (types.size() != padded) throw config_error("OpenCL fluid: the node types must cover (nx + 2) x (ny + 2) nodes");
   for (auto t : types)
-    if (t > 4)
+    if (t > 5)
       throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) +
-                         "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall, 3 and 4 free slip");
+                         "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall, 3 and 4 free slip, 5 open");
   std::vector<double> wall_u = lattice.wall_u;
   if (wall_u.empty()) wall_u.assign(2 * padded, 0.0);
   if (wall_u.size() != 2 * padded) throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");
   if (!(p.tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
   Impl& m = *impl_;
   m.moving = std::find(types.begin(), types.end(), std::uint8_t(2)) != types.end();
-  if (m.moving && !ctx.device().doubles)
-    throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the moving walls' momentum term needs");
+  m.pressure = std::find(types.begin(), types.end(), std::uint8_t(5)) != types.end();
+  if ((m.moving || m.pressure) && !ctx.device().doubles)
+    throw config_error("OpenCL device " + ctx.device().name +
+                       " has no doubles, which the moving walls' and open boundaries' rules need");
   if (!p.single_precision && !ctx.device().doubles)
     throw config_error("OpenCL device " + ctx.device().name + " has no doubles; allowed: fluid.precision = \"float\"");
   m.ctx = &ctx;

@@ -2,9 +2,8 @@
 // MRT with optional Smagorinsky, periodic sides, walls at rest or moving (halfway
 // bounce-back, Ladd's term) and free-slip walls anywhere on the lattice and its ghost layer, a
 // uniform body force; the moving discs (solid map, interpolated bounce-back links, momentum
-// exchange, refill), the fluid's mass and its correction, absorbing layers. Checked against
-// the CPU solver population by population (tests/opencl). Open boundaries (pressure nodes)
-// are not on the device.
+// exchange, refill), open boundaries (anti-bounce-back), the fluid's mass and its correction,
+// absorbing layers. Checked against the CPU solver population by population (tests/opencl).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -19,13 +18,14 @@ namespace runout::opencl {
 
 // The lattice's node types: (nx + 2) x (ny + 2) padded nodes, row-major from (-1, -1) as
 // lbm::Geometry lays them out; 0 fluid, 1 wall at rest, 2 wall moving at wall_u, 3 free slip
-// with its normal along y, 4 free slip with its normal along x. Along a periodic direction
-// the ghost layer is not read.
+// with its normal along y, 4 free slip with its normal along x, 5 open boundary at the
+// density wall_u[2 p] (anti-bounce-back). Along a periodic direction the ghost layer is not
+// read.
 struct LatticeSpec {
   int nx = 0, ny = 0;
   bool periodic_x = true, periodic_y = true;
   std::vector<std::uint8_t> types;  // empty: every node fluid, the ghost layer walls
-  std::vector<double> wall_u;       // ux, uy of each padded node (moving walls; empty: none)
+  std::vector<double> wall_u;       // ux, uy of each padded node (moving walls), rho (open); empty: none
 };
 
 class LatticeFluid {

@@ -56,7 +56,7 @@ struct Case {
 };
 void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, double fx = 0, double fy = 0,
              const std::vector<std::pair<int, int>>& walls = {}, bool lid = false, bool free_slip = false,
-             const Case& op = {}) {
+             const Case& op = {}, bool open = false) {
   lbm::FluidParams p;
   p.tau = op.tau;
   p.collision = op.collision;
@@ -65,7 +65,13 @@ void compare(int nx, int ny, bool single, long steps, bool periodic_y = true, do
   p.threads = 1;
   p.force_x = fx;
   p.force_y = fy;
-  lbm::Geometry geo(nx, ny, !lid && !free_slip, periodic_y);
+  lbm::Geometry geo(nx, ny, !lid && !free_slip && !open, periodic_y);
+  if (open) {  // a channel: a velocity inlet on the west side, an open outlet on the east
+    geo.set_side('W', lbm::Node::velocity, {0.03, 0.0});
+    lbm::BoundaryValue out;
+    out.rho = 1.001;
+    geo.set_side('E', lbm::Node::pressure, out);
+  }
   for (auto [x, y] : walls) geo.set(x, y, lbm::Node::wall);
   if (lid) geo.set_side('N', lbm::Node::velocity, {0.08, 0.01});
   if (free_slip) {
@@ -160,22 +166,30 @@ TEST(OpenClFluid, EveryCollisionOperatorAndTheSmagorinskyModelMatchTheCpuBitForB
       }
 }
 
+TEST(OpenClFluid, AnInletAndAnOpenOutletMatchTheCpuBitForBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  std::vector<std::pair<int, int>> block;
+  for (int x = 12; x < 17; ++x)
+    for (int y = 8; y < 14; ++y) block.push_back({x, y});
+  for (const bool single : {false, true}) compare(43, 25, single, 300, false, 0.0, 0.0, block, false, false, {}, true);
+}
+
 TEST(OpenClFluid, NodeTypesTheDeviceCannotDoAreRefused) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
   opencl::LatticeSpec spec{8, 8, false, false, std::vector<std::uint8_t>(100, 0), {}};
-  spec.types[0] = 5;  // a disc's node
+  spec.types[0] = 6;  // a partially covered node
   lbm::FluidParams p;
   p.single_precision = true;
   EXPECT_THROW(opencl::LatticeFluid(ctx, spec, p), Error);
   spec.types.resize(99);
   EXPECT_THROW(opencl::LatticeFluid(ctx, spec, p), Error);
-  // an open boundary through lbm::Fluid: a usage error naming the key
+  // partially saturated cells through lbm::Fluid: a usage error naming the key
   lbm::Geometry geo(8, 8);
-  geo.set_side('E', lbm::Node::pressure, {});
+  p.psm = true;
   try {
     opencl::make_device_fluid(geo, p, "0");
-    FAIL() << "a pressure node on the device";
+    FAIL() << "partially saturated cells on the device";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), Exit::usage);
     EXPECT_NE(std::string(e.what()).find("fluid.backend"), std::string::npos) << e.what();
