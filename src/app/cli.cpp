@@ -106,7 +106,7 @@ int main_cli(int argc, char** argv) {
   b->add_option("--field", bench.field, "render: background field")
       ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid", "none"}))
       ->capture_default_str();
-  b->add_option("--backend", bench.backend, "lbm: the CPU solver or the OpenCL device (periodic TRT)")
+  b->add_option("--backend", bench.backend, "lbm, coupled: the fluid on the CPU or on the OpenCL device")
       ->check(CLI::IsMember({"cpu", "opencl"}))
       ->capture_default_str();
   b->add_option("--device", bench.device, "with --backend opencl: device index or part of its name (runout devices)")

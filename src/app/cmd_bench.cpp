@@ -190,6 +190,11 @@ int bench_coupled(const BenchArgs& a) {
   Config c = default_config({"fluid.enabled=true"});
   c.run.threads = a.threads;
   if (a.single) c.fluid.precision = Precision::f32;
+  const bool device = a.backend == "opencl";
+  if (device) {
+    c.fluid.backend = Backend::opencl;
+    c.fluid.device = a.device;
+  }
   const double mean_area = setup::mean_grain_area(c);
   // a column of aspect ratio 0.5 fits the lattice with room to collapse
   c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
@@ -209,7 +214,9 @@ int bench_coupled(const BenchArgs& a) {
   // After each repetition the fluid alone on a lattice of the same size, for as many steps:
   // this machine's speed moves by 2x within minutes (other work on the host), and the ratio
   // of the two says what the grains and the coupling cost whatever the machine gives now.
-  auto alone = shear_wave(sys.domain.nx, sys.domain.ny, sys.fluid->params().collision, a.single, a.threads);
+  opencl::Device dev;
+  auto alone = shear_wave(sys.domain.nx, sys.domain.ny, sys.fluid->params().collision, a.single, a.threads,
+                          device ? a.device : "", &dev);
   std::vector<double> mlups, alone_mlups, ratio;
   for (int k = 0; k < a.repeat; ++k) {
     mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { sys.coupled->step(n); }));
@@ -221,14 +228,17 @@ int bench_coupled(const BenchArgs& a) {
   const double m = median(mlups), m_alone = median(alone_mlups), m_ratio = median(ratio);
   const long n = long(d.x.size());
   if (a.json) {
-    nlohmann::json j = {{"bench", "coupled"}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
+    nlohmann::json j = {{"bench", "coupled"}, {"backend", a.backend}, {"nx", sys.domain.nx}, {"ny", sys.domain.ny}, {"grains", n},
                         {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
                         {"precision", name(c.fluid.precision)}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups},
                         {"fluid_alone_mlups", m_alone}, {"fluid_alone_mlups_runs", alone_mlups}, {"ratio_to_fluid_alone", m_ratio}};
+    if (device) j["device_name"] = dev.name;
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads, %ld steps x %d: median %.1f MLUPS (runs:",
-                sys.domain.nx, sys.domain.ny, n, name(c.fluid.precision), sys.coupled->substeps(), a.threads, a.steps, a.repeat, m);
+    std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads%s, %ld steps x %d: median %.1f MLUPS (runs:",
+                sys.domain.nx, sys.domain.ny, n, name(c.fluid.precision), sys.coupled->substeps(), a.threads,
+                device ? (", fluid on OpenCL device " + std::to_string(dev.index) + " (" + dev.name + ")").c_str() : "",
+                a.steps, a.repeat, m);
     for (double v : mlups) std::printf(" %.1f", v);
     std::printf(")\n  the fluid alone on a lattice of that size, after each: median %.1f MLUPS (runs:", m_alone);
     for (double v : alone_mlups) std::printf(" %.1f", v);
@@ -240,9 +250,9 @@ int bench_coupled(const BenchArgs& a) {
 }  // namespace
 
 int cmd_bench(const BenchArgs& a) {
-  if (a.backend != "cpu" && a.what != "lbm")
+  if (a.backend != "cpu" && a.what != "lbm" && a.what != "coupled")
     throw config_error("bench " + a.what + " --backend " + a.backend +
-                       ": allowed: cpu (on the OpenCL device so far: bench lbm, the periodic fluid)");
+                       ": allowed: cpu (--backend opencl: bench lbm and bench coupled, the parts with a fluid)");
   if (a.what == "lbm") return bench_lbm(a);
   if (a.what == "dem") return bench_dem(a);
   if (a.what == "coupled") return bench_coupled(a);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # runout devices: the OpenCL loader is opened at run time, never linked; PoCL (installed by
 # scripts/deps) lists a CPU device with doubles; a missing loader and a machine with no
-# platform are states, not errors (exit 0, saying why); bench lbm runs on the device.
+# platform are states, not errors (exit 0, saying why); bench lbm and bench coupled run on
+# the device.
 # usage: check_devices.sh RUNOUT PYTHON OUT_DIR
 set -euo pipefail
 runout=$1 python=$2 out=$3
@@ -58,11 +59,19 @@ set -e
 grep -q "no-such-device" "$out/nodev.err" || fail "an unknown device: $(cat "$out/nodev.err")"
 echo "devices: bench lbm on the device, an unknown device refused"
 
-# a case with boundaries the device does not do yet: exit 2 naming fluid.backend
+# bench coupled with the fluid on the device: its JSON names both; bench dem has no fluid to
+# put there: exit 2
+"$runout" -q bench coupled --backend opencl --size 300x150 --grains 100 --steps 4 --repeat 1 --float --json \
+  > "$out/coupled.json" || fail "bench coupled --backend opencl: exit $?"
+"$python" -c "
+import json
+j = json.load(open('$out/coupled.json'))
+assert j['backend'] == 'opencl' and j['device_name'] and j['mlups'] > 0 and j['ratio_to_fluid_alone'] > 0, j
+"
 set +e
-"$runout" -q validate cylinder --set fluid.backend=opencl --out "$out/cylinder" 2> "$out/cylinder.err"
+"$runout" -q bench dem --backend opencl --steps 2 --repeat 1 2> "$out/dem.err"
 rc=$?
 set -e
-[ $rc -eq 2 ] || fail "cylinder on the device: exit $rc, expected 2"
-grep -q 'fluid.backend' "$out/cylinder.err" || fail "cylinder on the device: $(cat "$out/cylinder.err")"
-echo "devices: the cylinder (an open outlet) on the device is refused, naming fluid.backend"
+[ $rc -eq 2 ] || fail "bench dem --backend opencl: exit $rc, expected 2"
+grep -q -- '--backend' "$out/dem.err" || fail "bench dem --backend opencl: $(cat "$out/dem.err")"
+echo "devices: bench coupled on the device; bench dem refused"
