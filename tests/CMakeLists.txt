@@ -22,10 +22,10 @@ gtest_discover_tests(opencl_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_T
 # the device check scripts/gpu-check runs on a GPU machine (links only the solver and OpenCL
 # modules, so it travels with libstdc++ and libgomp alone); here on PoCL, small
 add_executable(gpu_check opencl/gpu_check.cpp)
-target_link_libraries(gpu_check PRIVATE runout_opencl runout_lbm nlohmann_json::nlohmann_json)
-runout_include_view(gpu_check gpu_check core lbm opencl)
+target_link_libraries(gpu_check PRIVATE runout_scenario nlohmann_json::nlohmann_json)
+runout_include_view(gpu_check gpu_check core lbm dem coupling setup analysis snapshot opencl scenario)
 add_test(NAME opencl_gpu_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/gpu-check --build ${CMAKE_BINARY_DIR}
-                                       --out ${CMAKE_CURRENT_BINARY_DIR}/gpu_check_out --size 96 64 --steps 20)
+                                       --out ${CMAKE_CURRENT_BINARY_DIR}/gpu_check_out --quick)
 set_tests_properties(opencl_gpu_check PROPERTIES LABELS unit TIMEOUT 300)
 
 # HDF5 files, checkpoints and resume (src/io with the scenarios)

@@ -1,32 +1,57 @@
 // The device check of the OpenCL backend, run by scripts/gpu-check on a machine with a GPU
-// (and here on PoCL): the devices, the equivalence of the device's fluid with the CPU solver
-// (bit for bit, double and float) and their speed side by side, as one JSON object.
-// usage: gpu_check [DEVICE] [NX NY STEPS]   (DEVICE: index or part of a name; default: the
-// first GPU, else device 0)
+// (and, with small sizes, here on PoCL): one JSON object with
+//  - the devices;
+//  - equivalence with the CPU solver: a periodic shear wave and the collapse's box with moving,
+//    turning, overlapping discs, double and float, population by population (bit for bit),
+//    the discs' forces to a tolerance; with --big, a lattice of more than 2^31 values against
+//    the CPU on a narrow one (the wave does not vary along x, so every row must match);
+//  - speed: the fluid alone (--size, and the largest paper lattice with --paper-lattice),
+//    the CPU solver beside it;
+//  - coupled: a collapse config on the device for --case-tau-c tau_c (--case), a few steps of
+//    another (--largest), and from that rate the study's submerged cases estimated (--study).
+// usage: gpu_check [--device D] [--size NX NY] [--steps N] [--paper-lattice NX NY] [--big NX NY]
+//                  [--case CONFIG] [--case-tau-c T] [--largest CONFIG] [--largest-steps N]
+//                  [--study DIR]
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "core/config.hpp"
+#include "core/constants.hpp"
 #include "core/error.hpp"
+#include "dem/dem.hpp"
 #include "lbm/fluid.hpp"
 #include "lbm/lattice.hpp"
 #include "opencl/fluid_backend.hpp"
+#include "opencl/device.hpp"
 #include "opencl/runtime.hpp"
+#include "scenario/submerged.hpp"
+#include "setup/column.hpp"
+#include "cases.hpp"
 
 using namespace runout;
 using json = nlohmann::json;
+namespace cases = opencl::cases;
 
 namespace {
 
-// the CPU solver (device empty) or the device's fluid, periodic, from the same shear wave
-std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, bool single, const std::string& device, int threads = 1) {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// the CPU solver (device empty) or the device's fluid, periodic, from the same shear wave;
+// `along_x`: a wave that varies along x too
+std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, bool single, const std::string& device, int threads = 1,
+                                       bool along_x = true) {
   lbm::FluidParams p;
   p.tau = 0.6;
   p.single_precision = single;
@@ -35,41 +60,66 @@ std::unique_ptr<lbm::Fluid> shear_wave(int nx, int ny, bool single, const std::s
   auto f = device.empty() ? lbm::make_fluid(std::move(geo), p) : opencl::make_device_fluid(std::move(geo), p, device);
   const double k = 2.0 * std::numbers::pi / ny, q = 2.0 * std::numbers::pi / nx;
   f->init_equilibrium([&](int x, int y, double& rho, double& ux, double& uy) {
-    rho = 1.0 + 0.01 * std::cos(q * x) * std::sin(k * y);
+    rho = 1.0 + 0.01 * std::sin(k * y) * (along_x ? std::cos(q * x) : 1.0);
     ux = 0.05 * std::sin(k * y);
-    uy = 0.02 * std::cos(q * x);
+    uy = along_x ? 0.02 * std::cos(q * x) : 0.0;
   });
   return f;
 }
 
 // the device's fluid against the CPU solver's after 50 steps on 61 x 47, population by population
-json equivalence(const std::string& device, bool single) {
+json shear_equivalence(const std::string& device, bool single) {
   const int nx = 61, ny = 47;
-  const long steps = 50;
   auto cpu = shear_wave(nx, ny, single, ""), dev = shear_wave(nx, ny, single, device);
-  cpu->step(steps);
+  cpu->step(50);
+  dev->step(50);
+  const auto d = cases::compare(*cpu, *dev, 0.0);
+  return {{"case", "shear wave, periodic"}, {"lattice", "61x47"}, {"steps", 50}, {"precision", single ? "float" : "double"},
+          {"populations_differing", d.populations}, {"largest_difference", d.largest}, {"pass", d.populations == 0}};
+}
+
+// the collapse's box with moving discs (tests/opencl/cases.hpp)
+json disc_equivalence(const std::string& device, bool single, bool fast) {
+  const auto p = cases::moving_discs(single, fast, device);
+  const auto d = cases::compare(*p.cpu, *p.dev, 0.0);
+  const bool forces_ok = d.force_largest <= cases::force_tolerance(single) * d.force_scale;
+  return {{"case", fast ? "moving discs, fast" : "moving discs"}, {"lattice", "61x47"},
+          {"precision", single ? "float" : "double"}, {"nodes_covered_differently", d.types},
+          {"populations_differing", d.populations}, {"largest_difference", d.largest},
+          {"force_largest_difference", d.force_largest}, {"force_largest", d.force_scale},
+          {"force_tolerance", cases::force_tolerance(single)},
+          {"pass", d.types == 0 && d.populations == 0 && forces_ok && d.force_scale > 0}};
+}
+
+// A lattice of more than 2^31 populations: the wave varies along y only, so every column of
+// the device's lattice must equal the CPU's on a 16-wide one, bit for bit (the rows at the
+// top, where the populations' indices are largest, included).
+json big_lattice(const std::string& device, int nx, int ny) {
+  const long steps = 20;
+  auto dev = shear_wave(nx, ny, true, device, 1, false);
+  auto cpu = shear_wave(16, ny, true, "", omp_get_max_threads(), false);
+  const auto t0 = std::chrono::steady_clock::now();
   dev->step(steps);
-  long differ = 0;
-  double worst = 0, a[9], b[9];
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) {
-      cpu->distributions(x, y, a);
+  cpu->step(steps);
+  long differ = 0, checked = 0;
+  double a[9], b[9];
+  for (const int y : {0, 1, ny / 2, ny - 2, ny - 1})
+    for (const int x : {0, nx / 3, nx - 1}) {
+      cpu->distributions(x % 16, y, a);
       dev->distributions(x, y, b);
-      for (int i = 0; i < 9; ++i)
-        if (a[i] != b[i]) {
-          ++differ;
-          worst = std::max(worst, std::fabs(a[i] - b[i]));
-        }
+      for (int i = 0; i < 9; ++i) differ += a[i] != b[i];
+      ++checked;
     }
-  return {{"lattice", "61x47"}, {"steps", steps}, {"precision", single ? "float" : "double"},
-          {"populations_differing", differ}, {"largest_difference", worst}, {"pass", differ == 0}};
+  return {{"lattice", std::to_string(nx) + "x" + std::to_string(ny)}, {"precision", "float"},
+          {"values", 9.0 * double(nx) * ny}, {"steps", steps}, {"nodes_checked", checked},
+          {"populations_differing", differ}, {"seconds", seconds_since(t0)}, {"pass", differ == 0}};
 }
 
 template <class Step>
 double mlups(double cells, long steps, Step&& step) {
   const auto t0 = std::chrono::steady_clock::now();
   step(steps);
-  return cells * double(steps) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 1e6;
+  return cells * double(steps) / seconds_since(t0) / 1e6;
 }
 
 // median of three timings of `steps` steps after four to warm up
@@ -85,51 +135,162 @@ json speed(lbm::Fluid& f, long steps, const char* precision) {
           {"bandwidth_gbs", runs[1] * 1e6 * bytes / 1e9}};
 }
 
+// a collapse config with its fluid on the device, in float, on every host thread
+Config device_config(const std::string& path, const std::string& device) {
+  Config c = load_config(path, {"fluid.enabled=true"});
+  c.fluid.backend = Backend::opencl;
+  c.fluid.device = device;
+  c.fluid.precision = Precision::f32;
+  c.run.threads = omp_get_max_threads();
+  return c;
+}
+
+// The collapse of `path` from its deposit (cached in cache/ where carried, else made here),
+// gate open, for `tau_c` tau_c or `steps` coupled steps: the coupled rate
+json coupled(const std::string& path, const std::string& device, double tau_c, long steps) {
+  const Config c = device_config(path, device);
+  scenario::check_collapse_config(c);
+  const auto t0 = std::chrono::steady_clock::now();
+  const setup::Deposit d = setup::deposit_column(c);
+  const double deposit_s = seconds_since(t0);
+  scenario::SubmergedSystem sys(c, d);
+  dem::set_wall_active(sys.model, sys.grains, "gate", false);
+  const scenario::Plan plan = scenario::plan_collapse(c);
+  if (tau_c > 0) steps = std::max(1L, long(std::ceil(tau_c * plan.tau_c_si / sys.domain.units.dt)));
+  const double cells = double(sys.domain.nx) * sys.domain.ny;
+  sys.coupled->step(4);  // warm up
+  const auto t1 = std::chrono::steady_clock::now();
+  sys.coupled->step(steps);
+  const double wall = seconds_since(t1);
+  return {{"config", path}, {"lattice", std::to_string(sys.domain.nx) + "x" + std::to_string(sys.domain.ny)},
+          {"grains", sys.grains.x.size()}, {"substeps", sys.coupled->substeps()}, {"steps", steps},
+          {"tau_c", double(steps) * sys.domain.units.dt / plan.tau_c_si}, {"seconds", wall},
+          {"mlups", cells * double(steps) / wall / 1e6}, {"deposit_seconds", deposit_s},
+          {"host_threads", c.run.threads}, {"finite", sys.fluid->finite()}};
+}
+
+// the study's submerged cases (configs/paper/submerged_*.toml) at the coupled rate `mlups`:
+// their lattice updates to t_end over that rate (an estimate: a case that comes to rest
+// earlier takes less; a smaller lattice with fewer grains runs at about the same rate)
+json study(const std::string& dir, double rate) {
+  double updates = 0, longest = 0;
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("submerged_", 0) != 0 || e.path().extension() != ".toml") continue;
+    const scenario::Plan p = scenario::plan_collapse(load_config(e.path().string()));
+    const double u = double(p.nx) * p.ny * p.fluid_steps;
+    updates += u;
+    longest = std::max(longest, u);
+    ++n;
+  }
+  return {{"cases", n}, {"lattice_updates", updates}, {"at_mlups", rate},
+          {"estimated_hours", updates / (rate * 1e6) / 3600}, {"longest_case_minutes", longest / (rate * 1e6) / 60}};
+}
+
+struct Args {
+  std::string device, case_config, largest, study_dir;
+  int nx = 2048, ny = 2048, paper_nx = 0, paper_ny = 0, big_nx = 0, big_ny = 0;
+  long steps = 200, largest_steps = 50;
+  double case_tau_c = 1.0;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string o = argv[i];
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw config_error("gpu_check: " + o + " needs a value");
+      return argv[++i];
+    };
+    if (o == "--device") a.device = next();
+    else if (o == "--size") a.nx = std::stoi(next()), a.ny = std::stoi(next());
+    else if (o == "--steps") a.steps = std::stol(next());
+    else if (o == "--paper-lattice") a.paper_nx = std::stoi(next()), a.paper_ny = std::stoi(next());
+    else if (o == "--big") a.big_nx = std::stoi(next()), a.big_ny = std::stoi(next());
+    else if (o == "--case") a.case_config = next();
+    else if (o == "--case-tau-c") a.case_tau_c = std::stod(next());
+    else if (o == "--largest") a.largest = next();
+    else if (o == "--largest-steps") a.largest_steps = std::stol(next());
+    else if (o == "--study") a.study_dir = next();
+    else throw config_error("gpu_check: unknown option '" + o + "' (see the head of tests/opencl/gpu_check.cpp)");
+  }
+  return a;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   json out;
-  const opencl::Inventory inv = opencl::inventory();
-  out["library"] = inv.library;
-  out["loaded"] = inv.loaded;
-  out["why"] = inv.why;
-  json devs = json::array();
-  for (const auto& d : inv.devices)
-    devs.push_back({{"index", d.index}, {"name", d.name}, {"vendor", d.vendor}, {"type", d.type},
-                    {"platform", d.platform_name}, {"version", d.version}, {"driver", d.driver},
-                    {"global_memory_bytes", d.global_memory_bytes}, {"doubles", d.doubles}});
-  out["devices"] = devs;
-  std::string which = argc > 1 ? argv[1] : "";
-  if (which.empty()) {
-    which = "0";
-    for (const auto& d : inv.devices)
-      if (d.type == "gpu") {
-        which = std::to_string(d.index);
-        break;
-      }
-  }
-  const int nx = argc > 3 ? std::atoi(argv[2]) : 2048, ny = argc > 3 ? std::atoi(argv[3]) : 2048;
-  const long steps = argc > 4 ? std::atol(argv[4]) : 200;
   int rc = 0;
   try {
-    opencl::Device dev;
-    opencl::make_device_fluid(lbm::Geometry(8, 8, true, true), lbm::FluidParams{}, which, &dev);
+    const Args a = parse(argc, argv);
+    const opencl::Inventory inv = opencl::inventory();
+    out["library"] = inv.library;
+    out["loaded"] = inv.loaded;
+    out["why"] = inv.why;
+    json devs = json::array();
+    for (const auto& d : inv.devices)
+      devs.push_back({{"index", d.index}, {"name", d.name}, {"vendor", d.vendor}, {"type", d.type},
+                      {"platform", d.platform_name}, {"version", d.version}, {"driver", d.driver},
+                      {"global_memory_bytes", d.global_memory_bytes}, {"doubles", d.doubles}});
+    out["devices"] = devs;
+    std::string which = a.device;
+    if (which.empty()) {
+      which = "0";
+      for (const auto& d : inv.devices)
+        if (d.type == "gpu") {
+          which = std::to_string(d.index);
+          break;
+        }
+    }
+    const opencl::Device dev = opencl::find_device(which);
     out["device"] = dev.name;
-    out["equivalence"] = json::array();
-    for (bool single : {false, true}) {
-      if (!single && !dev.doubles) continue;
-      out["equivalence"].push_back(equivalence(which, single));
-      if (!out["equivalence"].back()["pass"].get<bool>()) rc = 1;
-    }
-    out["speed"] = json::array();
-    for (bool single : {true, false}) {
-      if (!single && !dev.doubles) continue;
-      auto f = shear_wave(nx, ny, single, which);
-      out["speed"].push_back(speed(*f, steps, single ? "float" : "double"));
-    }
-    // the CPU solver beside it, float, on this machine's threads
-    auto cpu = shear_wave(nx, ny, true, "", omp_get_max_threads());
-    out["cpu_float"] = speed(*cpu, std::max(1L, steps / 10), "float");
+    const auto part = [&](const char* name, auto&& fn) {  // one part; its failure is recorded, the rest go on
+      try {
+        fn();
+      } catch (const std::exception& e) {
+        out["errors"][name] = e.what();
+        rc = 1;
+      }
+    };
+    part("equivalence", [&] {
+      out["equivalence"] = json::array();
+      for (const bool single : {false, true}) {
+        if (!single && !dev.doubles) continue;
+        out["equivalence"].push_back(shear_equivalence(which, single));
+        if (!dev.doubles) continue;  // (the discs need doubles)
+        for (const bool fast : {false, true}) out["equivalence"].push_back(disc_equivalence(which, single, fast));
+      }
+      for (const auto& e : out["equivalence"])
+        if (!e["pass"].get<bool>()) rc = 1;
+    });
+    if (a.big_nx > 0)
+      part("big", [&] {
+        out["big"] = big_lattice(which, a.big_nx, a.big_ny);
+        if (!out["big"]["pass"].get<bool>()) rc = 1;
+      });
+    part("speed", [&] {
+      out["speed"] = json::array();
+      for (const bool single : {true, false}) {
+        if (!single && !dev.doubles) continue;
+        auto f = shear_wave(a.nx, a.ny, single, which);
+        out["speed"].push_back(speed(*f, a.steps, single ? "float" : "double"));
+      }
+      if (a.paper_nx > 0) {
+        auto f = shear_wave(a.paper_nx, a.paper_ny, true, which);
+        out["speed"].push_back(speed(*f, a.steps, "float"));
+      }
+      // the CPU solver beside it, float, on this machine's threads
+      auto cpu = shear_wave(a.nx, a.ny, true, "", omp_get_max_threads());
+      out["cpu_float"] = speed(*cpu, std::max(1L, a.steps / 10), "float");
+    });
+    if (!a.case_config.empty()) part("coupled_case", [&] { out["coupled_case"] = coupled(a.case_config, which, a.case_tau_c, 0); });
+    if (!a.largest.empty())
+      part("coupled_largest", [&] {
+        out["coupled_largest"] = coupled(a.largest, which, 0, a.largest_steps);
+        if (!a.study_dir.empty()) out["study"] = study(a.study_dir, out["coupled_largest"]["mlups"].get<double>());
+      });
   } catch (const Error& e) {
     out["error"] = e.what();
     rc = 2;
