@@ -346,8 +346,8 @@ void describe(Config& c, V& v) {
           0.0, 1.0, false, false));
   v("fluid.precision", c.fluid.precision, one_of("storage of the distributions", c.fluid.precision));
   v("fluid.backend", c.fluid.backend,
-    one_of("where the fluid runs: the CPU solver, or an OpenCL device (so far TRT with walls at rest, moving and free-slip, "
-           "periodic sides and a body force: the poiseuille, taylor-green and cavity cases)", c.fluid.backend));
+    one_of("where the fluid runs: the CPU solver, or an OpenCL device (the grains stay on the host; "
+           "everything but fluid.coupling = \"psm\"; docs/opencl.md)", c.fluid.backend));
   v("fluid.device", c.fluid.device,
     KeySpec{"", "with fluid.backend = \"opencl\": a device index or part of its name (runout devices)", std::nullopt,
             std::nullopt, false, false, {}});

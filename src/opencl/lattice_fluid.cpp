@@ -182,13 +182,15 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
     if (t > 5)
       throw config_error("OpenCL fluid: node type " + std::to_string(int(t)) +
                          "; allowed on the device: 0 fluid, 1 wall at rest, 2 moving wall, 3 and 4 free slip, 5 open");
-  std::vector<double> wall_u = lattice.wall_u;
-  if (wall_u.empty()) wall_u.assign(2 * padded, 0.0);
-  if (wall_u.size() != 2 * padded) throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");
+  const std::vector<double>& wall_u = lattice.wall_u;
+  if (!wall_u.empty() && wall_u.size() != 2 * padded)
+    throw config_error("OpenCL fluid: the wall velocities must cover 2 (nx + 2) (ny + 2) values");
   if (!(p.tau > 0.5)) throw config_error("OpenCL fluid: tau must be > 1/2");
   Impl& m = *impl_;
   m.moving = std::find(types.begin(), types.end(), std::uint8_t(2)) != types.end();
   m.pressure = std::find(types.begin(), types.end(), std::uint8_t(5)) != types.end();
+  if ((m.moving || m.pressure) && wall_u.empty())
+    throw config_error("OpenCL fluid: moving walls and open boundaries need their values (LatticeSpec::wall_u)");
   if ((m.moving || m.pressure) && !ctx.device().doubles)
     throw config_error("OpenCL device " + ctx.device().name +
                        " has no doubles, which the moving walls' and open boundaries' rules need");
@@ -218,7 +220,8 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   if (p.smagorinsky > 0) m.options += " -DLES";
   m.build_step();
   m.types = m.buffer(types.size(), types.data());
-  m.wall_u = m.buffer(wall_u.size() * sizeof(double), wall_u.data());
+  // (16 bytes a node, read only by the moving walls' and open boundaries' rules)
+  m.wall_u = m.moving || m.pressure ? m.buffer(wall_u.size() * sizeof(double), wall_u.data()) : m.buffer(8);
   const std::vector<cl_int> none(padded, -1);
   m.owner = m.buffer(none.size() * sizeof(cl_int), none.data());
   m.params = m.buffer(kParams * m.real());
