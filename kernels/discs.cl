@@ -302,3 +302,19 @@ __kernel void fill_covered(__global REAL* f, __global const int* owner, const RE
   const long N = (long)nx * ny, i = x + (long)nx * y;
   for (int k = 0; k < 9; ++k) f[k * N + i] = value;
 }
+
+// the running average of the density deviation (lbm::Fluid::average_density): at each fluid
+// node, rho - 1 of the populations as the next step reads them (the pending correction
+// P[9 + k] added), in double, blended into the float average; a node's first sample starts it
+__kernel void density_average(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                              __global float* avg, const double weight, __constant const REAL* P, const int nx,
+                              const int ny) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= nx || y >= ny || !fluid_at(x, y, nx, ny, types, owner)) return;
+  const long N = (long)nx * ny, i = x + (long)nx * y;
+  double g[9];
+  for (int k = 0; k < 9; ++k) g[k] = (double)(f[k * N + i] + P[9 + k]);
+  const double d = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
+  const float a = avg[i];
+  avg[i] = isnan(a) ? (float)d : (float)((double)a + weight * (d - (double)a));
+}

@@ -43,8 +43,39 @@ class FluidT final : public Fluid {
       if (s_.steps % kResetCovered == 0) reset_covered();
       if (s_.hold_every > 0 && s_.steps % s_.hold_every == 0) correct_mass();
       if (!sponge_nodes_.empty()) sponge();
+      if (avg_every_ > 0 && s_.steps % avg_every_ == 0) update_average();
     }
   }
+
+  void average_density(int every, double weight) override {
+    avg_every_ = weight > 0 ? std::max(1, every) : 0;
+    avg_weight_ = weight;
+    if (avg_.empty()) avg_.assign(std::size_t(s_.geo.nx()) * std::size_t(s_.geo.ny()), std::nanf(""));
+  }
+  std::vector<float> density_average() const override {
+    if (!avg_.empty()) return avg_;
+    return std::vector<float>(std::size_t(s_.geo.nx()) * std::size_t(s_.geo.ny()), std::nanf(""));
+  }
+  // the running average's update (average_density): rho - 1 of the populations as the next
+  // sweep reads them, in double, blended into the float average
+  void update_average() {
+    const int nx = s_.geo.nx(), ny = s_.geo.ny();
+    const double wgt = avg_weight_;
+#pragma omp parallel for schedule(static) num_threads(s_.p.threads)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const auto i = s_.geo.index(x, y);
+        if (!s_.geo.is_fluid(i)) continue;
+        double g[Q];
+        for (int k = 0; k < Q; ++k) g[k] = double(s_.corrected(k, i));
+        const double d = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
+        float& a = avg_[std::size_t(x) + std::size_t(nx) * std::size_t(y)];
+        a = std::isnan(a) ? float(d) : float(double(a) + wgt * (d - double(a)));
+      }
+  }
+  std::vector<float> avg_;  // the running average of rho - 1 (average_density), nx * ny
+  int avg_every_ = 0;
+  double avg_weight_ = 0;
 
   void set_sponge(const std::function<double(int, int)>& sigma) override {
     sponge_nodes_.clear();
@@ -229,6 +260,10 @@ class FluidT final : public Fluid {
     a.put(pre + "mass_pending", std::vector<double>(s_.add.begin(), s_.add.end()));  // the next sweep adds it
     a.put(pre + "force", std::vector<double>{s_.p.force_x, s_.p.force_y});
     a.put_int(pre + "precision_bytes", std::int64_t(sizeof(T)));
+    if (avg_every_ > 0) {
+      a.put(pre + "density_average", avg_);
+      a.put(pre + "density_average_rate", std::vector<double>{double(avg_every_), avg_weight_});
+    }
   }
 
   void load(const Archive& a, const std::string& pre) override {
@@ -255,6 +290,12 @@ class FluidT final : public Fluid {
     const auto force = a.get<double>(pre + "force", 2);
     set_force(force[0], force[1]);
     discs_.load(a, pre);
+    if (a.has(pre + "density_average")) {
+      avg_ = a.get<float>(pre + "density_average", std::size_t(s_.geo.nx()) * std::size_t(s_.geo.ny()));
+      const auto rate = a.get<double>(pre + "density_average_rate", 2);
+      avg_every_ = int(rate[0]);
+      avg_weight_ = rate[1];
+    }
   }
 
   // The nodes a disc covers are swept with the fluid (one run per row through a packed

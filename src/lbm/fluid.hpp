@@ -104,6 +104,14 @@ class Fluid {
   // does not conserve mass (do not also hold_mass). sigma is clipped to [0, 1]; an empty
   // function removes the layer.
   virtual void set_sponge(const std::function<double(int x, int y)>& sigma) = 0;
+  // A running time average of the density deviation rho - 1, kept by the solver (the
+  // excess pore pressure is c_s^2 times it; the instantaneous one rides on the sound waves of
+  // a fluid far more compressible than water): every `every` steps, at each fluid node,
+  // avg += weight (rho - 1 - avg), an exponential average over about every / weight steps;
+  // a node's first sample starts it, a covered node keeps its average. weight 0 stops it.
+  virtual void average_density(int every, double weight) = 0;
+  // that average, nx * ny row-major from the bottom row (NaN where no sample was taken)
+  virtual std::vector<float> density_average() const = 0;
   // mass added by hold_mass so far (its sign and size are the drift it removed)
   virtual double mass_corrected() const = 0;
   // 64-bit FNV-1a hash of the distributions of the fluid nodes (equal states, equal hashes)

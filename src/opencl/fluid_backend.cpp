@@ -69,17 +69,23 @@ class DeviceFluid final : public lbm::Fluid {
   }
 
   void step(long n) override {
-    if (hold_every_ == 0 && !sponge_) {
+    if (hold_every_ == 0 && !sponge_ && avg_every_ == 0) {
       fluid_->step(n);
     } else {
       for (long s = 0; s < n; ++s) {
         fluid_->step(1);
         if (hold_every_ > 0 && fluid_->steps() % hold_every_ == 0) correct_mass();
         if (sponge_) fluid_->sponge();
+        if (avg_every_ > 0 && fluid_->steps() % avg_every_ == 0) fluid_->update_average(avg_weight_);
       }
     }
     cached_ = false;
   }
+  void average_density(int every, double weight) override {
+    avg_every_ = weight > 0 ? std::max(1, every) : 0;
+    avg_weight_ = weight;
+  }
+  std::vector<float> density_average() const override { return fluid_->density_average(); }
   long steps() const override { return fluid_->steps(); }
   const Device& device() const { return ctx_->device(); }
   const lbm::Geometry& geometry() const override {
@@ -233,6 +239,10 @@ class DeviceFluid final : public lbm::Fluid {
     a.put(pre + "mass_pending", fluid_->pending());
     a.put(pre + "force", std::vector<double>{p_.force_x, p_.force_y});
     a.put_int(pre + "precision_bytes", p_.single_precision ? 4 : 8);
+    if (avg_every_ > 0) {
+      a.put(pre + "density_average", fluid_->density_average());
+      a.put(pre + "density_average_rate", std::vector<double>{double(avg_every_), avg_weight_});
+    }
   }
 
   void load(const Archive& a, const std::string& pre) override {
@@ -266,6 +276,11 @@ class DeviceFluid final : public lbm::Fluid {
       throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
     fluid_->restore(owner, discs, forces);
     discs_ = discs;
+    if (a.has(pre + "density_average")) {
+      fluid_->set_average(a.get<float>(pre + "density_average", std::size_t(geo_.nx()) * std::size_t(geo_.ny())));
+      const auto rate = a.get<double>(pre + "density_average_rate", 2);
+      average_density(int(rate[0]), rate[1]);
+    }
     covered_stale_ = true;
     cached_ = false;
   }
@@ -333,6 +348,8 @@ class DeviceFluid final : public lbm::Fluid {
   std::vector<lbm::Disc> discs_;
   int hold_every_ = 0;
   double mass_target_ = 0, mass_corrected_ = 0;
+  int avg_every_ = 0;  // the running average of rho - 1 (average_density)
+  double avg_weight_ = 0;
   bool sponge_ = false;
   mutable bool covered_stale_ = false;
   mutable std::vector<double> g_;

@@ -27,12 +27,12 @@ struct LatticeFluid::Impl {
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, sponge = nullptr, fill = nullptr;
+            mass = nullptr, sponge = nullptr, fill = nullptr, average = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
-  cl_mem sponge_node = nullptr, sponge_sigma = nullptr;
+  cl_mem sponge_node = nullptr, sponge_sigma = nullptr, avg = nullptr;
   std::size_t disc_capacity = 0;
   int n_discs = 0, sponge_count = 0;
   int nx = 0, ny = 0, periodic = 0;
@@ -45,10 +45,10 @@ struct LatticeFluid::Impl {
 
   ~Impl() {
     if (!c) return;
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill, average})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
-                     count_col, sponge_node, sponge_sigma})
+                     count_col, sponge_node, sponge_sigma, avg})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -136,6 +136,7 @@ struct LatticeFluid::Impl {
     mass = kernel(*disc_program, "fluid_mass");
     sponge = kernel(*disc_program, "sponge");
     fill = kernel(*disc_program, "fill_covered");
+    average = kernel(*disc_program, "density_average");
     mass_col = buffer(sizeof(double) * std::size_t(nx));
     count_col = buffer(sizeof(cl_int) * std::size_t(nx));
   }
@@ -404,6 +405,28 @@ void LatticeFluid::sponge() {
          m.ny);
   m.launch_1d(m.sponge, std::size_t(m.sponge_count), "clEnqueueNDRangeKernel(sponge)");
   check(m.c->api->Finish(m.c->queue), "clFinish");
+}
+
+void LatticeFluid::update_average(double weight) {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  if (!m.avg) set_average(std::vector<float>(m.nodes(), std::nanf("")));
+  m.args(m.average, m.buf[steps_ & 1], m.types, m.owner, m.avg, weight, m.params, m.nx, m.ny);
+  m.launch_lattice(m.average, "clEnqueueNDRangeKernel(density_average)");
+}
+
+std::vector<float> LatticeFluid::density_average() const {
+  const Impl& m = *impl_;
+  std::vector<float> a(m.nodes(), std::nanf(""));
+  if (m.avg) m.read(m.avg, a.data(), a.size() * sizeof(float));
+  return a;
+}
+
+void LatticeFluid::set_average(const std::vector<float>& avg) {
+  Impl& m = *impl_;
+  if (avg.size() != m.nodes()) throw config_error("OpenCL fluid: set_average() needs nx ny values");
+  if (!m.avg) m.avg = m.buffer(avg.size() * sizeof(float), avg.data());
+  else m.write(m.avg, avg.data(), avg.size() * sizeof(float));
 }
 
 }  // namespace runout::opencl

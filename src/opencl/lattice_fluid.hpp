@@ -65,6 +65,11 @@ class LatticeFluid {
   // applied by sponge() on the populations as the next step reads them
   void set_sponge(const std::vector<std::int32_t>& nodes, const std::vector<double>& sigma);
   void sponge();
+  // the running average of rho - 1 (lbm::Fluid::average_density): one update with `weight`,
+  // and the average (nx * ny, NaN where no sample was taken); set_average restores one
+  void update_average(double weight);
+  std::vector<float> density_average() const;
+  void set_average(const std::vector<float>& avg);
 
  private:
   struct Impl;

@@ -149,3 +149,40 @@ TEST(OpenClDiscs, EitherBackendResumesTheOthersCheckpoint) {
       expect_same_fluid(*p.cpu, *cpu2, tol, "device -> cpu, " + what);
     }
 }
+
+TEST(OpenClDiscs, TheDensityAverageMatchesTheCpuBitForBitAndComesBackFromACheckpoint) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  for (const bool single : {false, true}) {
+    Pair p(61, 47, single);
+    p.cpu->average_density(4, 0.05);
+    p.dev->average_density(4, 0.05);
+    for (long s = 0; s < 60; ++s) {
+      p.set_discs(discs_at(12, s));
+      p.step();
+    }
+    const auto a = p.cpu->density_average(), b = p.dev->density_average();
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t differ = 0, sampled = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      sampled += !std::isnan(a[i]);
+      differ += !(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i])));
+    }
+    EXPECT_GT(sampled, a.size() / 2);
+    EXPECT_EQ(differ, 0u) << (single ? "float" : "double");
+    // the device's average into the CPU through a checkpoint, and on from there alike
+    Archive ar;
+    p.dev->save(ar, "fluid/");
+    auto cpu2 = lbm::make_fluid(cases::box(61, 47), cases::params(single));
+    cpu2->load(ar, "fluid/");
+    for (long s = 60; s < 72; ++s)
+      for (auto* f : {p.dev.get(), cpu2.get()}) {
+        f->set_discs(discs_at(12, s));
+        f->step(1);
+      }
+    const auto c = cpu2->density_average(), d = p.dev->density_average();
+    double worst = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (!std::isnan(c[i])) worst = std::max(worst, double(std::abs(c[i] - d[i])));
+    EXPECT_LE(worst, 1e-7) << (single ? "float" : "double") << ": after the checkpoint";
+  }
+}

@@ -404,3 +404,47 @@ TEST(Fluid, ASpongeLayerAbsorbsTheSoundOfAPulse) {
     EXPECT_LT(open, 0.05 * closed);
   }
 }
+
+// The solver's running average of rho - 1 (the pore pressure's) against one kept by hand
+// from the moments at the same steps: avg += w (rho - 1 - avg), started by the first sample.
+TEST(Fluid, TheDensityAverageIsTheRunningAverageOfTheDensity) {
+  for (const bool single : {false, true}) {
+    const int nx = 40, ny = 30;
+    FluidParams p;
+    p.tau = 0.55;
+    p.single_precision = single;
+    auto f = make_fluid(Geometry(nx, ny, true, false), p);
+    // a standing sound wave and a shear: the density swings, the average must follow slowly
+    f->init_equilibrium([&](int x, int y, double& rho, double& ux, double&) {
+      rho = 1.0 + 0.01 * std::cos(2 * std::numbers::pi * x / nx);
+      ux = 0.02 * std::sin(std::numbers::pi * y / ny);
+    });
+    const int every = 3;
+    const double w = 0.1;
+    f->average_density(every, w);
+    EXPECT_TRUE(std::isnan(f->density_average()[0])) << "no sample yet";
+    std::vector<double> hand(std::size_t(nx) * ny, std::nan(""));
+    Moments m;
+    double swing = 0;
+    for (int s = 1; s <= 90; ++s) {
+      f->step(1);
+      if (s % every) continue;
+      f->moments(m);
+      for (std::size_t i = 0; i < hand.size(); ++i) {
+        const double d = m.rho[i] - 1.0;
+        hand[i] = std::isnan(hand[i]) ? d : hand[i] + w * (d - hand[i]);
+        swing = std::max(swing, std::abs(d));
+      }
+    }
+    const auto avg = f->density_average();
+    ASSERT_EQ(avg.size(), hand.size());
+    double worst = 0, largest = 0;
+    for (std::size_t i = 0; i < hand.size(); ++i) {
+      worst = std::max(worst, std::abs(double(avg[i]) - hand[i]));
+      largest = std::max(largest, std::abs(hand[i]));
+    }
+    EXPECT_GT(largest, 1e-4);
+    EXPECT_LT(largest, 0.9 * swing) << "the average should not follow the wave's swing";
+    EXPECT_LE(worst, 1e-6 * largest) << (single ? "float" : "double");
+  }
+}
