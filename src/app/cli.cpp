@@ -58,8 +58,9 @@ int main_cli(int argc, char** argv) {
   auto* rd = app.add_subcommand("render", "draw frames and videos again from the snapshots a run saved in run.h5");
   rd->add_option("run", rend.run, "run directory or its run.h5")->required();
   rd->add_option("--out", rend.out, "output folder (default: <run dir>/render)");
-  rd->add_option("--field", rend.fields, "field to draw: vorticity, pressure, speed, solid (repeatable; default: the run's output.fields)")
-      ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid"}));
+  rd->add_option("--field", rend.fields,
+                 "field to draw: vorticity, pore_pressure, pressure, speed, solid (repeatable; default: the run's output.fields)")
+      ->check(CLI::IsMember({"vorticity", "pore_pressure", "pressure", "speed", "solid"}));
   rd->add_option("--range", rend.range, "colour range LO:HI of the field (default: automatic)");
   rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_option("--height", rend.height, "frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
@@ -104,7 +105,7 @@ int main_cli(int argc, char** argv) {
   b->add_option("--height", bench.height, "render: frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
   b->add_option("--save", bench.save, "render: write the last frame to this PNG file");
   b->add_option("--field", bench.field, "render: background field")
-      ->check(CLI::IsMember({"vorticity", "pressure", "speed", "solid", "none"}))
+      ->check(CLI::IsMember({"vorticity", "pore_pressure", "pressure", "speed", "solid", "none"}))
       ->capture_default_str();
   b->add_option("--backend", bench.backend, "lbm, coupled: the fluid on the CPU or on the OpenCL device")
       ->check(CLI::IsMember({"cpu", "opencl"}))

@@ -85,9 +85,9 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
 
 // field, colour range, layers
 void display_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
-  static const char* fields[] = {"vorticity", "pressure", "speed", "solid", "none"};
-  static const render::Field values[] = {render::Field::vorticity, render::Field::pressure, render::Field::speed,
-                                         render::Field::solid, render::Field::none};
+  static const char* fields[] = {"vorticity", "pore_pressure", "pressure", "speed", "solid", "none"};
+  static const render::Field values[] = {render::Field::vorticity, render::Field::pore_pressure, render::Field::pressure,
+                                         render::Field::speed, render::Field::solid, render::Field::none};
   int cur = int(std::find(std::begin(values), std::end(values), g.opt.field) - std::begin(values));
   if (ImGui::Combo("field", &cur, fields, IM_ARRAYSIZE(fields))) g.opt.field = values[cur];
   // a snapshot that carries fluid fields, for the automatic range

@@ -160,7 +160,9 @@ struct RunConfig {
 
 struct OutputConfig {
   double frame_every = 0.1;                                 // frame interval, tau_c
-  std::vector<std::string> fields = {"vorticity", "pressure"};  // rendered fields
+  std::vector<std::string> fields = {"vorticity", "pore_pressure"};  // rendered fields
+  double pore_pressure_window = 0.15;  // time constant of the averaged pore pressure, tau_c (0: none)
+  double pore_pressure_range = 0.3;    // its colour range +-, gamma_w H_i (0: the 99th percentile)
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
   bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
@@ -390,7 +392,13 @@ void describe(Config& c, V& v) {
 
   v("output.frame_every", c.output.frame_every, pos("tau_c", "frame interval"));
   v("output.fields", c.output.fields,
-    choice("rendered fields", {"vorticity", "pressure", "speed", "solid"}));
+    choice("rendered fields (pore_pressure: the excess pore pressure averaged in time; pressure: as it is, "
+           "sound waves and all)",
+           {"vorticity", "pore_pressure", "pressure", "speed", "solid"}));
+  v("output.pore_pressure_window", c.output.pore_pressure_window,
+    nonneg("tau_c", "the averaged pore pressure: time constant of its running average in the solver (0: none)"));
+  v("output.pore_pressure_range", c.output.pore_pressure_range,
+    nonneg("gamma_w H_i", "the averaged pore pressure's colour range, +- this (0: the 99th percentile of each frame)"));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
   v("output.h5", c.output.h5,

@@ -49,12 +49,14 @@ constexpr int kFieldGzip = 1;
 // (the fields a frame stores, their units; the speed is |u|, made again when read)
 const std::vector<std::pair<const char*, const char*>> kFields = {
     {"ux", "m/s"}, {"uy", "m/s"}, {"pressure", "1 (excess pore pressure / (gamma_w H_i))"},
+    {"pore_pressure", "1 (excess pore pressure / (gamma_w H_i), averaged in time)"},
     {"vorticity", "1/s"}, {"solid", "1"}};
 
 const std::vector<float>& field_of(const snapshot::FieldGrid& g, const std::string& n) {
   if (n == "ux") return g.ux;
   if (n == "uy") return g.uy;
   if (n == "pressure") return g.pressure;
+  if (n == "pore_pressure") return g.pore_pressure;
   if (n == "vorticity") return g.vorticity;
   if (n == "speed") return g.speed;
   return g.solid;
@@ -142,6 +144,7 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
   f_.set_attr(g, "initial_length", s.length_initial);
   f_.set_attr(g, "initial_height", s.height_initial);
   f_.set_attr(g, "slope_deg", s.slope_deg);
+  f_.set_attr(g, "pore_pressure_range", s.pore_pressure_range);
   f_.set_attr(g, "submerged", s.submerged ? 1.0 : 0.0);
   f_.set_attr(g, "title", s.title);
   f_.set_attr(g, "domain_x0", s.domain.x0);
@@ -253,6 +256,7 @@ snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
   s.length_initial = f.attr_double(g, "initial_length");
   s.height_initial = f.attr_double(g, "initial_height");
   s.slope_deg = f.attr_double(g, "slope_deg");
+  if (f.has_attr(g, "pore_pressure_range")) s.pore_pressure_range = f.attr_double(g, "pore_pressure_range");
   s.submerged = f.attr_double(g, "submerged") != 0.0;
   s.title = f.attr_text(g, "title");
   s.domain = {f.attr_double(g, "domain_x0"), f.attr_double(g, "domain_y0"), f.attr_double(g, "domain_x1"),

@@ -330,6 +330,7 @@ struct Renderer::Impl {
       }
   }
 
+  float text_width(float size, const std::string& t) const { return font->CalcTextSizeA(size, 1e9f, 0.0f, t.c_str()).x; }
   void text(ImDrawList& dl, float size, ImVec2 pos, ImU32 col, const std::string& t, float align_x = 0.0f) {
     if (align_x != 0.0f) pos.x -= align_x * font->CalcTextSizeA(size, 1e9f, 0.0f, t.c_str()).x;
     // a dark drop shadow keeps text readable over light field colours (one copy: every
@@ -346,14 +347,24 @@ struct Renderer::Impl {
     char b[256];
     // title and time, just above the domain
     const float ty = std::max(0.02f * h, l.plot_y0 - 0.12f * h);
-    text(dl, big, ImVec2(m, ty), white, s.title.empty() ? std::string("runout") : s.title);
-    std::snprintf(b, sizeof b, "t = %.3f s   t/tau_c = %.2f", s.t, s.t_tau);
-    text(dl, big, ImVec2(float(w) - m, ty), white, b, 1.0f);
+    const std::string title = s.title.empty() ? std::string("runout") : s.title;
+    std::snprintf(b, sizeof b, "t = %.3g s   t/tau_c = %.2f", s.t, s.t_tau);
+    const std::string clock = b;
+    // the clock beside the title when both fit on the line, else on the line below (the
+    // runout then one further down)
+    const float room = float(w) - 2.0f * m, gap = 2.0f * fs;
+    const bool one_line = text_width(big, title) + text_width(big, clock) + gap <= room;
+    // (a title too long for the line on its own is drawn smaller)
+    const float title_px = std::min(big, big * room / std::max(1.0f, text_width(big, title)));
+    text(dl, title_px, ImVec2(m, ty), white, title);
+    const float line2 = ty + 1.25f * big;
+    if (one_line) text(dl, big, ImVec2(float(w) - m, ty), white, clock, 1.0f);
+    else text(dl, fs, ImVec2(float(w) - m, line2), white, clock, 1.0f);
     std::snprintf(b, sizeof b, "slope %.1f deg, %s, step %ld", s.slope_deg, s.submerged ? "submerged" : "dry", s.step);
-    text(dl, fs, ImVec2(m, ty + 1.25f * big), rgba(200, 200, 200), b);
+    text(dl, fs, ImVec2(m, line2), rgba(200, 200, 200), b);
     if (s.length_initial > 0.0) {
-      std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3f", s.runout_normalized());
-      text(dl, fs, ImVec2(float(w) - m, ty + 1.25f * big), rgba(200, 200, 200), b, 1.0f);
+      std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g", s.runout_normalized());
+      text(dl, fs, ImVec2(float(w) - m, one_line ? line2 : line2 + 1.2f * fs), rgba(200, 200, 200), b, 1.0f);
     }
 
     // runout marker (solid, L_f) and initial length (dashed, L_i)
@@ -398,7 +409,10 @@ struct Renderer::Impl {
       }
       dl.AddRect(ImVec2(cx0 - 1, cy0 - 1), ImVec2(cx1 + 1, cy1 + 1), rgba(200, 200, 200));
       std::snprintf(b, sizeof b, "%s [%s]", st.label, st.unit);
-      text(dl, fs, ImVec2(0.5f * (cx0 + cx1), cy0 - 1.2f * fs), white, b, 0.5f);
+      // centred over the bar, but kept inside the frame
+      const float lw_px = text_width(fs, b), right = float(w) - 0.5f * m;
+      const float lx = std::min(0.5f * (cx0 + cx1) + 0.5f * lw_px, right) - lw_px;
+      text(dl, fs, ImVec2(std::max(0.5f * m, lx), cy0 - 1.2f * fs), white, b, 0.0f);
       const double mid = 0.5 * (double(range.lo) + double(range.hi));
       text(dl, fs, ImVec2(cx0, cy1 + 0.2f * fs), white, value_label(range.lo), 0.0f);
       text(dl, fs, ImVec2(0.5f * (cx0 + cx1), cy1 + 0.2f * fs), white, value_label(mid), 0.5f);

@@ -52,16 +52,18 @@ const Colormap& colormap(const std::string& name) {
 Field parse_field(const std::string& name) {
   if (name == "vorticity") return Field::vorticity;
   if (name == "pressure") return Field::pressure;
+  if (name == "pore_pressure") return Field::pore_pressure;
   if (name == "speed") return Field::speed;
   if (name == "solid") return Field::solid;
   if (name == "none") return Field::none;
-  throw config_error("field '" + name + "': allowed: vorticity, pressure, speed, solid, none");
+  throw config_error("field '" + name + "': allowed: vorticity, pore_pressure, pressure, speed, solid, none");
 }
 
 const char* field_name(Field f) {
   switch (f) {
     case Field::vorticity: return "vorticity";
     case Field::pressure: return "pressure";
+    case Field::pore_pressure: return "pore_pressure";
     case Field::speed: return "speed";
     case Field::solid: return "solid";
     case Field::none: break;
@@ -73,6 +75,7 @@ FieldStyle field_style(Field f) {
   switch (f) {
     case Field::vorticity: return {"rdbu", "vorticity", "1/s"};
     case Field::pressure: return {"viridis", "excess pore pressure", "p / (gamma_w H_i)"};
+    case Field::pore_pressure: return {"rdbu", "excess pore pressure, averaged", "p / (gamma_w H_i)"};
     case Field::speed: return {"viridis", "fluid speed", "m/s"};
     case Field::solid: return {"viridis", "solid fraction", "-"};
     case Field::none: break;
@@ -84,6 +87,7 @@ std::span<const float> field_values(const snapshot::Snapshot& s, Field f) {
   switch (f) {
     case Field::vorticity: return s.field.vorticity;
     case Field::pressure: return s.field.pressure;
+    case Field::pore_pressure: return s.field.pore_pressure;
     case Field::speed: return s.field.speed;
     case Field::solid: return s.field.solid;
     case Field::none: break;
@@ -106,6 +110,8 @@ float abs_quantile(std::span<const float> v, double q) {
 
 ValueRange auto_range(const snapshot::Snapshot& s, Field f) {
   if (f == Field::solid || f == Field::none) return {0.0f, 1.0f};
+  if (f == Field::pore_pressure && s.pore_pressure_range > 0)
+    return {-float(s.pore_pressure_range), float(s.pore_pressure_range)};
   float a = abs_quantile(field_values(s, f), 0.99);
   if (!(a > 0.0f)) a = 1.0f;
   if (f == Field::speed) return {0.0f, a};

@@ -5,6 +5,8 @@
 //                                                          white at zero)
 //   pressure   [-a, a], a = 99th percentile of |p|       viridis (zero is the middle colour);
 //              p is the excess pore pressure / (gamma_w H_i)
+//   pore_pressure  [-a, a], a = Snapshot::pore_pressure_range (output.pore_pressure_range,
+//              0.3 by default; 0: the 99th percentile)  rdbu (white at zero); p averaged in time
 //   speed      [0, s], s = 99th percentile of |u|         viridis
 //   solid      [0, 1]                                     viridis
 // Values outside the range take the end colours. A zero scale falls back to 1.
@@ -33,8 +35,8 @@ struct Colormap {
 // throws Error(usage) for another name
 const Colormap& colormap(const std::string& name);
 
-enum class Field { none, vorticity, pressure, speed, solid };
-// "vorticity", "pressure", "speed", "solid" or "none"; throws Error(usage) otherwise
+enum class Field { none, vorticity, pressure, pore_pressure, speed, solid };
+// "vorticity", "pressure", "pore_pressure", "speed", "solid" or "none"; throws Error(usage) otherwise
 Field parse_field(const std::string& name);
 const char* field_name(Field f);
 

@@ -27,6 +27,10 @@ void check_collapse_config(const Config& c) {
     opencl::find_device(c.fluid.device);  // before anything is written
   }
   if (c.fluid.enabled) fluid_domain(c, cs.length_si, cs.height_si);
+  if (c.fluid.enabled && c.output.pore_pressure_window == 0 &&
+      std::find(c.output.fields.begin(), c.output.fields.end(), "pore_pressure") != c.output.fields.end())
+    throw config_error("config key output.fields has \"pore_pressure\", which output.pore_pressure_window = 0 switches off; "
+                       "allowed: a window > 0 (tau_c), or \"pressure\" (the pore pressure as it is) in output.fields");
 }
 
 namespace {
@@ -107,8 +111,8 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
   const double L = dep.length_si;
 
   if (c.fluid.enabled) {
-    res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt(L) + " m, H_i = " + fmt(dep.height_si) +
-                        " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) + " s" +
+    res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt3(L) + " m, H_i = " + fmt3(dep.height_si) +
+                        " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt3(res.tau_c) + " s" +
                         (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
     if (progress) progress(res.notes.back());
     run_submerged(c, dep, res, progress, hooks);
@@ -117,9 +121,9 @@ CollapseResult run_collapse(const Config& c, const ProgressFn& progress, const R
 
   DryCollapse sys(c, dep, res);
   res.dt_si = sys.model().dt_si;
-  res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt(L) + " m, H_i = " + fmt(dep.height_si) +
-                      " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt(res.tau_c) +
-                      " s, DEM dt = " + fmt(res.dt_si) + " s (t_c / " + std::to_string(c.grains.steps_per_contact) +
+  res.notes.push_back(std::to_string(res.grains) + " grains, L_i = " + fmt3(L) + " m, H_i = " + fmt3(dep.height_si) +
+                      " m, packing " + fmt(std::round(dep.packing * 1e4) / 1e4) + ", tau_c = " + fmt3(res.tau_c) +
+                      " s, DEM dt = " + fmt3(res.dt_si) + " s (t_c / " + std::to_string(c.grains.steps_per_contact) +
                       ")" + (dep.from_cache ? ", deposit from " + dep.cache_file : ""));
   if (progress) progress(res.notes.back());
   drive_collapse(c, dep, sys, res, progress, hooks, "collapse");

@@ -115,6 +115,7 @@ std::shared_ptr<snapshot::Snapshot> Observer::snapshot_at(const dem::State& s, d
   snap->step = step;
   snap->slope_deg = c_.bed.slope_deg;
   snap->submerged = submerged_;
+  snap->pore_pressure_range = c_.output.pore_pressure_range;
   return snap;
 }
 

@@ -79,6 +79,13 @@ SubmergedSystem::SubmergedSystem(const Config& c, const setup::Deposit& dep)
   geo.set_side('N', lbm::Node::free_slip, lid);
   fluid = make_fluid(c, std::move(geo), fluid_params(c, c.fluid.tau));
   fluid->init_equilibrium([](int, int, double&, double&, double&) {});
+  // the averaged pore pressure: a running average of the density over
+  // output.pore_pressure_window, updated about 50 times a window
+  if (c.output.pore_pressure_window > 0) {
+    const double window_steps = c.output.pore_pressure_window * std::sqrt(dep.height_si / g_si) / fd.units.dt;
+    const int every = std::max(1, int(window_steps / 50));
+    fluid->average_density(every, std::min(1.0, every / window_steps));
+  }
   // absorbing layers under the lid and before the end wall: the relaxation grows as the
   // square of the depth into them (a gradual layer reflects less than an abrupt one)
   const int top = int(std::lround(c.fluid.sponge_top * dep.height_si / fd.units.dx));
@@ -130,9 +137,9 @@ Plan plan_collapse(const Config& c) {
 
 std::string collapse_plan(const Config& c) {
   const Plan p = plan_collapse(c);
-  std::string out = "column L_i = " + fmt(p.length_si) + " m, H_i = " + fmt(p.height_si) + " m, about " + fmt(p.grains) +
-                    " grains, tau_c = " + fmt(p.tau_c_si) + " s, t_end = " + fmt(p.t_end_tau_c) + " tau_c; tank " +
-                    fmt(p.domain_length_si) + " x " + fmt(p.domain_height_si) + " m";
+  std::string out = "column L_i = " + fmt3(p.length_si) + " m, H_i = " + fmt3(p.height_si) + " m, about " + fmt(p.grains) +
+                    " grains, tau_c = " + fmt3(p.tau_c_si) + " s, t_end = " + fmt(p.t_end_tau_c) + " tau_c; tank " +
+                    fmt3(p.domain_length_si) + " x " + fmt3(p.domain_height_si) + " m";
   if (c.fluid.enabled)
     out += "; fluid " + std::to_string(p.nx) + " x " + std::to_string(p.ny) + " nodes, " + fmt(p.fluid_steps) +
            " LBM steps, " + std::to_string(p.substeps) + " DEM substeps each, expected Mach " +
@@ -156,6 +163,9 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
   f.dx = f.dy = k * u.dx;
   const std::size_t n = f.nodes();
   for (auto* v : {&f.vorticity, &f.pressure, &f.speed, &f.solid, &f.ux, &f.uy}) v->assign(n, 0.0f);
+  const std::vector<float> avg =
+      c.output.pore_pressure_window > 0 ? sys.fluid->density_average() : std::vector<float>{};
+  if (!avg.empty()) f.pore_pressure.assign(n, 0.0f);
   const double vs = u.velocity_scale(), pnorm = u.pressure_scale() / (c.fluid.density * g_si * H);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto fluid = [&](int x, int y) { return geo.type(x, y) == lbm::Node::fluid; };
@@ -167,6 +177,7 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
       if (!fluid(x, y)) {
         f.solid[o] = 1.0f;
         f.vorticity[o] = f.pressure[o] = nan;
+        if (!avg.empty()) f.pore_pressure[o] = nan;
         continue;
       }
       const double ux = at(m.ux, x, y) * vs, uy = at(m.uy, x, y) * vs;
@@ -174,6 +185,7 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
       f.uy[o] = float(uy);
       f.speed[o] = float(std::hypot(ux, uy));
       f.pressure[o] = float((at(m.rho, x, y) - 1.0) * cs2 * pnorm);
+      if (!avg.empty()) f.pore_pressure[o] = float(double(avg[std::size_t(x) + std::size_t(nx) * y]) * cs2 * pnorm);
       // central differences, one-sided next to solids and the domain edge
       const int xm = x > 0 && fluid(x - 1, y) ? x - 1 : x, xp = x + 1 < nx && fluid(x + 1, y) ? x + 1 : x;
       const int ym = y > 0 && fluid(x, y - 1) ? y - 1 : y, yp = y + 1 < ny && fluid(x, y + 1) ? y + 1 : y;
@@ -364,10 +376,10 @@ void run_submerged(const Config& c, const setup::Deposit& dep, CollapseResult& r
   const FluidDomain& fd = sys.domain();
   res.dt_si = sys.model().dt_si;
   res.notes.push_back("fluid " + std::to_string(fd.nx) + " x " + std::to_string(fd.ny) + " nodes (" +
-                      fmt(fd.length_si) + " x " + fmt(fd.height_si) + " m), dx " + fmt(fd.units.dx) + " m, dt " +
-                      fmt(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + name(c.fluid.collision) + ", expected Mach " +
+                      fmt3(fd.length_si) + " x " + fmt3(fd.height_si) + " m), dx " + fmt3(fd.units.dx) + " m, dt " +
+                      fmt3(fd.units.dt) + " s, tau " + fmt(c.fluid.tau) + ", " + name(c.fluid.collision) + ", expected Mach " +
                       fmt(std::round(fd.units.mach * 1e3) / 1e3) + ", " + std::to_string(fd.substeps) +
-                      " DEM substeps of " + fmt(fd.dt_dem_si) + " s; " + std::to_string(sys.total()) + " LBM steps to t_end");
+                      " DEM substeps of " + fmt3(fd.dt_dem_si) + " s; " + std::to_string(sys.total()) + " LBM steps to t_end");
   if (progress) progress(res.notes.back());
   drive_collapse(c, dep, sys, res, progress, hooks, "submerged collapse");
 }

@@ -41,7 +41,7 @@ void check(const Snapshot& s) {
   if (f.nx < 0 || f.ny < 0) throw Error(Exit::check_failed, "snapshot: negative field grid size");
   if (f.nodes() > 0 && !(f.dx > 0.0 && f.dy > 0.0))
     throw Error(Exit::check_failed, "snapshot: field grid spacing must be positive");
-  for (const auto* v : {&f.vorticity, &f.pressure, &f.speed, &f.solid, &f.ux, &f.uy})
+  for (const auto* v : {&f.vorticity, &f.pressure, &f.pore_pressure, &f.speed, &f.solid, &f.ux, &f.uy})
     if (!v->empty() && v->size() != f.nodes())
       throw Error(Exit::check_failed, "snapshot: a field array does not have nx*ny entries");
   if (!(s.domain.width() > 0.0 && s.domain.height() > 0.0))
@@ -129,7 +129,7 @@ Snapshot synthetic(const SyntheticSpec& spec) {
   f.x0 = 0.5 * f.dx;
   f.y0 = 0.5 * f.dy;
   const std::size_t nodes = f.nodes();
-  for (auto* v : {&f.vorticity, &f.pressure, &f.speed, &f.solid, &f.ux, &f.uy}) v->assign(nodes, 0.0f);
+  for (auto* v : {&f.vorticity, &f.pressure, &f.pore_pressure, &f.speed, &f.solid, &f.ux, &f.uy}) v->assign(nodes, 0.0f);
   const double sigma = 0.08 * spec.height;
   const double amp = 0.02 * sigma;  // m^2/s: peak |omega| = 4 A / sigma^2
   const struct { double x, y, a; } eddies[2] = {{0.70 * spec.width, 0.70 * spec.height, amp},
@@ -153,6 +153,7 @@ Snapshot synthetic(const SyntheticSpec& spec) {
       f.uy[k] = float(v);
       f.speed[k] = float(std::hypot(u, v));
       f.pressure[k] = float(0.4 * std::exp(-px * px - py * py) - 0.1 * std::exp(-((x - lf) * (x - lf)) / (0.01 * lf * lf)));
+      f.pore_pressure[k] = float(-0.2 * std::exp(-px * px - py * py));
       f.solid[k] = float(y < h ? 0.84 : 0.0);
     }
   return s;

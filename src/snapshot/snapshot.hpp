@@ -46,6 +46,7 @@ struct FieldGrid {
   double dy = 0.0;      // node spacing along y, m
   std::vector<float> vorticity;  // du_y/dx - du_x/dy, 1/s                       (nx ny)
   std::vector<float> pressure;   // excess pore pressure / (gamma_w H_i), dimensionless (nx ny)
+  std::vector<float> pore_pressure;  // the same averaged in time (output.pore_pressure_window) (nx ny)
   std::vector<float> speed;      // fluid speed |u|, m/s                         (nx ny)
   std::vector<float> solid;      // solid fraction in [0, 1]                     (nx ny)
   std::vector<float> ux;         // fluid velocity x, m/s (optional, for arrows)  (nx ny)
@@ -76,6 +77,7 @@ struct Snapshot {
   long step = 0;            // LBM step
   double slope_deg = 0.0;   // bed inclination, degrees
   bool submerged = false;   // fluid present
+  double pore_pressure_range = 0.3;  // the averaged pore pressure's colour range +-, gamma_w H_i (0: automatic)
   std::string title;        // one line naming the run
 
   // (L_f - L_i) / L_i, or 0 when L_i is unknown

@@ -14,7 +14,7 @@ assert s["fluid"] is True and s["grains"] > 100 and s["fluid_steps"] > 1000, s
 assert abs(s["fluid_mass_corrected"]) < 0.05, s
 print("summary ok:", s["grains"], "grains, runout", s["final_runout_normalized"])
 PY
-for f in vorticity pressure; do
+for f in vorticity pore_pressure; do
   n=$(ls "$out"/frames/${f}_*.png | wc -l)
   [ "$n" -ge 10 ] || { echo "only $n $f frames"; exit 1; }
   frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=codec_name,pix_fmt,nb_read_frames -of csv=p=0 "$out/$f.mp4")
