@@ -62,6 +62,8 @@ int main_cli(int argc, char** argv) {
                  "field to draw: vorticity, pore_pressure, pressure, speed, solid (repeatable; default: the run's output.fields)")
       ->check(CLI::IsMember({"vorticity", "pore_pressure", "pressure", "speed", "solid"}));
   rd->add_option("--range", rend.range, "colour range LO:HI of the field (default: automatic)");
+  rd->add_option("--view", rend.view, "world (gravity down, the bed tilted) or bed (the bed level); default: the run's output.view")
+      ->check(CLI::IsMember({"world", "bed"}));
   rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_option("--height", rend.height, "frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_flag("--video", rend.video, "write <field>.mp4 (needs the ffmpeg program); PNG frames only with --frames too");

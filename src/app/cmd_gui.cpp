@@ -121,6 +121,7 @@ class Window {
     g_.area_min_cm2 = std::max(0.5f, 0.25f * g_.edit.area_cm2);
     g_.area_max_cm2 = 4.0f * g_.edit.area_cm2;
     g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
+    g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
     start(g_.edit);
   }
 
@@ -221,7 +222,7 @@ class Window {
       return r ? std::pair(r->lo, r->hi) : std::pair(0.0f, -1.0f);
     };
     return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
-           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays;
+           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view;
   }
 
   Rect panel_rect(std::size_t k, int fw, int fh) const {

@@ -28,7 +28,10 @@ int cmd_render(const RenderArgs& a) {
   render::RecorderOptions ro;
   ro.fields.clear();
   std::vector<std::string> names = a.fields;
-  if (names.empty()) names = parse_config(file.read_text("/config"), in.string() + ":/config").output.fields;
+  const Config run_config = parse_config(file.read_text("/config"), in.string() + ":/config");
+  if (names.empty()) names = run_config.output.fields;
+  const bool bed = a.view.empty() ? run_config.output.view == View::bed : a.view == "bed";
+  ro.style.view = bed ? render::View::bed : render::View::world;
   for (const auto& f : names) ro.fields.push_back(render::parse_field(f));
   if (!a.range.empty()) {
     static const std::regex re(R"(\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*)");

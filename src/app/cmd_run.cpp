@@ -71,6 +71,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
     for (const auto& f : c.output.fields) ro.fields.push_back(render::parse_field(f));
     ro.width = c.output.width;
     ro.height = c.output.height;
+    ro.style.view = c.output.view == View::bed ? render::View::bed : render::View::world;
     ro.png = a.frames;
     ro.video = a.video;
     ro.first_index = frames0;

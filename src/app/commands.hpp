@@ -74,6 +74,7 @@ struct RenderArgs {
   std::string out;                  // empty: <run dir>/render
   std::vector<std::string> fields;  // empty: the run's output.fields
   std::string range;                // "LO:HI" colour range of the field (empty: automatic)
+  std::string view;                 // "world" or "bed" (empty: the run's output.view)
   int width = 1920;
   int height = 1080;
   bool video = false;               // <field>.mp4

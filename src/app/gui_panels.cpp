@@ -111,6 +111,8 @@ void display_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
   ImGui::Checkbox("arrows", &g.opt.arrows);
   ImGui::SameLine();
   ImGui::Checkbox("overlays", &g.opt.overlays);
+  bool world = g.opt.view == render::View::world;
+  if (ImGui::Checkbox("world view (bed tilted)", &world)) g.opt.view = world ? render::View::world : render::View::bed;
   bool by_speed = g.opt.grain_colour == render::GrainColour::speed;
   if (ImGui::Checkbox("grains coloured by speed (else by layer)", &by_speed))
     g.opt.grain_colour = by_speed ? render::GrainColour::speed : render::GrainColour::layer;

@@ -24,6 +24,7 @@ enum class CheckpointClock { wall, sim };           // "wall", "sim"
 enum class FroudeDensity { bulk, grain };           // "bulk", "grain"
 enum class Scenario { collapse, cavity, poiseuille, taylor_green, cylinder };
 enum class Backend { cpu, opencl };                 // "cpu", "opencl"
+enum class View { world, bed };                     // "world", "bed"
 
 template <class E>
 struct Names;
@@ -50,6 +51,10 @@ struct Names<FroudeDensity> {
 template <>
 struct Names<Backend> {
   static constexpr std::array<const char*, 2> words{"cpu", "opencl"};
+};
+template <>
+struct Names<View> {
+  static constexpr std::array<const char*, 2> words{"world", "bed"};
 };
 template <>
 struct Names<Scenario> {
@@ -163,6 +168,7 @@ struct OutputConfig {
   std::vector<std::string> fields = {"vorticity", "pore_pressure"};  // rendered fields
   double pore_pressure_window = 0.15;  // time constant of the averaged pore pressure, tau_c (0: none)
   double pore_pressure_range = 0.3;    // its colour range +-, gamma_w H_i (0: the 99th percentile)
+  View view = View::world;  // frames and the window: gravity down and the bed tilted, or the bed level
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
   bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
@@ -399,6 +405,10 @@ void describe(Config& c, V& v) {
     nonneg("tau_c", "the averaged pore pressure: time constant of its running average in the solver (0: none)"));
   v("output.pore_pressure_range", c.output.pore_pressure_range,
     nonneg("gamma_w H_i", "the averaged pore pressure's colour range, +- this (0: the 99th percentile of each frame)"));
+  v("output.view", c.output.view,
+    one_of("how frames and the window are drawn: in the world frame (gravity straight down, the bed tilted by "
+           "bed.slope_deg, as the paper's Figure 1) or in the bed's (the bed level, gravity tilted)",
+           c.output.view));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
   v("output.h5", c.output.h5,

@@ -68,6 +68,7 @@ namespace runout::render {
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                          \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                                          \
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                          \
+  X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                        \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                          \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                            \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                              \

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -18,24 +19,42 @@
 
 namespace runout::render {
 
-Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays) {
+Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays, double turn_deg) {
   // bands kept free for the overlays: title and time on top, scale bar and colorbar below
   const double top = overlays ? 0.13 * height : 0.0;
   const double bottom = overlays ? 0.17 * height : 0.0;
   const double side = overlays ? 0.03 * width : 0.0;
   const double aw = std::max(1.0, width - 2.0 * side), ah = std::max(1.0, height - top - bottom);
   Layout l;
-  l.s = std::min(aw / d.width(), ah / d.height());
-  const double pw = l.s * d.width(), ph = l.s * d.height();
+  if (turn_deg != 0.0) {
+    const double a = turn_deg * std::numbers::pi / 180.0;
+    l.c = std::cos(a);
+    l.sn = std::sin(a);
+  }
+  // the turned domain's bounding box, in metres of the world frame
+  double X0 = 1e300, X1 = -1e300, Y0 = 1e300, Y1 = -1e300;
+  for (const double x : {d.x0, d.x1})
+    for (const double y : {d.y0, d.y1}) {
+      const double X = l.c * x + l.sn * y, Y = -l.sn * x + l.c * y;
+      X0 = std::min(X0, X);
+      X1 = std::max(X1, X);
+      Y0 = std::min(Y0, Y);
+      Y1 = std::max(Y1, Y);
+    }
+  const double bw = std::max(1e-300, X1 - X0), bh = std::max(1e-300, Y1 - Y0);
+  l.s = std::min(aw / bw, ah / bh);
+  const double pw = l.s * bw, ph = l.s * bh;
   const double px0 = side + 0.5 * (aw - pw), py0 = top + 0.5 * (ah - ph);
-  l.ox = px0 - l.s * d.x0;
-  l.oy = py0 + ph + l.s * d.y0;
+  l.ox = px0 - l.s * X0;
+  l.oy = py0 + ph + l.s * Y0;
   l.plot_x0 = float(px0);
   l.plot_y0 = float(py0);
   l.plot_x1 = float(px0 + pw);
   l.plot_y1 = float(py0 + ph);
   return l;
 }
+
+double view_turn_deg(const snapshot::Snapshot& s, View view) { return view == View::world ? s.slope_deg : 0.0; }
 
 namespace {
 
@@ -228,10 +247,17 @@ struct Renderer::Impl {
     gl.Uniform2f(gl.GetUniformLocation(field_prog, "u_range"), range.lo, range.hi);
     gl.Uniform4f(gl.GetUniformLocation(field_prog, "u_nan_colour"), 60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
     gl.Uniform2f(gl.GetUniformLocation(field_prog, "u_screen"), float(w), float(h));
-    // node (i, j) at the centre of texel (i, j): the quad reaches half a spacing beyond
-    const auto tl = l.to_px(f.x0 - 0.5 * f.dx, f.y0 + (f.ny - 0.5) * f.dy);
-    const auto br = l.to_px(f.x0 + (f.nx - 0.5) * f.dx, f.y0 - 0.5 * f.dy);
-    gl.Uniform4f(gl.GetUniformLocation(field_prog, "u_rect"), float(tl[0]), float(tl[1]), float(br[0]), float(br[1]));
+    // node (i, j) at the centre of texel (i, j): the quad reaches half a spacing beyond;
+    // its corners bottom left, bottom right, top left, top right of the grid
+    const double xa = f.x0 - 0.5 * f.dx, xb = f.x0 + (f.nx - 0.5) * f.dx;
+    const double ya = f.y0 - 0.5 * f.dy, yb = f.y0 + (f.ny - 0.5) * f.dy;
+    float corners[8];
+    int k = 0;
+    for (const auto& p : {l.to_px(xa, ya), l.to_px(xb, ya), l.to_px(xa, yb), l.to_px(xb, yb)}) {
+      corners[k++] = float(p[0]);
+      corners[k++] = float(p[1]);
+    }
+    gl.Uniform2fv(gl.GetUniformLocation(field_prog, "u_corner"), 4, corners);
     gl.BindVertexArray(empty_vao);
     gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     gl.ActiveTexture(GL_TEXTURE0);
@@ -276,6 +302,7 @@ struct Renderer::Impl {
     gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(n * sizeof(GrainInstance)), instances.data(), GL_STREAM_DRAW);
     gl.UseProgram(disc_prog);
     gl.Uniform4f(gl.GetUniformLocation(disc_prog, "u_map"), float(l.ox), float(l.oy), float(l.s), opt.min_grain_px);
+    gl.Uniform2f(gl.GetUniformLocation(disc_prog, "u_turn"), float(l.c), float(l.sn));
     gl.Uniform2f(gl.GetUniformLocation(disc_prog, "u_screen"), float(w), float(h));
     gl.Enable(GL_BLEND);
     gl.BlendEquation(GL_FUNC_ADD);
@@ -316,9 +343,10 @@ struct Renderer::Impl {
         if (!std::isfinite(sp) || sp < 0.05 * uref) continue;
         const double a = len_px * std::min(1.0, sp / uref) / sp;
         const auto p = l.to_px(x, y);
-        const ImVec2 p0(float(p[0] - 0.5 * a * u), float(p[1] + 0.5 * a * v));
-        const ImVec2 p1(float(p[0] + 0.5 * a * u), float(p[1] - 0.5 * a * v));
-        const ImVec2 d(float(u / sp), float(-v / sp)), nrm(-d.y, d.x);
+        const auto q = l.dir_px(u, v);  // (pixel axes, y down)
+        const ImVec2 p0(float(p[0] - 0.5 * a * q[0]), float(p[1] - 0.5 * a * q[1]));
+        const ImVec2 p1(float(p[0] + 0.5 * a * q[0]), float(p[1] + 0.5 * a * q[1]));
+        const ImVec2 d(float(q[0] / sp), float(q[1] / sp)), nrm(-d.y, d.x);
         const float hs = std::max(3.0f, 0.18f * float(len_px));
         const ImU32 col = rgba(255, 255, 255, 220);
         const float lw = std::max(1.0f, font_px / 12.0f);
@@ -367,24 +395,37 @@ struct Renderer::Impl {
       text(dl, fs, ImVec2(float(w) - m, one_line ? line2 : line2 + 1.2f * fs), rgba(200, 200, 200), b, 1.0f);
     }
 
-    // runout marker (solid, L_f) and initial length (dashed, L_i)
+    // runout marker (solid, L_f) and initial length (dashed, L_i): across the domain, normal
+    // to the bed
     dl.PushClipRect(ImVec2(l.plot_x0, l.plot_y0 - 2.0f * fs), ImVec2(l.plot_x1, l.plot_y1), true);
     const float lw = std::max(1.5f, fs / 10.0f);
+    const auto across = [&](double x) {  // the marker's ends, bed first
+      const auto a = l.to_px(x, s.domain.y0), b = l.to_px(x, s.domain.y1);
+      return std::pair{ImVec2(float(a[0]), float(a[1])), ImVec2(float(b[0]), float(b[1]))};
+    };
     if (s.runout > 0.0) {
-      const float x = float(l.to_px(s.domain.x0 + s.runout, 0.0)[0]);
-      dl.AddLine(ImVec2(x, l.plot_y0), ImVec2(x, l.plot_y1), rgba(255, 220, 40), lw);
-      text(dl, fs, ImVec2(x + 0.3f * fs, l.plot_y0 + 0.2f * fs), rgba(255, 220, 40), "L_f");
+      const auto [p0, p1] = across(s.domain.x0 + s.runout);
+      dl.AddLine(p0, p1, rgba(255, 220, 40), lw);
+      text(dl, fs, ImVec2(p1.x + 0.3f * fs, p1.y + 0.2f * fs), rgba(255, 220, 40), "L_f");
     }
     if (s.length_initial > 0.0) {
-      const float x = float(l.to_px(s.domain.x0 + s.length_initial, 0.0)[0]);
-      const float dash = fs * 0.6f;
-      for (float y = l.plot_y0; y < l.plot_y1; y += 2.0f * dash)
-        dl.AddLine(ImVec2(x, y), ImVec2(x, std::min(y + dash, l.plot_y1)), rgba(255, 255, 255, 200), lw);
-      text(dl, fs, ImVec2(x + 0.3f * fs, l.plot_y0 + 1.3f * fs), rgba(255, 255, 255), "L_i");
+      const auto [p0, p1] = across(s.domain.x0 + s.length_initial);
+      const float len = std::hypot(p1.x - p0.x, p1.y - p0.y), dash = fs * 0.6f;
+      for (float t = 0; t < len; t += 2.0f * dash) {
+        const float t1 = std::min(t + dash, len);
+        dl.AddLine(ImVec2(p0.x + (p1.x - p0.x) * t / len, p0.y + (p1.y - p0.y) * t / len),
+                   ImVec2(p0.x + (p1.x - p0.x) * t1 / len, p0.y + (p1.y - p0.y) * t1 / len), rgba(255, 255, 255, 200), lw);
+      }
+      text(dl, fs, ImVec2(p1.x + 0.3f * fs, p1.y + 1.3f * fs), rgba(255, 255, 255), "L_i");
     }
     dl.PopClipRect();
     // frame around the domain
-    dl.AddRect(ImVec2(l.plot_x0 - 1, l.plot_y0 - 1), ImVec2(l.plot_x1 + 1, l.plot_y1 + 1), rgba(160, 160, 160), 0.0f, 0, 1.0f);
+    if (l.turned()) {
+      const auto corners = domain_corners(s, l);
+      dl.AddPolyline(corners.data(), 4, rgba(160, 160, 160), ImDrawFlags_Closed, 1.0f);
+    } else {
+      dl.AddRect(ImVec2(l.plot_x0 - 1, l.plot_y0 - 1), ImVec2(l.plot_x1 + 1, l.plot_y1 + 1), rgba(160, 160, 160), 0.0f, 0, 1.0f);
+    }
 
     // scale bar, bottom left
     const double len = nice_length(0.2 * s.domain.width());
@@ -420,18 +461,40 @@ struct Renderer::Impl {
     }
   }
 
+  // the domain's corners in pixels, counter-clockwise from the bed's start
+  static std::array<ImVec2, 4> domain_corners(const snapshot::Snapshot& s, const Layout& l) {
+    std::array<ImVec2, 4> c;
+    int k = 0;
+    for (const auto& p : {l.to_px(s.domain.x0, s.domain.y0), l.to_px(s.domain.x1, s.domain.y0),
+                          l.to_px(s.domain.x1, s.domain.y1), l.to_px(s.domain.x0, s.domain.y1)})
+      c[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
+    return c;
+  }
+
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {
-    const Layout l = make_layout(s.domain, w, h, opt.overlays);
+    const Layout l = make_layout(s.domain, w, h, opt.overlays, view_turn_deg(s, opt.view));
     const ValueRange range = opt.range ? *opt.range : auto_range(s, opt.field);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.Viewport(0, 0, w, h);
     gl.Disable(GL_SCISSOR_TEST);
     gl.ClearColor(30 / 255.0f, 30 / 255.0f, 34 / 255.0f, 1.0f);
     gl.Clear(GL_COLOR_BUFFER_BIT);
-    // plot background, then field and grains clipped to the domain
-    scissor_plot(l);
-    gl.ClearColor(60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
-    gl.Clear(GL_COLOR_BUFFER_BIT);
+    // plot background (the turned domain's own shape in the world view), then field and
+    // grains clipped to the domain's box
+    if (l.turned()) {
+      ImDrawList bg(&shared);
+      bg._ResetForNewFrame();
+      bg.PushClipRectFullScreen();
+      bg.PushTextureID(atlas.TexID);
+      const auto corners = domain_corners(s, l);
+      bg.AddConvexPolyFilled(corners.data(), 4, rgba(60, 60, 66));
+      lists->draw(bg, w, h, float(w), float(h));
+      scissor_plot(l);
+    } else {
+      scissor_plot(l);
+      gl.ClearColor(60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+    }
     if (opt.field != Field::none) draw_field(s, opt, l, range);
     if (opt.grains) draw_grains(s, opt, l);
     gl.Disable(GL_SCISSOR_TEST);

@@ -26,8 +26,13 @@ namespace runout::render {
 
 enum class GrainColour { layer, speed };
 
+// World: gravity straight down and the bed tilted by the snapshot's slope (the paper's
+// Figure 1); bed: the snapshot's own frame, the bed level and gravity tilted.
+enum class View { world, bed };
+
 struct RenderOptions {
   Field field = Field::vorticity;           // background field (Field::none: plain)
+  View view = View::world;
   std::optional<ValueRange> range;          // fixed colour range of the field (else auto_range)
   GrainColour grain_colour = GrainColour::layer;
   std::optional<ValueRange> grain_speed_range;  // m/s, for GrainColour::speed (else [0, 99th pct])
@@ -37,17 +42,27 @@ struct RenderOptions {
   float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)
 };
 
-// Where the domain lands in a frame: pixel = (ox + s x, oy - s y), pixels y down.
+// Where the domain lands in a frame. A point (x, y) of the snapshot's frame (x along the
+// bed) is turned clockwise by the angle whose cosine and sine are (c, sn) into the world
+// frame, X = c x + sn y, Y = -sn x + c y, then pixel = (ox + s X, oy - s Y), pixels y down.
 struct Layout {
   double s = 1.0;             // pixels per metre
-  double ox = 0.0, oy = 0.0;  // pixel position of world (0, 0)
-  float plot_x0 = 0, plot_y0 = 0, plot_x1 = 0, plot_y1 = 0;  // the domain's pixel rectangle
-  std::array<double, 2> to_px(double x, double y) const { return {ox + s * x, oy - s * y}; }
+  double ox = 0.0, oy = 0.0;  // pixel position of (0, 0)
+  double c = 1.0, sn = 0.0;   // the turn (none: the bed level)
+  float plot_x0 = 0, plot_y0 = 0, plot_x1 = 0, plot_y1 = 0;  // the pixel rectangle around the domain
+  std::array<double, 2> to_px(double x, double y) const {
+    return {ox + s * (c * x + sn * y), oy - s * (-sn * x + c * y)};
+  }
+  // a direction (u, v) of the snapshot's frame in pixel axes (y down), same length in metres
+  std::array<double, 2> dir_px(double u, double v) const { return {c * u + sn * v, sn * u - c * v}; }
+  bool turned() const { return sn != 0.0; }
 };
-// the largest domain rectangle of the right aspect ratio that leaves room for the overlays
-// (a band at the top for title and time, at the right for the colorbar, at the bottom for
-// the scale bar), centred in what remains
-Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays);
+// the largest domain of the right aspect ratio, turned by `turn_deg` (the slope, in the
+// world view), that leaves room for the overlays (a band at the top for title and time, at
+// the right for the colorbar, at the bottom for the scale bar), centred in what remains
+Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0);
+// the turn of a snapshot drawn in `view`: its slope in the world view, none in the bed's
+double view_turn_deg(const snapshot::Snapshot& s, View view);
 
 class Renderer {
  public:

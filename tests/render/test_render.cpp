@@ -4,6 +4,7 @@
 #include <stb_image.h>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -106,6 +107,56 @@ TEST(Render, LayoutKeepsAspectRatioAndYUp) {
   EXPECT_NEAR(l.to_px(1.0, 0.0)[0], l.plot_x1, 1e-3);
   EXPECT_GE(l.plot_x0, 0.0f);
   EXPECT_LE(l.plot_x1, float(W));
+}
+
+TEST(Render, TheWorldViewTiltsTheBedByTheSlope) {
+  const snapshot::Extent d{0.0, 0.0, 1.0, 0.25};
+  const double slope = 7.5, t = std::tan(slope * std::numbers::pi / 180.0);
+  const auto l = render::make_layout(d, W, H, true, slope);
+  // the bed falls downstream by the slope (pixels y down), the side walls lean by it
+  const auto a = l.to_px(0.0, 0.0), b = l.to_px(1.0, 0.0), top = l.to_px(0.0, 0.25);
+  EXPECT_NEAR((b[1] - a[1]) / (b[0] - a[0]), t, 1e-9);
+  EXPECT_NEAR((top[0] - a[0]) / (a[1] - top[1]), t, 1e-9);
+  EXPECT_NEAR(std::hypot(b[0] - a[0], b[1] - a[1]), l.s, 1e-6);  // lengths kept
+  // the turned domain fills its box, inside the frame
+  for (const auto& p : {a, b, top, l.to_px(1.0, 0.25)}) {
+    EXPECT_GE(p[0], l.plot_x0 - 1e-3);
+    EXPECT_LE(p[0], l.plot_x1 + 1e-3);
+    EXPECT_GE(p[1], l.plot_y0 - 1e-3);
+    EXPECT_LE(p[1], l.plot_y1 + 1e-3);
+  }
+  EXPECT_NEAR(top[1], l.plot_y0, 1e-3);  // the top of the back wall is the highest point
+  EXPECT_NEAR(b[1], l.plot_y1, 1e-3);    // the end of the bed the lowest
+  // gravity, (g sin, -g cos) in the bed's frame, points straight down on the screen
+  const auto g = l.dir_px(std::sin(slope * std::numbers::pi / 180.0), -std::cos(slope * std::numbers::pi / 180.0));
+  EXPECT_NEAR(g[0], 0.0, 1e-12);
+  EXPECT_NEAR(g[1], 1.0, 1e-12);
+  snapshot::Snapshot s;
+  s.slope_deg = slope;
+  EXPECT_EQ(render::view_turn_deg(s, render::View::world), slope);
+  EXPECT_EQ(render::view_turn_deg(s, render::View::bed), 0.0);
+}
+
+TEST(Render, TheWorldViewDrawsASlopedRunTurned) {
+  auto s = scene();
+  s.slope_deg = 7.5;
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.overlays = false;
+  const Image world = draw(s, o);
+  const auto lw = render::make_layout(s.domain, W, H, false, 7.5), lb = render::make_layout(s.domain, W, H, false);
+  // the big grain (layer 0 at (0.5, 0.12)) where the turned layout puts it, not where the level one does
+  const auto* here = at(world, lw, 0.50, 0.12 - 0.02);
+  EXPECT_LE(max_channel_diff(here, render::layer_colour(0)), 4) << rgb_str(here);
+  const auto* level = at(world, lb, 0.10, 0.20 - 0.01);
+  EXPECT_GT(max_channel_diff(level, render::layer_colour(3)), 40) << rgb_str(level);
+  // the box's corner above the end of the bed lies outside the turned tank: the frame's background
+  const auto* corner = world.pixel(int(lw.plot_x1) - 3, int(lw.plot_y0) + 3);
+  EXPECT_LE(max_channel_diff(corner, Rgb{30, 30, 34}), 2) << rgb_str(corner);
+  // drawn level, the same grain is where the level layout puts it
+  o.view = render::View::bed;
+  const Image bed = draw(s, o);
+  EXPECT_LE(max_channel_diff(at(bed, lb, 0.50, 0.12 - 0.02), render::layer_colour(0)), 4);
 }
 
 TEST(Render, GrainsWhereTheyAreInTheirLayerColours) {
