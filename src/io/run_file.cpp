@@ -145,6 +145,10 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
   f_.set_attr(g, "initial_height", s.height_initial);
   f_.set_attr(g, "slope_deg", s.slope_deg);
   f_.set_attr(g, "pore_pressure_range", s.pore_pressure_range);
+  for (const auto& [k, v] : {std::pair{"froude", s.froude}, {"froude_threshold", s.froude_threshold}, {"head_gap", s.head_gap},
+                             {"head_x0", s.head_x0}, {"head_x1", s.head_x1}, {"lift_off", s.lift_off ? 1.0 : 0.0},
+                             {"hydroplaning_since", s.hydroplaning_since}})
+    f_.set_attr(g, k, v);
   f_.set_attr(g, "submerged", s.submerged ? 1.0 : 0.0);
   f_.set_attr(g, "title", s.title);
   f_.set_attr(g, "domain_x0", s.domain.x0);
@@ -257,6 +261,11 @@ snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
   s.height_initial = f.attr_double(g, "initial_height");
   s.slope_deg = f.attr_double(g, "slope_deg");
   if (f.has_attr(g, "pore_pressure_range")) s.pore_pressure_range = f.attr_double(g, "pore_pressure_range");
+  for (const auto& [k, v] : {std::pair{"froude", &s.froude}, {"froude_threshold", &s.froude_threshold},
+                             {"head_gap", &s.head_gap}, {"head_x0", &s.head_x0}, {"head_x1", &s.head_x1},
+                             {"hydroplaning_since", &s.hydroplaning_since}})
+    if (f.has_attr(g, k)) *v = f.attr_double(g, k);
+  if (f.has_attr(g, "lift_off")) s.lift_off = f.attr_double(g, "lift_off") != 0.0;
   s.submerged = f.attr_double(g, "submerged") != 0.0;
   s.title = f.attr_text(g, "title");
   s.domain = {f.attr_double(g, "domain_x0"), f.attr_double(g, "domain_y0"), f.attr_double(g, "domain_x1"),

@@ -418,7 +418,26 @@ struct Renderer::Impl {
       }
       text(dl, fs, ImVec2(p1.x + 0.3f * fs, p1.y + 1.3f * fs), rgba(255, 255, 255), "L_i");
     }
+    // the head's basal gap while it is off the bed (submerged runs): a band from the bed to
+    // the gap under the head's stretch of bed, at least two pixels thick
+    if (s.submerged && s.lift_off && std::isfinite(s.head_gap) && s.head_x1 > s.head_x0) {
+      const double gap = std::max(s.head_gap, 2.0 / l.s);
+      std::array<ImVec2, 4> band;
+      int k = 0;
+      for (const auto& p : {l.to_px(s.domain.x0 + s.head_x0, s.domain.y0), l.to_px(s.domain.x0 + s.head_x1, s.domain.y0),
+                            l.to_px(s.domain.x0 + s.head_x1, s.domain.y0 + gap), l.to_px(s.domain.x0 + s.head_x0, s.domain.y0 + gap)})
+        band[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
+      dl.AddConvexPolyFilled(band.data(), 4, rgba(80, 230, 255, 200));
+      text(dl, fs, ImVec2(band[0].x, band[0].y + 0.2f * fs), rgba(80, 230, 255), "lift-off", 0.0f);
+    }
+    // hydroplaning: said at the front while Fr_d is above the threshold
+    const bool planing = s.submerged && std::isfinite(s.froude) && s.froude > s.froude_threshold;
+    if (planing && s.runout > 0.0) {
+      const auto top = l.to_px(s.domain.x0 + s.runout, s.domain.y1);
+      text(dl, fs, ImVec2(float(top[0]) + 0.3f * fs, float(top[1]) + 2.4f * fs), rgba(255, 120, 60), "hydroplaning", 0.0f);
+    }
     dl.PopClipRect();
+    if (s.submerged && std::isfinite(s.froude)) add_froude_gauge(dl, s, l);
     // frame around the domain
     if (l.turned()) {
       const auto corners = domain_corners(s, l);
@@ -469,6 +488,33 @@ struct Renderer::Impl {
                           l.to_px(s.domain.x1, s.domain.y1), l.to_px(s.domain.x0, s.domain.y1)})
       c[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
     return c;
+  }
+
+  // the front's densimetric Froude number as a small gauge below the domain, between the
+  // scale bar and the colorbar: the bar filled to Fr_d, a tick at the threshold (0.4),
+  // orange above it, and since when it is
+  void add_froude_gauge(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l) {
+    const float fs = font_px;
+    const float gx0 = 0.32f * float(w), gx1 = 0.58f * float(w);
+    const float gy0 = l.plot_y1 + 0.06f * h, gy1 = gy0 + 0.6f * fs;
+    const double top = std::max(1.0, std::ceil(1.2 * s.froude * 10.0) / 10.0);
+    const auto at = [&](double v) { return gx0 + (gx1 - gx0) * float(std::clamp(v / top, 0.0, 1.0)); };
+    const bool planing = s.froude > s.froude_threshold;
+    const ImU32 fill = planing ? rgba(255, 120, 60) : rgba(120, 200, 120);
+    dl.AddRectFilled(ImVec2(gx0, gy0), ImVec2(gx1, gy1), rgba(70, 70, 76));
+    dl.AddRectFilled(ImVec2(gx0, gy0), ImVec2(at(s.froude), gy1), fill);
+    dl.AddRect(ImVec2(gx0 - 1, gy0 - 1), ImVec2(gx1 + 1, gy1 + 1), rgba(200, 200, 200));
+    const float tx = at(s.froude_threshold);
+    dl.AddLine(ImVec2(tx, gy0 - 0.3f * fs), ImVec2(tx, gy1 + 0.3f * fs), rgba(255, 255, 255), std::max(1.5f, fs / 10.0f));
+    char b[128];
+    std::snprintf(b, sizeof b, "%.2g", s.froude_threshold);
+    text(dl, fs, ImVec2(tx, gy1 + 0.3f * fs), rgba(240, 240, 240), b, 0.5f);
+    std::snprintf(b, sizeof b, "front Fr_d = %.2f%s", s.froude, planing ? ": hydroplaning" : "");
+    text(dl, fs, ImVec2(gx0, gy0 - 1.2f * fs), planing ? rgba(255, 150, 90) : rgba(240, 240, 240), b, 0.0f);
+    if (std::isfinite(s.hydroplaning_since)) {
+      std::snprintf(b, sizeof b, "above %.2g since %.2f tau_c", s.froude_threshold, s.hydroplaning_since);
+      text(dl, fs, ImVec2(gx1, gy1 + 0.3f * fs), rgba(200, 200, 200), b, 1.0f);
+    }
   }
 
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {

@@ -119,6 +119,32 @@ std::shared_ptr<snapshot::Snapshot> Observer::snapshot_at(const dem::State& s, d
   return snap;
 }
 
+void Observer::hydroplaning(snapshot::Snapshot& snap) const {
+  const analysis::MetricsParams& p = tracker_.params();
+  snapshot::Snapshot now = snap;  // measured at the front now, as the series rows are
+  now.runout = front_now_;
+  snap.froude_threshold = p.froude_threshold;
+  if (const auto fr = analysis::froude(now, p)) snap.froude = fr->densimetric;
+  if (const auto fl = analysis::front_lift(now, p)) {
+    const double d = analysis::mean_diameter(now.grains);
+    const analysis::FrontRegion f = analysis::front_region(now, p);
+    snap.head_gap = fl->gap * d;
+    snap.head_x1 = f.x1;
+    snap.head_x0 = std::max(f.x0, f.x1 - p.lift_diameters * d);
+    snap.lift_off = fl->off_bed > p.lift_off_fraction;
+  }
+  // the first row whose Fr_d passed the threshold
+  const auto& names = res_.series.columns;
+  const auto col = std::find(names.begin(), names.end(), "froude");
+  if (col == names.end()) return;
+  const std::size_t k = std::size_t(col - names.begin());
+  for (const auto& row : res_.series.rows)
+    if (k < row.size() && row[k] > p.froude_threshold) {
+      snap.hydroplaning_since = row[1];  // (column 1: t / tau_c)
+      break;
+    }
+}
+
 bool Observer::at_rest(double t) const { return t > res_.tau_c && c_.run.rest_ke > 0 && ke_main_ < ke_rest_; }
 
 void Observer::frame(const dem::State& s, double t, long step, const snapshot::Extent& domain,
@@ -127,6 +153,7 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
   auto snap = snapshot_at(s, t, step);
   if (fields) fields(snap->field);
   snap->domain = domain;
+  if (submerged_) hydroplaning(*snap);
   snap->title = std::string(submerged_ ? "submerged" : "dry") + " collapse, L_i = " + fmt3(length_) + " m, " +
                 std::to_string(res_.grains) + " grains";
   if (!frames_(std::move(snap))) throw io_error("the frame recorder stopped");

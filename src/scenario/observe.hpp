@@ -74,6 +74,8 @@ class Observer {
 
   // a snapshot of the grains and the run's numbers at time t (no fields, no domain)
   std::shared_ptr<snapshot::Snapshot> snapshot_at(const dem::State& s, double t, long step) const;
+  // a frame's hydroplaning numbers (Snapshot::froude and the rest), submerged runs
+  void hydroplaning(snapshot::Snapshot& snap) const;
 };
 
 // Grains overlapping deeper than this fraction of the smaller radius stop the run (exit 3):

@@ -7,6 +7,7 @@
 // in this frame; a slope rotates gravity only (DESIGN.md section 3).
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,16 @@ struct Snapshot {
   double slope_deg = 0.0;   // bed inclination, degrees
   bool submerged = false;   // fluid present
   double pore_pressure_range = 0.3;  // the averaged pore pressure's colour range +-, gamma_w H_i (0: automatic)
+  // The front's hydroplaning (submerged runs; analysis/metrics.hpp): its densimetric Froude
+  // number and the threshold above which it hydroplanes (NaN: none), the head's mean basal
+  // gap (m) over its stretch of bed [head_x0, head_x1] (NaN: no head), whether the head is
+  // off the bed (lift-off), and when Fr_d first passed the threshold (t / tau_c; NaN: not yet).
+  double froude = std::numeric_limits<double>::quiet_NaN();
+  double froude_threshold = 0.4;
+  double head_gap = std::numeric_limits<double>::quiet_NaN();
+  double head_x0 = 0.0, head_x1 = 0.0;
+  bool lift_off = false;
+  double hydroplaning_since = std::numeric_limits<double>::quiet_NaN();
   std::string title;        // one line naming the run
 
   // (L_f - L_i) / L_i, or 0 when L_i is unknown

@@ -159,6 +159,37 @@ TEST(Render, TheWorldViewDrawsASlopedRunTurned) {
   EXPECT_LE(max_channel_diff(at(bed, lb, 0.50, 0.12 - 0.02), render::layer_colour(0)), 4);
 }
 
+TEST(Render, AHydroplaningFrontIsMarked) {
+  auto s = scene();
+  s.froude = 0.62;
+  s.hydroplaning_since = 1.4;
+  s.lift_off = true;
+  s.head_gap = 0.01;  // 1 cm under a 10 cm head at the front
+  s.head_x0 = 0.5;
+  s.head_x1 = 0.6;
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.overlays = true;
+  const Image im = draw(s, o);
+  const auto l = render::make_layout(s.domain, W, H, true);
+  // the basal gap: a cyan band from the bed to the gap under the head
+  const auto* gap = at(im, l, 0.55, 0.005);
+  EXPECT_GT(int(gap[2]), 200) << rgb_str(gap);
+  EXPECT_LT(int(gap[0]), 150) << rgb_str(gap);
+  // the gauge below the domain: filled orange past the threshold's tick
+  const float gy = l.plot_y1 + 0.06f * H + 0.3f * std::max(13.0f, std::round(float(H) / 36.0f));
+  const auto* bar = im.pixel(int(0.32f * W + 0.45f * (0.26f * W)), int(gy));
+  EXPECT_LE(max_channel_diff(bar, Rgb{255, 120, 60}), 10) << rgb_str(bar);
+  // below the threshold: green, and no band without lift-off
+  s.froude = 0.2;
+  s.lift_off = false;
+  const Image calm = draw(s, o);
+  const auto* bar2 = calm.pixel(int(0.32f * W + 0.1f * (0.26f * W)), int(gy));
+  EXPECT_LE(max_channel_diff(bar2, Rgb{120, 200, 120}), 10) << rgb_str(bar2);
+  const auto* nogap = at(calm, l, 0.55, 0.005);
+  EXPECT_LT(int(nogap[2]), 200) << rgb_str(nogap);
+}
+
 TEST(Render, GrainsWhereTheyAreInTheirLayerColours) {
   const auto s = scene();
   render::RenderOptions o;

@@ -50,7 +50,12 @@ with h5py.File(out + "/run.h5", "r") as f:
     n = len(f["frames"])
     assert len(f["series/t"]) == sum(1 for _ in open(out + "/series.csv")) - 1
     assert f["config"].attrs["git_hash"]
-print(f"run.xdmf: {len(grids)} grids, {len(items)} HDF items, all in run.h5 ({n} frames)")
+    # the averaged pore pressure beside the instantaneous one, and the front's Froude number
+    last = f["frames/" + sorted(f["frames"])[-1]]
+    assert "pore_pressure" in last["fields"] and "pressure" in last["fields"], list(last["fields"])
+    fr = [f["frames/" + k].attrs["froude"] for k in sorted(f["frames"])]
+    assert sum(1 for v in fr if v == v) >= n // 2, fr  # (NaN before the front exists)
+print(f"run.xdmf: {len(grids)} grids, {len(items)} HDF items, all in run.h5 ({n} frames); pore_pressure and Fr_d there")
 PY
 "$py" "$(dirname "$0")/../../tools/plot_run.py" "$out" --out "$out/runout.png"
 [ -s "$out/runout.png" ] || { echo "plot_run.py wrote no PNG"; exit 1; }
