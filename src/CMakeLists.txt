@@ -107,7 +107,7 @@ runout_module(sweep
 # still never load libGL (tests: no_libgl_runout, no_libgl_loaded_run)
 runout_module(app
   SOURCES app/cli.cpp app/cmd_validate.cpp app/cmd_bench.cpp app/cmd_run.cpp app/bandwidth.cpp
-          app/bench_render.cpp app/cmd_analyze.cpp app/cmd_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_panels.cpp
+          app/bench_render.cpp app/cmd_analyze.cpp app/cmd_render.cpp app/cmd_gui.cpp app/gui_lane.cpp app/gui_replay.cpp app/gui_panels.cpp
           app/gui_backend.cpp app/cmd_sweep.cpp app/cmd_devices.cpp
   DEPS core lbm dem setup analysis scenario io snapshot render sweep opencl
   LIBS CLI11::CLI11 OpenMP::OpenMP_CXX runout_render_glfw)

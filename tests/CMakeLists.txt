@@ -83,6 +83,11 @@ add_test(NAME gui_controls COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runou
          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/gui_controls -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_controls.cmake)
 set_tests_properties(gui_controls PROPERTIES LABELS render TIMEOUT 300
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+# replays of saved runs: --seek, two runs side by side, bad run directories
+add_test(NAME gui_replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_replay.sh $<TARGET_FILE:runout> ${XVFB_RUN}
+         $<TARGET_FILE:check_png> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/gui_replay)
+set_tests_properties(gui_replay PROPERTIES LABELS render TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE")
 # bad input: exit 2 with a message; no display: a clear exit 4
 add_test(NAME gui_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
          -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}

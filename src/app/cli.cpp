@@ -35,7 +35,10 @@ int main_cli(int argc, char** argv) {
 
   GuiArgs gui;
   auto* g = app.add_subcommand("gui", "the desktop window: dry and submerged runs side by side, live (needs a display)");
-  g->add_option("config", gui.config, "config file (TOML), a collapse")->required()->check(CLI::ExistingFile);
+  g->add_option("inputs", gui.inputs,
+                "a collapse config (TOML) to run live, or run directories (or their run.h5) to replay, side by side")
+      ->required();
+  g->add_option("--seek", gui.seek, "a replay: start paused at this t/tau_c")->check(CLI::NonNegativeNumber);
   g->add_option("--set", gui.sets, "override a config key: --set bed.slope_deg=5 (repeatable)");
   g->add_option("--view", gui.view, "runs shown (default: both when fluid.enabled, else dry)")
       ->check(CLI::IsMember({"both", "dry", "submerged"}));

@@ -25,6 +25,7 @@
 #include "app/gui_backend.hpp"
 #include "app/gui_lane.hpp"
 #include "app/gui_panels.hpp"
+#include "app/gui_replay.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "scenario/observe.hpp"
@@ -104,6 +105,34 @@ class Window {
  public:
   Window(const GuiArgs& a, Config base, View view)
       : args_(a), base_(std::move(base)), ctx_(kWindowW, kWindowH, "runout gui: " + fs::path(a.config).stem().string()) {
+    init_ui();
+    // the setup the sidebar edits starts from the config
+    const setup::ColumnSize cs = setup::column_size(base_);
+    g_.edit.slope_deg = float(base_.bed.slope_deg);
+    g_.edit.area_cm2 = float(cs.length_si * cs.height_si * 1e4);
+    g_.edit.view = view;
+    g_.area_min_cm2 = std::max(0.5f, 0.25f * g_.edit.area_cm2);
+    g_.area_max_cm2 = 4.0f * g_.edit.area_cm2;
+    start(g_.edit);
+  }
+
+  // a replay of the runs `replays` holds, synchronized in t/tau_c
+  Window(const GuiArgs& a, std::vector<std::unique_ptr<ReplayLane>> replays)
+      : args_(a), base_(replays.front()->config()), ctx_(kWindowW, kWindowH, "runout gui: " + replays.front()->dir()) {
+    init_ui();
+    g_.replay = true;
+    g_.speed = 0.5f;
+    for (auto& r : replays) {
+      replays_.push_back(r.get());
+      lanes_.push_back(std::move(r));
+      panels_.emplace_back();
+    }
+    g_.replay_t = float(a.seek);
+    g_.paused = a.seek > 0;  // a time asked for: shown, not played past
+    update_replay(0.0);
+  }
+
+  void init_ui() {
     gl_ = render::load_gl(ctx_.loader());
     glfwSwapInterval(0);
     IMGUI_CHECKVERSION();
@@ -112,17 +141,8 @@ class Window {
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOther(ctx_.window(), true);
     ui_ = std::make_unique<UiBackend>(ctx_.loader());
-
-    // the setup the sidebar edits starts from the config
-    const setup::ColumnSize cs = setup::column_size(base_);
-    g_.edit.slope_deg = float(base_.bed.slope_deg);
-    g_.edit.area_cm2 = float(cs.length_si * cs.height_si * 1e4);
-    g_.edit.view = view;
-    g_.area_min_cm2 = std::max(0.5f, 0.25f * g_.edit.area_cm2);
-    g_.area_max_cm2 = 4.0f * g_.edit.area_cm2;
     g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
     g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
-    start(g_.edit);
   }
 
   ~Window() {
@@ -150,6 +170,7 @@ class Window {
       if (args_.exit_after_frames > 0 || busy_frames_ > 0) glfwPollEvents();
       else glfwWaitEventsTimeout(0.5);
       busy_frames_ = std::max(0, busy_frames_ - 1);
+      const double wall_dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
       last = std::chrono::steady_clock::now();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -164,6 +185,7 @@ class Window {
       draw_sidebar(g_, infos, kSidebarW, float(fh));
       scripted(frames);
       apply_controls();
+      if (!replays_.empty()) update_replay(wall_dt);
       infos = lane_infos();  // a restart may have replaced the runs
       if (!same(before, g_.opt))
         for (auto& p : panels_) p.dirty = true;
@@ -231,6 +253,45 @@ class Window {
     return {x0, int(k) * h, std::max(16, fw - x0), std::max(16, h)};
   }
 
+  // the replay's time: on by the speed while playing, to the next frame on a step, paused at
+  // the end; every lane shows its frame at that time (new frames of runs still going looked
+  // for every few seconds)
+  void update_replay(double wall_dt) {
+    double end = 0.0;
+    for (ReplayLane* r : replays_) {
+      if (r->follow()) busy_frames_ = 3;
+      end = std::max(end, r->times().back());
+    }
+    g_.replay_end = float(end);
+    double t = g_.replay_t;
+    if (g_.step_requested) {
+      g_.step_requested = false;
+      double next = end;
+      for (ReplayLane* r : replays_) {
+        const auto it = std::upper_bound(r->times().begin(), r->times().end(), t + 1e-9);
+        if (it != r->times().end()) next = std::min(next, *it);
+      }
+      t = next;
+    } else if (!g_.paused) {
+      t += wall_dt * double(g_.speed);
+      busy_frames_ = std::max(busy_frames_, 1);
+    }
+    if (t >= end) {
+      t = end;
+      if (!g_.paused && wall_dt > 0) g_.paused = true;
+    }
+    g_.replay_t = float(t);
+    for (ReplayLane* r : replays_) r->set_time(t);
+    // side by side, the dry panel shows the submerged run's domain (same scale, same L_i)
+    if (!common_ && replays_.size() > 1)
+      for (ReplayLane* r : replays_)
+        if (r->config().fluid.enabled) {
+          std::uint64_t seen = 0;  // (a look at the newest, which the panel still takes)
+          if (const auto s = r->take_newer(seen)) common_ = (*s)->domain;
+          break;
+        }
+  }
+
   void start(const RunSetup& s) {
     std::vector<std::pair<std::string, Config>> cfgs;
     try {
@@ -269,7 +330,7 @@ class Window {
   std::vector<LaneInfo> lane_infos() const {
     std::vector<LaneInfo> out;
     for (std::size_t k = 0; k < lanes_.size(); ++k) {
-      const SolverLane& l = *lanes_[k];
+      const Lane& l = *lanes_[k];
       LaneInfo i;
       i.name = l.name();
       i.phase = phase_name(l.phase());
@@ -324,12 +385,12 @@ class Window {
     }
     controls_->cv.notify_all();
     // join the cancelled runs that have ended
-    std::erase_if(retiring_, [](const std::unique_ptr<SolverLane>& l) { return l->ended(); });
-    if (g_.step_requested) {
+    std::erase_if(retiring_, [](const std::unique_ptr<Lane>& l) { return l->ended(); });
+    if (g_.step_requested && replays_.empty()) {
       g_.step_requested = false;
       for (auto& l : lanes_) l->step();
     }
-    if (g_.restart_requested) {
+    if (g_.restart_requested && replays_.empty()) {
       g_.restart_requested = false;
       start(g_.edit);
     }
@@ -429,8 +490,9 @@ class Window {
   std::unique_ptr<UiBackend> ui_;
   GuiState g_;
   std::shared_ptr<LaneControls> controls_ = std::make_shared<LaneControls>();
-  std::vector<std::unique_ptr<SolverLane>> lanes_;
-  std::vector<std::unique_ptr<SolverLane>> retiring_;  // cancelled, not yet ended
+  std::vector<std::unique_ptr<Lane>> lanes_;
+  std::vector<std::unique_ptr<Lane>> retiring_;  // cancelled, not yet ended
+  std::vector<ReplayLane*> replays_;             // the lanes, in a replay
   std::vector<Panel> panels_;
   std::optional<snapshot::Extent> common_;  // both runs: the submerged domain, for both panels
   std::unique_ptr<render::PngPool> recorder_;
@@ -439,9 +501,46 @@ class Window {
   int busy_frames_ = 3;  // frames to draw before waiting for events again
 };
 
+// this GLFW talks to X11 only: say so before it fails with its own words
+void require_display() {
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display)
+    throw io_error("runout gui needs an X display (DISPLAY is not set); run it under `xvfb-run -a` for a virtual "
+                   "one; `runout run` needs no display");
+}
+
+void check_screenshot_dir(const GuiArgs& a) {
+  if (!a.screenshot.empty()) {
+    const fs::path dir = fs::path(a.screenshot).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir)) throw io_error("--screenshot: folder '" + dir.string() + "' does not exist");
+  }
+}
+
+// `runout gui RUN_DIR [RUN_DIR ...]`: the runs checked (exit 4 naming the file) before the window opens
+int replay(const GuiArgs& a) {
+  if (!a.sets.empty() || !a.view.empty())
+    throw config_error("runout gui " + a.inputs.front() + ": --set and --view are for a live run from a config; a replay "
+                       "shows what the run saved");
+  auto runs = open_replays(a.inputs);
+  check_screenshot_dir(a);
+  require_display();
+  Window w(a, std::move(runs));
+  return w.loop();
+}
+
 }  // namespace
 
-int cmd_gui(const GuiArgs& a) {
+int cmd_gui(const GuiArgs& in) {
+  // run directories (or run.h5 files) to replay, or one config to run live
+  const fs::path first = in.inputs.front();
+  const bool live = in.inputs.size() == 1 && (first.extension() == ".toml" ||
+                                              (fs::is_regular_file(first) && first.extension() != ".h5"));
+  if (!live) return replay(in);
+  GuiArgs a = in;
+  a.config = in.inputs.front();
+  if (!fs::is_regular_file(a.config))
+    throw config_error("runout gui: config file '" + a.config + "' does not exist (or give run directories to replay)");
+  if (a.seek > 0) throw config_error("--seek is for a replay (runout gui RUN_DIR); a live run starts at t = 0");
   // solver threads sleep at OpenMP barriers rather than spin: the window needs a core too
   // (read when OpenMP starts, which has not happened yet)
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
@@ -463,15 +562,8 @@ int cmd_gui(const GuiArgs& a) {
     s.view = view;
     lane_configs(base, s);
   }
-  if (!a.screenshot.empty()) {
-    const fs::path dir = fs::path(a.screenshot).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir)) throw io_error("--screenshot: folder '" + dir.string() + "' does not exist");
-  }
-  // this GLFW talks to X11 only: say so before it fails with its own words
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display)
-    throw io_error("runout gui needs an X display (DISPLAY is not set); run it under `xvfb-run -a` for a virtual "
-                   "one; `runout run` needs no display");
+  check_screenshot_dir(a);
+  require_display();
   Window w(a, std::move(base), view);
   return w.loop();
 }

@@ -26,13 +26,14 @@ double wall_seconds() {
 
 }  // namespace
 
-const char* phase_name(SolverLane::Phase p) {
+const char* phase_name(Lane::Phase p) {
   switch (p) {
-    case SolverLane::Phase::preparing: return "preparing";
-    case SolverLane::Phase::running: return "running";
-    case SolverLane::Phase::finished: return "finished";
-    case SolverLane::Phase::failed: return "failed";
-    case SolverLane::Phase::cancelled: return "cancelled";
+    case Lane::Phase::preparing: return "preparing";
+    case Lane::Phase::running: return "running";
+    case Lane::Phase::finished: return "finished";
+    case Lane::Phase::failed: return "failed";
+    case Lane::Phase::cancelled: return "cancelled";
+    case Lane::Phase::replay: return "replay";
   }
   return "?";
 }

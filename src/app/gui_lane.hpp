@@ -38,9 +38,33 @@ struct LaneControls {
   std::function<void()> wake;   // called (from the solver thread) after each publish; set before any lane starts
 };
 
-class SolverLane {
+// What the window shows of one run: a live one (SolverLane) or a replay of one a run
+// directory holds (ReplayLane, gui_replay.hpp).
+class Lane {
  public:
-  enum class Phase { preparing, running, finished, failed, cancelled };
+  enum class Phase { preparing, running, finished, failed, cancelled, replay };
+  virtual ~Lane() = default;
+  // The newest snapshot if newer than `seen` (see LatestSlot::take_newer).
+  virtual std::optional<snapshot::SnapshotPtr> take_newer(std::uint64_t& seen) const = 0;
+  // Snapshots published so far.
+  virtual std::uint64_t frames() const = 0;
+  // Normalized runout (L_f - L_i)/L_i and its t/tau_c, as far as the run has got.
+  virtual void series(std::vector<float>& t_tau, std::vector<float>& runout) const = 0;
+  virtual Phase phase() const = 0;
+  virtual std::string status() const = 0;
+  virtual const std::string& name() const = 0;
+  virtual const Config& config() const = 0;
+  // Simulated t/tau_c advanced per wall second (0: not known).
+  virtual double rate() const = 0;
+  // Stop (a live run at its next snapshot); the lane may then be destroyed at once when ended().
+  virtual void cancel() = 0;
+  virtual bool ended() const = 0;
+  // While paused: on to the next snapshot (a live run; a replay steps through set_time).
+  virtual void step() = 0;
+};
+
+class SolverLane final : public Lane {
+ public:
 
   // Starts the run of `config` (a collapse) on a new thread. `name` labels the lane
   // ("dry", "submerged").
@@ -51,26 +75,24 @@ class SolverLane {
   SolverLane& operator=(const SolverLane&) = delete;
 
   // Ask the run to stop at its next snapshot or progress report; returns at once.
-  void cancel();
+  void cancel() override;
   // While paused: let the run go on to its next snapshot.
-  void step();
+  void step() override;
 
-  // The newest snapshot if newer than `seen` (see LatestSlot::take_newer).
-  std::optional<snapshot::SnapshotPtr> take_newer(std::uint64_t& seen) const { return slot_.take_newer(seen); }
-  // Snapshots published so far.
-  std::uint64_t frames() const { return slot_.version(); }
-  // Normalized runout (L_f - L_i)/L_i at each published snapshot, and its t/tau_c.
-  void series(std::vector<float>& t_tau, std::vector<float>& runout) const;
+  std::optional<snapshot::SnapshotPtr> take_newer(std::uint64_t& seen) const override { return slot_.take_newer(seen); }
+  std::uint64_t frames() const override { return slot_.version(); }
+  // at each published snapshot
+  void series(std::vector<float>& t_tau, std::vector<float>& runout) const override;
 
-  Phase phase() const { return phase_.load(); }
+  Phase phase() const override { return phase_.load(); }
   // The run has ended (finished, failed or cancelled): the destructor joins at once.
-  bool ended() const { return ended_.load(); }
+  bool ended() const override { return ended_.load(); }
   // The last progress line (preparing), or the error (failed).
-  std::string status() const;
-  const std::string& name() const { return name_; }
-  const Config& config() const { return config_; }
-  // Simulated t/tau_c advanced per wall second over the last snapshots (0 before two).
-  double rate() const;
+  std::string status() const override;
+  const std::string& name() const override { return name_; }
+  const Config& config() const override { return config_; }
+  // over the last snapshots (0 before two)
+  double rate() const override;
 
  private:
   void run();
@@ -104,6 +126,6 @@ class SolverLane {
   std::thread thread_;
 };
 
-const char* phase_name(SolverLane::Phase p);
+const char* phase_name(Lane::Phase p);
 
 }  // namespace runout::app

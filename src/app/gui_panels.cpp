@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -25,21 +26,26 @@ namespace {
 
 const ImVec4 kLaneColour[2] = {ImVec4(0.95f, 0.75f, 0.30f, 1.0f), ImVec4(0.35f, 0.70f, 1.00f, 1.0f)};
 
-ImVec4 lane_colour(const std::string& name) { return name == "dry" ? kLaneColour[0] : kLaneColour[1]; }
+ImVec4 lane_colour(const std::string& name) { return name.rfind("dry", 0) == 0 ? kLaneColour[0] : kLaneColour[1]; }
 
 // play/pause, step, speed
 void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
+  if (g.replay) {
+    // the timeline: every panel shows its run's frame at this t/tau_c
+    ImGui::SliderFloat("t/tau_c", &g.replay_t, 0.0f, std::max(g.replay_end, 1e-3f), "%.2f");
+  }
   if (ImGui::Button(g.paused ? "Play" : "Pause", ImVec2(80, 0))) g.paused = !g.paused;
   ImGui::SameLine();
   if (!g.paused) ImGui::BeginDisabled();
   if (ImGui::Button("Step", ImVec2(80, 0))) g.step_requested = true;
   if (!g.paused) ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::TextUnformatted(g.paused ? "paused" : "running");
-  ImGui::Checkbox("limit speed", &g.limit_speed);
-  if (!g.limit_speed) ImGui::BeginDisabled();
+  ImGui::TextUnformatted(g.paused ? "paused" : g.replay ? "playing" : "running");
+  if (!g.replay) ImGui::Checkbox("limit speed", &g.limit_speed);
+  const bool limited = g.limit_speed || g.replay;
+  if (!limited) ImGui::BeginDisabled();
   ImGui::SliderFloat("t/tau_c per s", &g.speed, 0.02f, 2.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-  if (!g.limit_speed) ImGui::EndDisabled();
+  if (!limited) ImGui::EndDisabled();
   for (const auto& l : lanes) {
     ImGui::TextColored(lane_colour(l.name), "%-9s", l.name.c_str());
     ImGui::SameLine();
@@ -170,6 +176,15 @@ void plot_section(const std::vector<LaneInfo>& lanes, float width) {
     ImGui::SameLine();
   }
   ImGui::NewLine();
+  // when the submerged front started to hydroplane (Fr_d past 0.4)
+  for (const auto& l : lanes)
+    if (l.latest && l.latest->submerged) {
+      if (std::isfinite(l.latest->hydroplaning_since))
+        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d > %.2g from %.2f tau_c", l.name.c_str(),
+                           l.latest->froude_threshold, l.latest->hydroplaning_since);
+      else
+        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d not past %.2g yet", l.name.c_str(), l.latest->froude_threshold);
+    }
 }
 
 }  // namespace
@@ -185,7 +200,7 @@ void draw_sidebar(GuiState& g, const std::vector<LaneInfo>& lanes, float width, 
   ImGui::Separator();
   if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) run_section(g, lanes);
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) display_section(g, lanes);
-  if (ImGui::CollapsingHeader("Column and bed", ImGuiTreeNodeFlags_DefaultOpen)) setup_section(g);
+  if (!g.replay && ImGui::CollapsingHeader("Column and bed", ImGuiTreeNodeFlags_DefaultOpen)) setup_section(g);
   if (ImGui::CollapsingHeader("Runout", ImGuiTreeNodeFlags_DefaultOpen)) plot_section(lanes, width - 20.0f);
   if (ImGui::CollapsingHeader("Capture", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Button("Screenshot", ImVec2(120, 0))) g.screenshot_requested = true;

@@ -39,6 +39,9 @@ struct GuiState {
   render::RenderOptions opt;
   bool auto_range = true;
   float range_lo = -1.0f, range_hi = 1.0f;
+  // a replay (`runout gui RUN_DIR ...`): the timeline's time and end, t/tau_c
+  bool replay = false;
+  float replay_t = 0.0f, replay_end = 0.0f;
   // run control
   bool paused = false;
   bool limit_speed = false;

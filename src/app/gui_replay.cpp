@@ -1,0 +1,103 @@
+#include "app/gui_replay.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/h5.hpp"
+#include "io/run_file.hpp"
+
+namespace runout::app {
+namespace fs = std::filesystem;
+
+ReplayLane::ReplayLane(const std::string& path) {
+  const fs::path p = fs::is_directory(path) ? fs::path(path) / "run.h5" : fs::path(path);
+  h5_ = p.string();
+  dir_ = p.parent_path().empty() ? std::string(".") : p.parent_path().string();
+  if (!fs::exists(p))
+    throw io_error("runout gui: no run file '" + h5_ + "' (a run directory holds run.h5 unless output.h5 = false)");
+  load();
+  if (times_.empty()) throw io_error("runout gui: run file '" + h5_ + "' holds no frames yet");
+  name_ = kind();
+  set_time(times_.front());
+}
+
+void ReplayLane::load() {
+  // (a run being written holds the file open: read it without the library's lock)
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
+  io::H5File f = io::H5File::open(h5_, false);
+  const std::string schema = f.has_attr("/", "schema") ? f.attr_text("/", "schema") : "";
+  if (schema.rfind("runout run file 1", 0) != 0)
+    throw io_error("runout gui: '" + h5_ + "' is not a run file this version reads (schema '" + schema +
+                   "'; allowed: runout run file 1)");
+  config_ = parse_config(f.read_text("/config"), h5_ + ":/config");
+  std::vector<std::string> names = io::frame_names(f);
+  std::sort(names.begin(), names.end());
+  std::vector<double> times;
+  for (const auto& n : names) times.push_back(f.attr_double("/frames/" + n, "t_over_tau_c"));
+  names_ = std::move(names);
+  times_ = std::move(times);
+  series_t_.clear();
+  series_runout_.clear();
+  if (f.exists("/series/t_over_tau_c") && f.exists("/series/runout_normalized")) {
+    const auto t = f.read_doubles("/series/t_over_tau_c"), r = f.read_doubles("/series/runout_normalized");
+    for (std::size_t k = 0; k < std::min(t.size(), r.size()); ++k) {
+      series_t_.push_back(float(t[k]));
+      series_runout_.push_back(float(r[k]));
+    }
+  }
+  finished_ = fs::exists(fs::path(dir_) / "summary.json");
+  looked_ = std::chrono::steady_clock::now();
+}
+
+bool ReplayLane::follow() {
+  if (finished_ || std::chrono::steady_clock::now() - looked_ < std::chrono::seconds(3)) return false;
+  const std::size_t before = times_.size();
+  try {
+    load();
+  } catch (const Error&) {
+    looked_ = std::chrono::steady_clock::now();  // mid-write: try again later
+    return false;
+  }
+  return times_.size() != before;
+}
+
+void ReplayLane::set_time(double t_tau) {
+  if (times_.empty()) return;
+  const auto it = std::upper_bound(times_.begin(), times_.end(), t_tau + 1e-9);
+  const long k = std::max(0L, long(it - times_.begin()) - 1);
+  if (k == shown_) return;
+  io::H5File f = io::H5File::open(h5_, false);
+  slot_.publish(std::make_shared<const snapshot::Snapshot>(io::read_frame(f, names_[std::size_t(k)])));
+  shown_ = k;
+}
+
+void ReplayLane::series(std::vector<float>& t_tau, std::vector<float>& runout) const {
+  t_tau = series_t_;
+  runout = series_runout_;
+}
+
+std::string ReplayLane::status() const {
+  return dir_ + ": " + std::to_string(times_.size()) + " frames to t = " +
+         (times_.empty() ? std::string("-") : fmt3(times_.back())) + " tau_c" + (finished_ ? "" : ", still running");
+}
+
+std::vector<std::unique_ptr<ReplayLane>> open_replays(const std::vector<std::string>& paths) {
+  std::vector<std::unique_ptr<ReplayLane>> out;
+  for (const auto& p : paths) {
+    try {
+      out.push_back(std::make_unique<ReplayLane>(p));
+    } catch (const Error& e) {
+      if (e.code() == Exit::io) throw;
+      throw io_error(std::string("runout gui: ") + p + ": " + e.what());
+    }
+  }
+  // two of a kind get their directories' names
+  for (auto& a : out)
+    for (auto& b : out)
+      if (a != b && a->kind() == b->kind()) a->rename(a->kind() + " (" + fs::path(a->dir()).filename().string() + ")");
+  return out;
+}
+
+}  // namespace runout::app
