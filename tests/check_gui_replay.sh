@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `runout gui RUN_DIR ...` replays saved runs under a virtual X server: two --seek times give
-# different windows, a dry and a submerged run side by side, and a missing run, a damaged
-# run.h5 or a live-run option are refused before any window opens.
+# different windows, a dry and a submerged run side by side (and `runout render --compare`
+# of the pair), and a missing run, a damaged run.h5 or a live-run option are refused before
+# any window opens.
 # usage: check_gui_replay.sh RUNOUT XVFB_RUN CHECK_PNG CONFIG WORK
 set -euo pipefail
 runout=$1 xvfb=$2 check_png=$3 config=$4 work=$5
@@ -21,6 +22,16 @@ if cmp -s "$work/early.png" "$work/late.png"; then echo "FAIL: --seek 0.1 and 0.
 echo "replay: --seek 0.1 and --seek 0.5 differ"
 shot "$work/both.png" "$work/dry" "$work/submerged" --seek 0.4
 echo "replay: dry and submerged side by side"
+
+# the same pair as one panel for lectures: PNG frames and one MP4, in step
+"$runout" -q render "$work/dry" --compare "$work/submerged" --field vorticity --width 320 --height 360 --video --frames \
+  --out "$work/compare"
+n=$(ls "$work"/compare/frames/compare_vorticity_*.png | wc -l)
+[ "$n" -ge 6 ] || { echo "FAIL: render --compare: $n frames"; exit 1; }
+v=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=width,height,nb_read_frames -of csv=p=0 \
+  "$work/compare/compare_vorticity.mp4")
+[ "$v" = "320,360,$n" ] || { echo "FAIL: render --compare: mp4 $v, want 320,360,$n"; exit 1; }
+echo "render --compare: $n frames and an MP4 of 320x360"
 
 expect() {  # code what args...
   local code=$1 what=$2

@@ -65,6 +65,9 @@ int main_cli(int argc, char** argv) {
                  "field to draw: vorticity, pore_pressure, pressure, speed, solid (repeatable; default: the run's output.fields)")
       ->check(CLI::IsMember({"vorticity", "pore_pressure", "pressure", "speed", "solid"}));
   rd->add_option("--range", rend.range, "colour range LO:HI of the field (default: automatic)");
+  rd->add_option("--compare", rend.compare,
+                 "a second run directory (or run.h5) drawn below the first at the same t/tau_c and scale: the dry "
+                 "and the submerged run of a column as one panel (frames/compare_<field>_NNNNNN.png, compare_<field>.mp4)");
   rd->add_option("--view", rend.view, "world (gravity down, the bed tilted) or bed (the bed level); default: the run's output.view")
       ->check(CLI::IsMember({"world", "bed"}));
   rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();

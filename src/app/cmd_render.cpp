@@ -1,5 +1,7 @@
 // `runout render RUN_DIR_OR_H5`: frames and videos made again from the snapshots a run saved
 // in run.h5, with other fields, another colour range or another size.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -10,14 +12,99 @@
 #include "core/log.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
+#include "render/context.hpp"
+#include "render/frames.hpp"
 #include "render/recorder.hpp"
+#include "render/renderer.hpp"
 #include "render/style.hpp"
 #include "snapshot/channels.hpp"
 
 namespace runout::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run's frames for --compare: the file, the frames' names and their t/tau_c.
+struct Frames {
+  fs::path path;
+  io::H5File file;
+  std::vector<std::string> names;
+  std::vector<double> times;
+  // the frame nearest t_tau (frames of two runs at "the same" time differ by a step)
+  std::size_t at(double t_tau) const {
+    const auto it = std::lower_bound(times.begin(), times.end(), t_tau);
+    if (it == times.end()) return times.size() - 1;
+    if (it == times.begin()) return 0;
+    return std::abs(*it - t_tau) < std::abs(*(it - 1) - t_tau) ? std::size_t(it - times.begin())
+                                                                : std::size_t(it - times.begin()) - 1;
+  }
+};
+
+Frames open_frames(const std::string& run) {
+  const fs::path in = fs::is_directory(run) ? fs::path(run) / "run.h5" : fs::path(run);
+  if (!fs::exists(in)) throw io_error("no run file '" + in.string() + "' (runs write run.h5 unless output.h5 = false)");
+  Frames f{in, io::H5File::open(in.string(), false), {}, {}};
+  f.names = io::frame_names(f.file);
+  std::sort(f.names.begin(), f.names.end());
+  if (f.names.empty()) throw io_error("run file '" + in.string() + "' holds no frames");
+  for (const auto& n : f.names) f.times.push_back(f.file.attr_double("/frames/" + n, "t_over_tau_c"));
+  return f;
+}
+
+// `--compare`: the two runs as one panel, the first above the second, at the frame times of
+// the run with more frames; both drawn over the union of their domains, so one scale
+int render_compare(const RenderArgs& a, const std::vector<render::Field>& fields, const render::RenderOptions& style,
+                   const fs::path& out) {
+  std::vector<Frames> runs;
+  runs.push_back(open_frames(a.run));
+  runs.push_back(open_frames(a.compare));
+  const Frames& clock = runs[0].times.size() >= runs[1].times.size() ? runs[0] : runs[1];
+  if (a.video) render::require_ffmpeg();
+  fs::create_directories(out / "frames");
+  auto ctx = render::make_offscreen_context();
+  ctx->make_current();
+  const int half = std::max(16, a.height / 2);
+  render::Renderer r(*ctx, a.width, half);
+  render::PngPool png(2, 4);
+  const bool write_png = !a.video || a.frames;
+  for (const render::Field field : fields) {
+    std::unique_ptr<render::VideoWriter> video;
+    if (a.video)
+      video = std::make_unique<render::VideoWriter>(out / ("compare_" + std::string(render::field_name(field)) + ".mp4"),
+                                                    a.width, 2 * half);
+    render::RenderOptions o = style;
+    o.field = field;
+    for (std::size_t k = 0; k < clock.times.size(); ++k) {
+      render::Image frame(a.width, 2 * half);
+      snapshot::Snapshot s[2];
+      for (int i = 0; i < 2; ++i) s[i] = io::read_frame(runs[std::size_t(i)].file, runs[std::size_t(i)].names[runs[std::size_t(i)].at(clock.times[k])]);
+      const snapshot::Extent d{std::min(s[0].domain.x0, s[1].domain.x0), std::min(s[0].domain.y0, s[1].domain.y0),
+                               std::max(s[0].domain.x1, s[1].domain.x1), std::max(s[0].domain.y1, s[1].domain.y1)};
+      for (int i = 0; i < 2; ++i) {
+        s[i].domain = d;
+        r.draw(s[i], o);
+        const render::Image im = r.read_back();
+        std::copy(im.rgb.begin(), im.rgb.end(), frame.rgb.begin() + std::ptrdiff_t(i) * std::ptrdiff_t(im.rgb.size()));
+      }
+      if (video) video->write(frame);
+      if (write_png) {
+        char b[64];
+        std::snprintf(b, sizeof b, "compare_%s_%06zu.png", render::field_name(field), k);
+        png.submit(out / "frames" / b, std::move(frame));
+      }
+    }
+    if (video) video->close();
+  }
+  png.finish();
+  std::printf("render: %zu frames of %s above %s, in step in t/tau_c, drawn into %s (%s%s)\n", clock.times.size(),
+              runs[0].path.string().c_str(), runs[1].path.string().c_str(), out.string().c_str(),
+              write_png ? "frames/compare_<field>_NNNNNN.png" : "", a.video ? (write_png ? ", compare_<field>.mp4" : "compare_<field>.mp4") : "");
+  return 0;
+}
+
+}  // namespace
 
 int cmd_render(const RenderArgs& a) {
-  namespace fs = std::filesystem;
   const fs::path in = fs::is_directory(a.run) ? fs::path(a.run) / "run.h5" : fs::path(a.run);
   if (!fs::exists(in)) throw io_error("no run file '" + in.string() + "' (runs write run.h5 unless output.h5 = false)");
   io::H5File file = io::H5File::open(in.string(), false);
@@ -54,7 +141,8 @@ int cmd_render(const RenderArgs& a) {
   ro.height = a.height;
   ro.png = !a.video || a.frames;
   ro.video = a.video;
-  const fs::path out = a.out.empty() ? in.parent_path() / "render" : fs::path(a.out);
+  const fs::path out = a.out.empty() ? in.parent_path() / (a.compare.empty() ? "render" : "compare") : fs::path(a.out);
+  if (!a.compare.empty()) return render_compare(a, ro.fields, ro.style, out);
   ro.out_dir = out;
   snapshot::BoundedQueue<snapshot::SnapshotPtr> queue(4);
   render::FrameRecorder recorder(ro, queue);  // checks ffmpeg and the output folder now

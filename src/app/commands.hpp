@@ -77,6 +77,7 @@ struct RenderArgs {
   std::vector<std::string> fields;  // empty: the run's output.fields
   std::string range;                // "LO:HI" colour range of the field (empty: automatic)
   std::string view;                 // "world" or "bed" (empty: the run's output.view)
+  std::string compare;              // a second run drawn below the first, in step in t/tau_c (empty: none)
   int width = 1920;
   int height = 1080;
   bool video = false;               // <field>.mp4

@@ -1,6 +1,7 @@
 #include "app/gui_replay.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -65,8 +66,10 @@ bool ReplayLane::follow() {
 
 void ReplayLane::set_time(double t_tau) {
   if (times_.empty()) return;
-  const auto it = std::upper_bound(times_.begin(), times_.end(), t_tau + 1e-9);
-  const long k = std::max(0L, long(it - times_.begin()) - 1);
+  // the nearest frame (two runs' frames at "the same" time differ by a step)
+  const auto it = std::lower_bound(times_.begin(), times_.end(), t_tau);
+  long k = long(it - times_.begin());
+  if (it == times_.end() || (it != times_.begin() && std::abs(*(it - 1) - t_tau) <= std::abs(*it - t_tau))) --k;
   if (k == shown_) return;
   io::H5File f = io::H5File::open(h5_, false);
   slot_.publish(std::make_shared<const snapshot::Snapshot>(io::read_frame(f, names_[std::size_t(k)])));

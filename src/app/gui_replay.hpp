@@ -17,7 +17,7 @@ class ReplayLane final : public Lane {
   // damaged, from an incompatible version, or holds no frames.
   explicit ReplayLane(const std::string& path);
 
-  // Show the last frame at or before t/tau_c `t_tau` (the first before that).
+  // Show the frame nearest t/tau_c `t_tau`.
   void set_time(double t_tau);
   // the frames' t/tau_c, ascending
   const std::vector<double>& times() const { return times_; }
