@@ -83,6 +83,11 @@ add_test(NAME gui_controls COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runou
          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/gui_controls -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_controls.cmake)
 set_tests_properties(gui_controls PROPERTIES LABELS render TIMEOUT 300
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+# run.xdmf opened in ParaView where it is installed (label paraview; skipped elsewhere)
+add_test(NAME paraview_xdmf COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.sh $<TARGET_FILE:runout>
+         ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/paraview_xdmf)
+set_tests_properties(paraview_xdmf PROPERTIES LABELS paraview TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 # replays of saved runs: --seek, two runs side by side, bad run directories
 add_test(NAME gui_replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_replay.sh $<TARGET_FILE:runout> ${XVFB_RUN}
          $<TARGET_FILE:check_png> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/gui_replay)

@@ -165,6 +165,15 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
   }
   std::vector<std::int32_t> layer(p.layer.begin(), p.layer.end());
   f_.write(pg + "layer", layer, {}, 4);
+  // the centres as (n, 3) points, z = 0: the geometry run.xdmf gives ParaView (its XDMF3
+  // reader crashes on two separate coordinate arrays)
+  std::vector<double> position(3 * p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    position[3 * i] = p.x[i];
+    position[3 * i + 1] = p.y[i];
+  }
+  f_.write(pg + "position", position, {std::uint64_t(p.size()), 3}, 4);
+  f_.set_attr(pg + "position", "units", "m (x, y, 0)");
   f_.set_attr(pg + "layer", "units", "1 (initial layer, 0 = bottom)");
   // fields
   const auto& fg = s.field;
@@ -226,11 +235,16 @@ void RunFile::write_xdmf() {
         const std::string pg = g + "/particles";
         const std::string n_grains = std::to_string(f_.length(pg + "/x"));
         x += "<Grid Name=\"grains_" + n + "\" GridType=\"Uniform\">\n<Time Value=\"" + fmt(t) + "\"/>\n";
-        x += "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n_grains + "\"/>\n";
-        x += "<Geometry GeometryType=\"X_Y\">\n";
-        for (const char* c : {"x", "y"})
-          x += "<DataItem Dimensions=\"" + n_grains + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
-               ":" + pg + "/" + c + "</DataItem>\n";
+        x += "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n_grains + "\" NodesPerElement=\"1\"/>\n";
+        if (f_.exists(pg + "/position")) {
+          x += "<Geometry GeometryType=\"XYZ\">\n<DataItem Dimensions=\"" + n_grains +
+               " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 + ":" + pg + "/position</DataItem>\n";
+        } else {  // (files written before the positions were: ParaView's XDMF2 reader only)
+          x += "<Geometry GeometryType=\"X_Y\">\n";
+          for (const char* c : {"x", "y"})
+            x += "<DataItem Dimensions=\"" + n_grains + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + h5 +
+                 ":" + pg + "/" + c + "</DataItem>\n";
+        }
         x += "</Geometry>\n";
         for (const char* a : {"r", "vx", "vy", "angle", "omega", "layer"})
           x += std::string("<Attribute Name=\"") + a + "\" AttributeType=\"Scalar\" Center=\"Node\">\n<DataItem Dimensions=\"" +
