@@ -318,3 +318,43 @@ __kernel void density_average(__global const REAL* f, __global const uchar* type
   const float a = avg[i];
   avg[i] = isnan(a) ? (float)d : (float)((double)a + weight * (d - (double)a));
 }
+
+// What the run checks after each series row (lbm::Fluid::flow_check), column by column: the
+// stored populations of the column's fluid nodes all finite (bit 0 of flags), their density
+// and force-corrected velocity all finite (bit 1), the largest u^2 and its row, the first row
+// whose moments are not finite (-1: none); fx, fy the body force in double, as the CPU's
+// moments take it. The host takes the columns in order.
+__kernel void flow_check(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                         __global double* fastest, __global int* row, __global int* flags, __constant const REAL* P,
+                         const double fx, const double fy, const int nx, const int ny) {
+  const int x = get_global_id(0);
+  if (x >= nx) return;
+  const long N = (long)nx * ny;
+  double best = 0;
+  int best_y = 0, bad_y = -1, stored = 1;
+  for (int y = 0; y < ny; ++y) {
+    if (!fluid_at(x, y, nx, ny, types, owner)) continue;
+    const long i = x + (long)nx * y;
+    double r = 1, jx = 0, jy = 0;
+    for (int k = 0; k < 9; ++k) {
+      const REAL v = f[k * N + i];
+      if (!isfinite(v)) stored = 0;
+      const double g = (double)(v + P[9 + k]);
+      r += g;
+      jx += g * (double)CX[k];
+      jy += g * (double)CY[k];
+    }
+    const double ux = (jx + 0.5 * fx) / r, uy = (jy + 0.5 * fy) / r, u2 = ux * ux + uy * uy;
+    if (!isfinite(u2) || !isfinite(r)) {
+      if (bad_y < 0) bad_y = y;
+      continue;
+    }
+    if (u2 > best) {
+      best = u2;
+      best_y = y;
+    }
+  }
+  fastest[x] = best;
+  row[x] = bad_y >= 0 ? bad_y : best_y;
+  flags[x] = stored | (bad_y < 0 ? 2 : 0);
+}

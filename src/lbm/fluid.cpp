@@ -25,6 +25,33 @@ namespace runout::lbm {
 namespace {
 
 using detail::Behind;
+
+// FlowCheck from the moments (the CPU's), given whether the stored values are finite
+FlowCheck check_moments(const Fluid& f, bool stored_finite) {
+  Moments m;
+  f.moments(m);
+  FlowCheck c;
+  c.finite = stored_finite;
+  double fastest = 0;
+  std::size_t where = 0;
+  for (std::size_t k = 0; k < m.ux.size(); ++k) {
+    const double u2 = m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k];
+    if (!std::isfinite(u2) || !std::isfinite(m.rho[k])) {
+      c.moments_finite = false;
+      where = k;
+      fastest = 0;
+      break;
+    }
+    if (u2 > fastest) {
+      fastest = u2;
+      where = k;
+    }
+  }
+  c.speed = std::sqrt(fastest);
+  c.x = int(where % std::size_t(std::max(1, m.nx)));
+  c.y = int(where / std::size_t(std::max(1, m.nx)));
+  return c;
+}
 using detail::sweep;
 
 template <class T>
@@ -225,6 +252,8 @@ class FluidT final : public Fluid {
     discs_.add_psm_mass(mass);
     return {mass, fluid};
   }
+
+  FlowCheck flow_check() const override { return check_moments(*this, finite()); }
 
   bool finite() const override {
     bool ok = true;

@@ -52,6 +52,15 @@ struct Moments {
   std::vector<double> rho, ux, uy;
 };
 
+// What a run checks of its fluid after each series row: every node's density and velocity
+// finite, and the fastest fluid node (its speed, force-corrected, lattice units, and where).
+struct FlowCheck {
+  bool finite = true;          // every stored value (as Fluid::finite)
+  bool moments_finite = true;  // every node's density and velocity
+  double speed = 0;            // the largest |u| (0 when a moment is not finite)
+  int x = 0, y = 0;            // that node, or the first (lowest row, then x) whose moments are not finite
+};
+
 class Fluid {
  public:
   virtual ~Fluid() = default;
@@ -74,6 +83,9 @@ class Fluid {
   virtual double total_mass() const = 0;
   // false when any stored value is NaN or infinite
   virtual bool finite() const = 0;
+  // the check above, where the populations are (a device backend reads back a few numbers,
+  // not the lattice)
+  virtual FlowCheck flow_check() const = 0;
   // Replace the discs. With FluidParams::psm, every node a disc overlaps collides with the
   // Noble-Torczynski partially saturated operator, weighted by its solid fraction
   // (clamp(r + 1/2 - distance, 0, 1)), and the disc's force is the momentum that operator

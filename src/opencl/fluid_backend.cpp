@@ -155,6 +155,7 @@ class DeviceFluid final : public lbm::Fluid {
     for (double a : fluid_->pending()) pending += a * double(count);
     return mass + pending;
   }
+  lbm::FlowCheck flow_check() const override { return fluid_->flow_check(); }
   bool finite() const override {
     const auto& g = populations();
     const lbm::Geometry& geo = geometry();

@@ -27,12 +27,12 @@ struct LatticeFluid::Impl {
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, sponge = nullptr, fill = nullptr, average = nullptr;
+            mass = nullptr, sponge = nullptr, fill = nullptr, average = nullptr, flow = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
-  cl_mem sponge_node = nullptr, sponge_sigma = nullptr, avg = nullptr;
+  cl_mem sponge_node = nullptr, sponge_sigma = nullptr, avg = nullptr, flags_col = nullptr;
   std::size_t disc_capacity = 0;
   int n_discs = 0, sponge_count = 0;
   int nx = 0, ny = 0, periodic = 0;
@@ -45,10 +45,10 @@ struct LatticeFluid::Impl {
 
   ~Impl() {
     if (!c) return;
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill, average})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill, average, flow})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
-                     count_col, sponge_node, sponge_sigma, avg})
+                     count_col, sponge_node, sponge_sigma, avg, flags_col})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -137,8 +137,10 @@ struct LatticeFluid::Impl {
     sponge = kernel(*disc_program, "sponge");
     fill = kernel(*disc_program, "fill_covered");
     average = kernel(*disc_program, "density_average");
+    flow = kernel(*disc_program, "flow_check");
     mass_col = buffer(sizeof(double) * std::size_t(nx));
     count_col = buffer(sizeof(cl_int) * std::size_t(nx));
+    flags_col = buffer(sizeof(cl_int) * std::size_t(nx));
   }
   void ensure_discs(std::size_t n) {
     ensure_aux();
@@ -427,6 +429,40 @@ void LatticeFluid::set_average(const std::vector<float>& avg) {
   if (avg.size() != m.nodes()) throw config_error("OpenCL fluid: set_average() needs nx ny values");
   if (!m.avg) m.avg = m.buffer(avg.size() * sizeof(float), avg.data());
   else m.write(m.avg, avg.data(), avg.size() * sizeof(float));
+}
+
+lbm::FlowCheck LatticeFluid::flow_check() const {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  const double fx = m.P[7], fy = m.P[8];
+  m.args(m.flow, m.buf[steps_ & 1], m.types, m.owner, m.mass_col, m.count_col, m.flags_col, m.params, fx, fy, m.nx, m.ny);
+  m.launch_1d(m.flow, std::size_t(m.nx), "clEnqueueNDRangeKernel(flow_check)");
+  std::vector<double> fastest(std::size_t(m.nx));
+  std::vector<cl_int> row(std::size_t(m.nx)), flags(std::size_t(m.nx));
+  m.read(m.mass_col, fastest.data(), fastest.size() * sizeof(double));
+  m.read(m.count_col, row.data(), row.size() * sizeof(cl_int));
+  m.read(m.flags_col, flags.data(), flags.size() * sizeof(cl_int));
+  lbm::FlowCheck c;
+  double best = 0;
+  for (int x = 0; x < m.nx; ++x) {
+    const std::size_t k = std::size_t(x);
+    if (!(flags[k] & 1)) c.finite = false;
+    if (!(flags[k] & 2)) {  // the first such node, lowest row first
+      if (c.moments_finite || row[k] < c.y || (row[k] == c.y && x < c.x)) {
+        c.x = x;
+        c.y = row[k];
+      }
+      c.moments_finite = false;
+      continue;
+    }
+    if (c.moments_finite && fastest[k] > best) {
+      best = fastest[k];
+      c.x = x;
+      c.y = row[k];
+    }
+  }
+  c.speed = c.moments_finite ? std::sqrt(best) : 0.0;
+  return c;
 }
 
 }  // namespace runout::opencl

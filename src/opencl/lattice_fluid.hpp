@@ -59,6 +59,8 @@ class LatticeFluid {
                const std::vector<lbm::DiscForce>& forces);
   // every population of the covered nodes set to `value`
   void fill_covered(double value);
+  // what a run checks after each series row (lbm::Fluid::flow_check), on the device
+  lbm::FlowCheck flow_check() const;
   // the mass of the fluid nodes (sum of rho, the pending correction left out) and their count
   std::pair<double, std::int64_t> mass() const;
   // an absorbing layer over these nodes (x + nx y) with these fractions (empty: none),

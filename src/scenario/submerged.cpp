@@ -196,30 +196,12 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
 }
 
 void check_fluid(const lbm::Fluid& fluid, double dx, long step, double t_tau, const FluidExpect& expect) {
-  const bool finite = fluid.finite();
-  lbm::Moments m;
-  fluid.moments(m);
-  double fastest = 0;
-  std::size_t where = 0;
-  bool nan = false;
-  for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    const double u2 = m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k];
-    if (!std::isfinite(u2) || !std::isfinite(m.rho[k])) {
-      nan = true;
-      where = k;
-      break;
-    }
-    if (u2 > fastest) {
-      fastest = u2;
-      where = k;
-    }
-  }
-  fastest = std::sqrt(fastest);
+  const lbm::FlowCheck c = fluid.flow_check();
+  const bool finite = c.finite, nan = !c.moments_finite;
+  const double fastest = c.speed;
   if (finite && !nan && fastest <= kMaxLatticeVelocity) return;
-  const std::string node = "node (" + std::to_string(where % std::size_t(m.nx)) + ", " +
-                           std::to_string(where / std::size_t(m.nx)) + ") at (" +
-                           fmt((double(where % std::size_t(m.nx)) + 0.5) * dx) + ", " +
-                           fmt((double(where / std::size_t(m.nx)) + 0.5) * dx) + ") m";
+  const std::string node = "node (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ") at (" +
+                           fmt((double(c.x) + 0.5) * dx) + ", " + fmt((double(c.y) + 0.5) * dx) + ") m";
   const std::string when = " at LBM step " + std::to_string(step) + ", t = " + fmt(std::round(t_tau * 1000) / 1000) + " tau_c";
   // a blow-up of a flow the run expected to be slow, near tau = 1/2: lowering dt (tau or dx
   // at the same viscosity) moves tau closer to 1/2 and makes it worse

@@ -186,3 +186,29 @@ TEST(OpenClDiscs, TheDensityAverageMatchesTheCpuBitForBitAndComesBackFromACheckp
     EXPECT_LE(worst, 1e-7) << (single ? "float" : "double") << ": after the checkpoint";
   }
 }
+
+TEST(OpenClDiscs, TheFlowCheckIsTheCpusWithoutReadingTheLatticeBack) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  for (const bool single : {false, true}) {
+    Pair p(61, 47, single);
+    for (long s = 0; s < 30; ++s) {
+      p.set_discs(discs_at(12, s));
+      p.step();
+    }
+    const auto a = p.cpu->flow_check(), b = p.dev->flow_check();
+    EXPECT_TRUE(a.finite && a.moments_finite && b.finite && b.moments_finite);
+    EXPECT_GT(a.speed, 0.0);
+    EXPECT_EQ(a.speed, b.speed) << (single ? "float" : "double");
+    EXPECT_EQ(std::pair(a.x, a.y), std::pair(b.x, b.y));
+    // a node gone non-finite: both name it
+    const auto bad = [](int x, int y, double& rho, double&, double&) {
+      if (x == 58 && y == 44) rho = std::numeric_limits<double>::quiet_NaN();
+    };
+    p.cpu->init_equilibrium(bad);
+    p.dev->init_equilibrium(bad);
+    const auto c = p.cpu->flow_check(), d = p.dev->flow_check();
+    EXPECT_FALSE(c.finite || c.moments_finite || d.finite || d.moments_finite);
+    EXPECT_EQ(std::pair(c.x, c.y), std::pair(58, 44));
+    EXPECT_EQ(std::pair(d.x, d.y), std::pair(58, 44));
+  }
+}
