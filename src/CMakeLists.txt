@@ -34,7 +34,7 @@ runout_module(snapshot
   LIBS Threads::Threads)
 # pure functions of grain arrays and snapshots: sees core and snapshot, never solver internals
 runout_module(analysis
-  SOURCES analysis/runout.cpp analysis/metrics.cpp
+  SOURCES analysis/runout.cpp analysis/metrics.cpp analysis/fields.cpp
   DEPS core snapshot)
 runout_module(coupling
   SOURCES coupling/coupled.cpp

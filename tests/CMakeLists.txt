@@ -5,7 +5,7 @@ include(GoogleTest)
 add_executable(unit_tests
   unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp
   unit/test_coupling.cpp unit/test_dem.cpp unit/test_analysis.cpp unit/test_setup.cpp unit/test_metrics.cpp
-  unit/test_behind.cpp)
+  unit/test_behind.cpp unit/test_fields.cpp)
 target_link_libraries(unit_tests PRIVATE runout_core runout_lbm runout_dem runout_coupling runout_setup runout_analysis
                       runout_snapshot GTest::gtest_main)
 runout_include_view(unit_tests test_unit core lbm dem coupling setup analysis snapshot)

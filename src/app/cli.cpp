@@ -70,6 +70,9 @@ int main_cli(int argc, char** argv) {
                  "and the submerged run of a column as one panel (frames/compare_<field>_NNNNNN.png, compare_<field>.mp4)");
   rd->add_option("--view", rend.view, "world (gravity down, the bed tilted) or bed (the bed level); default: the run's output.view")
       ->check(CLI::IsMember({"world", "bed"}));
+  rd->add_option("--grain-opacity", rend.grain_opacity,
+                 "the grains' opacity, 0-1 (below 1 the field shows through them); default: the run's output.grain_opacity")
+      ->check(CLI::Range(0.0, 1.0));
   rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_option("--height", rend.height, "frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_flag("--video", rend.video, "write <field>.mp4 (needs the ffmpeg program); PNG frames only with --frames too");

@@ -143,6 +143,7 @@ class Window {
     ui_ = std::make_unique<UiBackend>(ctx_.loader());
     g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
     g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
+    g_.opt.grain_opacity = float(base_.output.grain_opacity);
   }
 
   ~Window() {

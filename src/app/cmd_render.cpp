@@ -119,6 +119,7 @@ int cmd_render(const RenderArgs& a) {
   if (names.empty()) names = run_config.output.fields;
   const bool bed = a.view.empty() ? run_config.output.view == View::bed : a.view == "bed";
   ro.style.view = bed ? render::View::bed : render::View::world;
+  ro.style.grain_opacity = float(a.grain_opacity >= 0 ? a.grain_opacity : run_config.output.grain_opacity);
   for (const auto& f : names) ro.fields.push_back(render::parse_field(f));
   if (!a.range.empty()) {
     static const std::regex re(R"(\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*)");

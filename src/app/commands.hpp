@@ -78,6 +78,7 @@ struct RenderArgs {
   std::string range;                // "LO:HI" colour range of the field (empty: automatic)
   std::string view;                 // "world" or "bed" (empty: the run's output.view)
   std::string compare;              // a second run drawn below the first, in step in t/tau_c (empty: none)
+  double grain_opacity = -1;        // 0-1 (negative: the run's output.grain_opacity)
   int width = 1920;
   int height = 1080;
   bool video = false;               // <field>.mp4

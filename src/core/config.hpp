@@ -168,7 +168,10 @@ struct OutputConfig {
   std::vector<std::string> fields = {"vorticity", "pore_pressure"};  // rendered fields
   double pore_pressure_window = 0.15;  // time constant of the averaged pore pressure, tau_c (0: none)
   double pore_pressure_range = 0.3;    // its colour range +-, gamma_w H_i (0: the 99th percentile)
+  double pore_pressure_smoothing = 0;  // coarse-grained over squares of this side, mean grain diameters (0: none)
+  double pore_pressure_min_solid_fraction = 0;  // drawn only where the grains' solid fraction reaches this (0: everywhere)
   View view = View::world;  // frames and the window: gravity down and the bed tilted, or the bed level
+  double grain_opacity = 1.0;  // of the grains in frames and the window (below 1 the field shows through)
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
   bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
@@ -405,10 +408,21 @@ void describe(Config& c, V& v) {
     nonneg("tau_c", "the averaged pore pressure: time constant of its running average in the solver (0: none)"));
   v("output.pore_pressure_range", c.output.pore_pressure_range,
     nonneg("gamma_w H_i", "the averaged pore pressure's colour range, +- this (0: the 99th percentile of each frame)"));
+  v("output.pore_pressure_smoothing", c.output.pore_pressure_smoothing,
+    range("mean grain diameters", "the averaged pore pressure in frames and run.h5: coarse-grained, each node the mean of "
+          "the water's values in a square of this side around it (about 2: the scale of the grain skeleton; 0: none)",
+          0.0, 50.0, false, false));
+  v("output.pore_pressure_min_solid_fraction", c.output.pore_pressure_min_solid_fraction,
+    range("", "the averaged pore pressure in frames and run.h5: only where the grains' solid fraction (over the same "
+          "square, two diameters when not smoothed) reaches this, inside the granular mass (about 0.4; 0: everywhere)",
+          0.0, 1.0, false, true));
   v("output.view", c.output.view,
     one_of("how frames and the window are drawn: in the world frame (gravity straight down, the bed tilted by "
            "bed.slope_deg, as the paper's Figure 1) or in the bed's (the bed level, gravity tilted)",
            c.output.view));
+  v("output.grain_opacity", c.output.grain_opacity,
+    range("", "the grains' opacity in frames and the window (below 1 the field shows through them: the pore "
+          "pressure inside the granular mass; 1: opaque)", 0.0, 1.0, false, false));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
   v("output.h5", c.output.h5,

@@ -282,6 +282,7 @@ struct Renderer::Impl {
       if (!(vmax > 0.0f)) vmax = 1.0f;
     }
     const float vmin = opt.grain_colour == GrainColour::speed && opt.grain_speed_range ? opt.grain_speed_range->lo : 0.0f;
+    const auto opacity = std::uint8_t(std::lround(255.0f * std::clamp(opt.grain_opacity, 0.0f, 1.0f)));
     for (std::size_t i = 0; i < n; ++i) {
       GrainInstance& gi = instances[i];
       gi.x = float(g.x[i]);
@@ -295,7 +296,7 @@ struct Renderer::Impl {
       gi.colour[0] = c[0];
       gi.colour[1] = c[1];
       gi.colour[2] = c[2];
-      gi.colour[3] = 255;
+      gi.colour[3] = opacity;
     }
     gl.BindVertexArray(disc_vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, disc_vbo);

@@ -37,6 +37,7 @@ struct RenderOptions {
   GrainColour grain_colour = GrainColour::layer;
   std::optional<ValueRange> grain_speed_range;  // m/s, for GrainColour::speed (else [0, 99th pct])
   bool grains = true;                       // draw the grains
+  float grain_opacity = 1.0f;               // of the grains, 0-1 (below 1 the field shows through them)
   bool arrows = false;                      // fluid velocity arrows (needs field.ux, field.uy)
   bool overlays = true;                     // title, time, runout, colorbar, scale bar
   float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "analysis/fields.hpp"
 #include "analysis/runout.hpp"
 #include "core/error.hpp"
 
@@ -151,7 +152,11 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
                      const std::function<void(snapshot::FieldGrid&)>& fields) {
   if (!frames_ || t < next_frame_ - 1e-9 * res_.tau_c) return;
   auto snap = snapshot_at(s, t, step);
-  if (fields) fields(snap->field);
+  if (fields) {
+    fields(snap->field);
+    analysis::coarse_grain_pore_pressure(*snap, c_.output.pore_pressure_smoothing,
+                                         c_.output.pore_pressure_min_solid_fraction);
+  }
   snap->domain = domain;
   if (submerged_) hydroplaning(*snap);
   snap->title = std::string(submerged_ ? "submerged" : "dry") + " collapse, L_i = " + fmt3(length_) + " m, " +

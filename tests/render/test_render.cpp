@@ -214,6 +214,33 @@ TEST(Render, GrainsWhereTheyAreInTheirLayerColours) {
   EXPECT_LT(int(mark[0]) + mark[1] + mark[2], (int(plain[0]) + plain[1] + plain[2]) / 2);
 }
 
+TEST(Render, TranslucentGrainsLetTheFieldShowThrough) {
+  // the big grain at (0.50, 0.12) over a field of +5 (the end colour of rdbu): at opacity a
+  // the pixel is a of the grain's colour and 1 - a of the field's
+  auto s = scene();
+  for (auto& v : s.field.vorticity) v = 5.0f;
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  o.overlays = false;
+  o.range = render::ValueRange{-5.0f, 5.0f};
+  const auto l = render::make_layout(s.domain, W, H, false);
+  const double x = 0.50, y = 0.12 - 0.5 * 0.04;  // off the mark and the rim
+  o.grains = false;
+  const Image field = draw(s, o);
+  const auto* f = at(field, l, x, y);
+  const Rgb fc{f[0], f[1], f[2]};
+  const Rgb gc = render::layer_colour(0);
+  o.grains = true;
+  for (const float a : {1.0f, 0.5f, 0.25f, 0.0f}) {
+    o.grain_opacity = a;
+    const Image im = draw(s, o);
+    const auto* p = at(im, l, x, y);
+    Rgb want{};
+    for (int c = 0; c < 3; ++c) want[c] = std::uint8_t(std::lround(a * gc[c] + (1.0f - a) * fc[c]));
+    EXPECT_LE(max_channel_diff(p, want), 3) << "opacity " << a << ": " << rgb_str(p);
+  }
+}
+
 TEST(Render, DiscsAreRoundAtTheRightSize) {
   const auto s = scene();
   render::RenderOptions o;
