@@ -310,8 +310,13 @@ __kernel void density_average(__global const REAL* f, __global const uchar* type
                               __global float* avg, const double weight, __constant const REAL* P, const int nx,
                               const int ny) {
   const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= nx || y >= ny || !fluid_at(x, y, nx, ny, types, owner)) return;
+  if (x >= nx || y >= ny) return;
   const long N = (long)nx * ny, i = x + (long)nx * y;
+  // (a node inside a grain forgets its average, as on the CPU)
+  if (!fluid_at(x, y, nx, ny, types, owner)) {
+    avg[i] = NAN;
+    return;
+  }
   double g[9];
   for (int k = 0; k < 9; ++k) g[k] = (double)(f[k * N + i] + P[9 + k]);
   const double d = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # `runout gui RUN_DIR ...` replays saved runs under a virtual X server: two --seek times give
-# different windows, a dry and a submerged run side by side (and `runout render --compare`
-# of the pair), and a missing run, a damaged run.h5 or a live-run option are refused before
-# any window opens.
+# different panels, a dry and a submerged run side by side (and `runout render --compare`
+# of the pair, the dry run above whichever way round it is given), a running run's frames
+# in its run.h5 as they come, and a missing run, a damaged run.h5, a frame with a dataset
+# missing or a live-run option are refused before any window opens.
 # usage: check_gui_replay.sh RUNOUT XVFB_RUN CHECK_PNG CONFIG WORK
 set -euo pipefail
 runout=$1 xvfb=$2 check_png=$3 config=$4 work=$5
@@ -16,12 +17,32 @@ shot() {  # png args...
   "$xvfb" -a -s "-screen 0 1920x1080x24" "$runout" gui "$@" --exit-after-frames 8 --screenshot "$png"
   "$check_png" "$png" 1600 900
 }
+# (the panels right of the sidebar, 400 px of the 1600 x 900 window: the sidebar's slider
+# shows the time on its own)
+py=/usr/bin/python3
 shot "$work/early.png" "$work/submerged" --seek 0.1
 shot "$work/late.png" "$work/submerged" --seek 0.5
-if cmp -s "$work/early.png" "$work/late.png"; then echo "FAIL: --seek 0.1 and 0.5 show the same window"; exit 1; fi
-echo "replay: --seek 0.1 and --seek 0.5 differ"
+"$py" - "$work/early.png" "$work/late.png" <<'PY'
+import sys
+import matplotlib.image as mi
+a, b = (mi.imread(p)[:, 400:, :3] for p in sys.argv[1:])
+changed = (abs(a - b).max(axis=2) > 0.05).mean()
+print(f"replay: --seek 0.1 and --seek 0.5: {100 * changed:.1f} % of the panel's pixels differ")
+sys.exit(0 if changed > 0.005 else 1)
+PY
 shot "$work/both.png" "$work/dry" "$work/submerged" --seek 0.4
-echo "replay: dry and submerged side by side"
+# two panels, one above the other, each with grains in the layers' sand colour (226, 190, 110)
+"$py" - "$work/both.png" <<'PY'
+import sys
+import numpy as np
+import matplotlib.image as mi
+im = (mi.imread(sys.argv[1])[:, 400:, :3] * 255).round()
+sand = (np.abs(im - np.array([226, 190, 110])).max(axis=2) <= 6)
+half = im.shape[0] // 2
+top, bottom = sand[:half].sum(), sand[half:].sum()
+print(f"replay: dry and submerged side by side: {top} and {bottom} px of grains above and below")
+sys.exit(0 if top > 500 and bottom > 500 else 1)
+PY
 
 # the same pair as one panel for lectures: PNG frames and one MP4, in step
 "$runout" -q render "$work/dry" --compare "$work/submerged" --field vorticity --width 320 --height 360 --video --frames \
@@ -32,6 +53,37 @@ v=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=widt
   "$work/compare/compare_vorticity.mp4")
 [ "$v" = "320,360,$n" ] || { echo "FAIL: render --compare: mp4 $v, want 320,360,$n"; exit 1; }
 echo "render --compare: $n frames and an MP4 of 320x360"
+# given the other way round (--compare DRY SUBMERGED), the dry run is still the one above
+"$runout" render --compare "$work/dry" "$work/submerged" --field vorticity --width 320 --height 360 \
+  --out "$work/compare2" > "$work/compare2.log"
+grep -q "dry/run.h5 above .*submerged/run.h5" "$work/compare2.log" ||
+  { echo "FAIL: render --compare DRY SUBMERGED: $(cat "$work/compare2.log")"; exit 1; }
+echo "render --compare DRY SUBMERGED: the dry run above"
+
+# a run being written: its frames reach run.h5 as they are saved, long before a checkpoint
+"$runout" -q run "$config" --out "$work/running" --threads 1 --set run.t_end=3 --set output.frame_every=0.1 \
+  --set run.checkpoint_every=600 &
+pid=$!
+"$py" - "$work/running" <<'PY'
+import os, sys, time
+import h5py
+d = sys.argv[1]
+seen = 0
+for _ in range(1200):
+    if os.path.exists(os.path.join(d, "summary.json")):
+        break
+    try:
+        with h5py.File(os.path.join(d, "run.h5"), "r", locking=False) as f:
+            seen = max(seen, len(f["frames"]))
+    except (OSError, KeyError):
+        pass
+    if seen >= 3:
+        break
+    time.sleep(0.1)
+print(f"replay: a running run: {seen} frames in run.h5 before it ended")
+sys.exit(0 if seen >= 3 else 1)
+PY
+wait $pid
 
 expect() {  # code what args...
   local code=$1 what=$2
@@ -45,4 +97,9 @@ expect() {  # code what args...
 expect 4 "a missing run" "$work/nothing"
 mkdir -p "$work/damaged" && head -c 4000 "$work/submerged/run.h5" > "$work/damaged/run.h5"
 expect 4 "a damaged run.h5" "$work/damaged"
+# a whole file with one frame's grains missing: refused too, before the window
+mkdir -p "$work/holed" && cp "$work/submerged/run.h5" "$work/submerged/summary.json" "$work/holed/"
+"$py" -c 'import h5py, sys; f = h5py.File(sys.argv[1], "r+"); del f["frames/000003/particles/x"]; f.close()' \
+  "$work/holed/run.h5"
+expect 4 "a frame without its grains" "$work/holed"
 expect 2 "--set on a replay" "$work/submerged" --set bed.slope_deg=5

@@ -127,8 +127,8 @@ class Window {
       lanes_.push_back(std::move(r));
       panels_.emplace_back();
     }
-    g_.replay_t = float(a.seek);
-    g_.paused = a.seek > 0;  // a time asked for: shown, not played past
+    g_.replay_t = float(std::max(0.0, a.seek));
+    g_.paused = a.seek >= 0;  // a time asked for: shown, not played past
     update_replay(0.0);
   }
 
@@ -245,7 +245,8 @@ class Window {
       return r ? std::pair(r->lo, r->hi) : std::pair(0.0f, -1.0f);
     };
     return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
-           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view;
+           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view &&
+           a.grain_opacity == b.grain_opacity;
   }
 
   Rect panel_rect(std::size_t k, int fw, int fh) const {
@@ -541,7 +542,7 @@ int cmd_gui(const GuiArgs& in) {
   a.config = in.inputs.front();
   if (!fs::is_regular_file(a.config))
     throw config_error("runout gui: config file '" + a.config + "' does not exist (or give run directories to replay)");
-  if (a.seek > 0) throw config_error("--seek is for a replay (runout gui RUN_DIR); a live run starts at t = 0");
+  if (a.seek >= 0) throw config_error("--seek is for a replay (runout gui RUN_DIR); a live run starts at t = 0");
   // solver threads sleep at OpenMP barriers rather than spin: the window needs a core too
   // (read when OpenMP starts, which has not happened yet)
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);

@@ -51,22 +51,25 @@ Frames open_frames(const std::string& run) {
   return f;
 }
 
-// `--compare`: the two runs as one panel, the first above the second, at the frame times of
+// `--compare`: the two runs as one panel, a dry run above a submerged one (else the first
+// above the second, whichever of the two was given with --compare), at the frame times of
 // the run with more frames; both drawn over the union of their domains, so one scale
 int render_compare(const RenderArgs& a, const std::vector<render::Field>& fields, const render::RenderOptions& style,
                    const fs::path& out) {
   std::vector<Frames> runs;
   runs.push_back(open_frames(a.run));
   runs.push_back(open_frames(a.compare));
+  const auto submerged = [](const Frames& f) { return f.file.attr_double("/frames/" + f.names.front(), "submerged") != 0; };
+  if (submerged(runs[0]) && !submerged(runs[1])) std::swap(runs[0], runs[1]);
   const Frames& clock = runs[0].times.size() >= runs[1].times.size() ? runs[0] : runs[1];
   if (a.video) render::require_ffmpeg();
-  fs::create_directories(out / "frames");
   auto ctx = render::make_offscreen_context();
   ctx->make_current();
   const int half = std::max(16, a.height / 2);
   render::Renderer r(*ctx, a.width, half);
   render::PngPool png(2, 4);
   const bool write_png = !a.video || a.frames;
+  fs::create_directories(write_png ? out / "frames" : out);
   for (const render::Field field : fields) {
     std::unique_ptr<render::VideoWriter> video;
     if (a.video)

@@ -21,7 +21,7 @@ struct RunArgs {
 struct GuiArgs {
   std::vector<std::string> inputs;  // a config to run live, or run directories (or run.h5 files) to replay
   std::string config;               // the config, when live
-  double seek = 0.0;                // a replay: start paused at this t/tau_c (0: play from the start)
+  double seek = -1.0;               // a replay: start paused at this t/tau_c (negative: play from the start)
   std::vector<std::string> sets;
   std::string view;             // "both", "dry", "submerged"; empty: both when fluid.enabled, else dry
   long exit_after_frames = 0;   // 0: run until the window is closed

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 
 #include "analysis/metrics.hpp"
+#include "core/error.hpp"
 #include "render/style.hpp"
 
 namespace runout::app {
@@ -74,14 +76,14 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
       }
       if (l.latest->submerged) {
         if (live.fr)
-          ImGui::Text("  front: Fr_d = %.2f%s (U = %.3f m/s, H = %.1f mm)", live.fr->densimetric,
-                      live.fr->densimetric > mp.froude_threshold ? ", hydroplaning" : "", live.fr->velocity,
-                      live.fr->thickness * 1e3);
+          ImGui::Text("  front: Fr_d = %s%s (U = %s m/s, H = %s mm)", fmt3(live.fr->densimetric).c_str(),
+                      live.fr->densimetric > mp.froude_threshold ? ", hydroplaning" : "", fmt3(live.fr->velocity).c_str(),
+                      fmt3(live.fr->thickness * 1e3).c_str());
         else
           ImGui::TextUnformatted("  front: Fr_d -");
       }
       if (live.lift)
-        ImGui::Text("  head: basal gap %.2f d, %.0f%% off the bed%s", live.lift->gap, 100.0 * live.lift->off_bed,
+        ImGui::Text("  head: basal gap %s d, %.0f%% off the bed%s", fmt3(live.lift->gap).c_str(), 100.0 * live.lift->off_bed,
                     live.lift->off_bed > mp.lift_off_fraction ? ", lifted off" : "");
       else
         ImGui::TextUnformatted("  head: basal gap -");
@@ -140,40 +142,60 @@ void setup_section(GuiState& g) {
   ImGui::Text("running: %.1f deg, %.1f cm^2, %s", g.active.slope_deg, g.active.area_cm2, view_name(g.active.view));
 }
 
-// normalized runout against t/tau_c; the curves share one x axis (frame index) and one
-// y scale; the shorter curve holds its last value until the other one's end
-void plot_section(const std::vector<LaneInfo>& lanes, float width) {
-  std::size_t n = 0;
+// the runout at t/tau_c `t` of a series (its last row at or before t; NaN before the first)
+float runout_at(const std::vector<float>& t_tau, const std::vector<float>& runout, float t) {
+  const std::size_t n = std::min(t_tau.size(), runout.size());
+  float v = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t k = 0; k < n && t_tau[k] <= t; ++k) v = runout[k];
+  return v;
+}
+
+// normalized runout against t/tau_c, every run on one pair of axes; a replay's curves end at
+// the timeline's time, which a vertical line marks, and the legend reads them there; a dot
+// on the submerged curve where its front's Fr_d passed the threshold
+void plot_section(const GuiState& g, const std::vector<LaneInfo>& lanes, float width) {
   float lo = 0.0f, hi = 0.5f, t_max = 0.0f;
   for (const auto& l : lanes) {
-    n = std::max(n, l.runout.size());
     for (float r : l.runout) {
       lo = std::min(lo, r);
       hi = std::max(hi, r);
     }
     if (!l.t_tau.empty()) t_max = std::max(t_max, l.t_tau.back());
   }
+  if (g.replay) t_max = std::max(t_max, g.replay_end);
+  if (!(t_max > 0.0f)) t_max = 1.0f;
   hi *= 1.1f;
-  const ImVec2 size(width, 150.0f);
-  const ImVec2 at = ImGui::GetCursorPos();
-  bool first = true;
+  const float now = g.replay ? std::min(g.replay_t, t_max) : t_max;
+  const ImVec2 size(width, 150.0f), p0 = ImGui::GetCursorScreenPos();
+  ImGui::Dummy(size);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), ImGui::GetColorU32(ImGuiCol_FrameBg));
+  const float pad = 4.0f;
+  const auto X = [&](float t) { return p0.x + pad + (size.x - 2 * pad) * t / t_max; };
+  const auto Y = [&](float r) { return p0.y + size.y - pad - (size.y - 2 * pad) * (r - lo) / (hi - lo); };
+  const ImU32 grey = ImGui::GetColorU32(ImVec4(0.6f, 0.6f, 0.6f, 0.6f));
+  dl->AddLine(ImVec2(X(0), Y(0)), ImVec2(X(t_max), Y(0)), grey);
   for (const auto& l : lanes) {
-    if (l.runout.empty()) continue;
-    std::vector<float> v = l.runout;
-    v.resize(n, v.back());
-    ImGui::SetCursorPos(at);
-    ImGui::PushStyleColor(ImGuiCol_PlotLines, lane_colour(l.name));
-    if (!first) ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0, 0, 0, 0));
-    ImGui::PlotLines(("##runout_" + l.name).c_str(), v.data(), int(v.size()), 0, nullptr, lo, hi, size);
-    if (!first) ImGui::PopStyleColor();
-    ImGui::PopStyleColor();
-    first = false;
+    const ImU32 c = ImGui::GetColorU32(lane_colour(l.name));
+    std::vector<ImVec2> pts;
+    for (std::size_t k = 0; k < std::min(l.t_tau.size(), l.runout.size()) && l.t_tau[k] <= now; ++k)
+      pts.emplace_back(X(l.t_tau[k]), Y(l.runout[k]));
+    if (pts.size() >= 2) dl->AddPolyline(pts.data(), int(pts.size()), c, ImDrawFlags_None, 1.5f);
+    if (l.latest && l.latest->submerged && std::isfinite(l.latest->hydroplaning_since) &&
+        l.latest->hydroplaning_since <= now) {
+      const float ts = float(l.latest->hydroplaning_since), r = runout_at(l.t_tau, l.runout, ts);
+      if (std::isfinite(r)) {
+        dl->AddCircleFilled(ImVec2(X(ts), Y(r)), 4.0f, ImGui::GetColorU32(ImVec4(1.0f, 0.55f, 0.1f, 1.0f)));
+        dl->AddText(ImVec2(X(ts) + 6.0f, Y(r) - 16.0f), c, ("Fr_d > " + fmt3(l.latest->froude_threshold)).c_str());
+      }
+    }
   }
-  if (first) ImGui::Dummy(size);
-  ImGui::Text("(L_f - L_i)/L_i, 0 to %.2f; t/tau_c 0 to %.2f", hi, t_max);
+  if (g.replay) dl->AddLine(ImVec2(X(now), p0.y), ImVec2(X(now), p0.y + size.y), grey, 1.0f);
+  ImGui::Text("(L_f - L_i)/L_i, %s to %s; t/tau_c 0 to %s", fmt3(lo).c_str(), fmt3(hi).c_str(), fmt3(t_max).c_str());
   for (const auto& l : lanes) {
-    if (l.runout.empty()) continue;
-    ImGui::TextColored(lane_colour(l.name), "%s: %.3f", l.name.c_str(), l.runout.back());
+    const float r = runout_at(l.t_tau, l.runout, now);
+    if (!std::isfinite(r)) continue;
+    ImGui::TextColored(lane_colour(l.name), "%s: %s", l.name.c_str(), fmt3(r).c_str());
     ImGui::SameLine();
   }
   ImGui::NewLine();
@@ -181,10 +203,11 @@ void plot_section(const std::vector<LaneInfo>& lanes, float width) {
   for (const auto& l : lanes)
     if (l.latest && l.latest->submerged) {
       if (std::isfinite(l.latest->hydroplaning_since))
-        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d > %.2g from %.2f tau_c", l.name.c_str(),
-                           l.latest->froude_threshold, l.latest->hydroplaning_since);
+        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d > %s from %s tau_c", l.name.c_str(),
+                           fmt3(l.latest->froude_threshold).c_str(), fmt3(l.latest->hydroplaning_since).c_str());
       else
-        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d not past %.2g yet", l.name.c_str(), l.latest->froude_threshold);
+        ImGui::TextColored(lane_colour(l.name), "%s: Fr_d not past %s yet", l.name.c_str(),
+                           fmt3(l.latest->froude_threshold).c_str());
     }
 }
 
@@ -202,7 +225,7 @@ void draw_sidebar(GuiState& g, const std::vector<LaneInfo>& lanes, float width, 
   if (ImGui::CollapsingHeader("Run", ImGuiTreeNodeFlags_DefaultOpen)) run_section(g, lanes);
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) display_section(g, lanes);
   if (!g.replay && ImGui::CollapsingHeader("Column and bed", ImGuiTreeNodeFlags_DefaultOpen)) setup_section(g);
-  if (ImGui::CollapsingHeader("Runout", ImGuiTreeNodeFlags_DefaultOpen)) plot_section(lanes, width - 20.0f);
+  if (ImGui::CollapsingHeader("Runout", ImGuiTreeNodeFlags_DefaultOpen)) plot_section(g, lanes, width - 20.0f);
   if (ImGui::CollapsingHeader("Capture", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Button("Screenshot", ImVec2(120, 0))) g.screenshot_requested = true;
     ImGui::SameLine();

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
 
@@ -33,10 +34,24 @@ void ReplayLane::load() {
     throw io_error("runout gui: '" + h5_ + "' is not a run file this version reads (schema '" + schema +
                    "'; allowed: runout run file 1)");
   config_ = parse_config(f.read_text("/config"), h5_ + ":/config");
+  const bool finished = fs::exists(fs::path(dir_) / "summary.json");
   std::vector<std::string> names = io::frame_names(f);
   std::sort(names.begin(), names.end());
+  // every frame whole (from its metadata), so that a damaged file is refused before a
+  // window opens; the last frame of a run still being written may be half-written: it is
+  // left for the next look
+  for (std::size_t k = checked_; k < names.size(); ++k) {
+    try {
+      io::check_frame(f, names[k]);
+    } catch (const Error&) {
+      if (finished || k + 1 < names.size()) throw;
+      names.pop_back();
+      break;
+    }
+  }
   std::vector<double> times;
   for (const auto& n : names) times.push_back(f.attr_double("/frames/" + n, "t_over_tau_c"));
+  checked_ = names.size();
   names_ = std::move(names);
   times_ = std::move(times);
   series_t_.clear();
@@ -48,7 +63,17 @@ void ReplayLane::load() {
       series_runout_.push_back(float(r[k]));
     }
   }
-  finished_ = fs::exists(fs::path(dir_) / "summary.json");
+  // a running run writes its series at checkpoints, its frames as they come: the frames
+  // carry the runout on from where the series ends
+  for (const auto& n : names_) {
+    const std::string g = "/frames/" + n;
+    const double t = f.attr_double(g, "t_over_tau_c"), li = f.attr_double(g, "initial_length");
+    if ((series_t_.empty() || t > series_t_.back()) && li > 0) {
+      series_t_.push_back(float(t));
+      series_runout_.push_back(float((f.attr_double(g, "runout") - li) / li));
+    }
+  }
+  finished_ = finished;
   looked_ = std::chrono::steady_clock::now();
 }
 
@@ -71,8 +96,18 @@ void ReplayLane::set_time(double t_tau) {
   long k = long(it - times_.begin());
   if (it == times_.end() || (it != times_.begin() && std::abs(*(it - 1) - t_tau) <= std::abs(*it - t_tau))) --k;
   if (k == shown_) return;
-  io::H5File f = io::H5File::open(h5_, false);
-  slot_.publish(std::make_shared<const snapshot::Snapshot>(io::read_frame(f, names_[std::size_t(k)])));
+  try {
+    io::H5File f = io::H5File::open(h5_, false);
+    slot_.publish(std::make_shared<const snapshot::Snapshot>(io::read_frame(f, names_[std::size_t(k)])));
+    problem_.clear();
+  } catch (const Error& e) {
+    // the data of a frame whose metadata was whole (a read error, or the file changed
+    // under a running run): the window keeps the frame it shows and says why
+    if (problem_.empty()) log::warn(std::string("runout gui: ") + e.what());
+    problem_ = e.what();
+    if (shown_ < 0) throw;  // (the first frame, before the window opens)
+    return;
+  }
   shown_ = k;
 }
 
@@ -83,7 +118,8 @@ void ReplayLane::series(std::vector<float>& t_tau, std::vector<float>& runout) c
 
 std::string ReplayLane::status() const {
   return dir_ + ": " + std::to_string(times_.size()) + " frames to t = " +
-         (times_.empty() ? std::string("-") : fmt3(times_.back())) + " tau_c" + (finished_ ? "" : ", still running");
+         (times_.empty() ? std::string("-") : fmt3(times_.back())) + " tau_c" + (finished_ ? "" : ", still running") +
+         (problem_.empty() ? "" : "; cannot read a frame: " + problem_);
 }
 
 std::vector<std::unique_ptr<ReplayLane>> open_replays(const std::vector<std::string>& paths) {

@@ -49,6 +49,8 @@ class ReplayLane final : public Lane {
   std::vector<std::string> names_;  // the frames' group names
   std::vector<double> times_;       // and their t/tau_c
   std::vector<float> series_t_, series_runout_;
+  std::size_t checked_ = 0;         // frames whose metadata was checked whole
+  std::string problem_;             // why the frame asked for last could not be read (empty: none)
   long shown_ = -1;
   bool finished_ = false;
   std::chrono::steady_clock::time_point looked_{};

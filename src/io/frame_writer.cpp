@@ -29,6 +29,8 @@ void FrameWriter::run() {
   while (auto s = queue_.pop()) {
     try {
       file_.write_frame(**s);
+      // on disk at once, so that a replay of the running run (runout gui RUN_DIR) sees it
+      file_.flush();
     } catch (...) {
       std::lock_guard<std::mutex> l(m_);
       error_ = std::current_exception();

@@ -1,6 +1,7 @@
 // run.h5 frames written on their own thread from the snapshots the solver hands over: a
 // bounded queue, so the solver waits rather than drop a frame; at a checkpoint the solver
-// waits (drain) until every frame handed over is in the file.
+// waits (drain) until every frame handed over is in the file. Each frame is flushed to disk
+// as it is written, so a replay of the running run sees it.
 #pragma once
 #include <condition_variable>
 #include <exception>

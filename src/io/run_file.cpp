@@ -261,6 +261,39 @@ void RunFile::write_xdmf() {
 
 std::vector<std::string> frame_names(const H5File& f) { return f.children("/frames"); }
 
+void check_frame(const H5File& f, const std::string& name) {
+  const std::string g = "/frames/" + name;
+  const auto bad = [&](const std::string& what) {
+    throw io_error("HDF5 file '" + f.path() + "', frame '" + name + "': " + what);
+  };
+  if (!f.exists(g)) bad("missing");
+  for (const char* a : {"t", "t_over_tau_c", "tau_c", "step", "runout", "initial_length", "initial_height", "slope_deg",
+                        "submerged", "title", "domain_x0", "domain_y0", "domain_x1", "domain_y1"})
+    if (!f.has_attr(g, a)) bad(std::string("no attribute '") + a + "'");
+  const auto count = [&](const std::string& path) {
+    std::uint64_t n = 1;
+    for (const auto d : f.dims(path)) n *= d;
+    return n;
+  };
+  std::uint64_t grains = 0;
+  for (const char* d : {"x", "y", "r", "vx", "vy", "angle", "omega", "layer"}) {
+    const std::string p = g + "/particles/" + d;
+    if (!f.exists(p)) bad(std::string("no dataset particles/") + d);
+    const std::uint64_t n = count(p);
+    if (d[0] == 'x' && d[1] == 0) grains = n;
+    else if (n != grains)
+      bad("particles/" + std::string(d) + " holds " + std::to_string(n) + " values, particles/x " + std::to_string(grains));
+  }
+  const std::string fg = g + "/fields";
+  if (!f.exists(fg)) return;
+  if (!f.has_attr(fg, "nx") || !f.has_attr(fg, "ny")) bad("fields without nx, ny");
+  const std::uint64_t nodes = std::uint64_t(f.attr_double(fg, "nx")) * std::uint64_t(f.attr_double(fg, "ny"));
+  for (const auto& [field, units] : kFields)
+    if (f.exists(fg + "/" + field) && count(fg + "/" + field) != nodes)
+      bad("fields/" + std::string(field) + " holds " + std::to_string(count(fg + "/" + field)) + " values, nx ny = " +
+          std::to_string(nodes));
+}
+
 snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
   const std::string g = "/frames/" + name;
   if (!f.exists(g)) throw io_error("HDF5 file '" + f.path() + "': no frame '" + name + "'");

@@ -55,5 +55,8 @@ class RunFile {
 std::vector<std::string> frame_names(const H5File& f);
 // A saved snapshot back from /frames/<name> (what `runout render` and `runout analyze` read).
 snapshot::Snapshot read_frame(const H5File& f, const std::string& name);
+// Whether /frames/<name> is whole, from its metadata alone (attributes, datasets and their
+// sizes; no data read): Error(io) naming the file, the frame and what is missing or wrong.
+void check_frame(const H5File& f, const std::string& name);
 
 }  // namespace runout::io

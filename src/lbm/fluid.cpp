@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <omp.h>
 #include <unordered_set>
@@ -92,11 +93,16 @@ class FluidT final : public Fluid {
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
         const auto i = s_.geo.index(x, y);
-        if (!s_.geo.is_fluid(i)) continue;
+        float& a = avg_[std::size_t(x) + std::size_t(nx) * std::size_t(y)];
+        // a node inside a grain forgets its average: uncovered, it starts again from its
+        // own density rather than from what it had before the grain came
+        if (!s_.geo.is_fluid(i)) {
+          a = std::numeric_limits<float>::quiet_NaN();
+          continue;
+        }
         double g[Q];
         for (int k = 0; k < Q; ++k) g[k] = double(s_.corrected(k, i));
         const double d = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
-        float& a = avg_[std::size_t(x) + std::size_t(nx) * std::size_t(y)];
         a = std::isnan(a) ? float(d) : float(double(a) + wgt * (d - double(a)));
       }
   }

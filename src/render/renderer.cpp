@@ -54,6 +54,22 @@ Layout make_layout(const snapshot::Extent& d, int width, int height, bool overla
   return l;
 }
 
+GaugeSpan gauge_span(float left, float right, float row_x0, int width, float font_px, float title_px) {
+  const float least = std::max(6.0f * font_px, title_px);
+  const float cap = std::max(0.26f * float(width), least), gap = right - left - 2.0f * font_px;
+  GaugeSpan g;
+  if (gap >= least) {
+    const float len = std::min(cap, gap), mid = 0.5f * (left + right);
+    g.x0 = mid - 0.5f * len;
+    g.x1 = mid + 0.5f * len;
+    return g;
+  }
+  g.below = true;
+  g.x0 = row_x0;
+  g.x1 = row_x0 + std::max(least, std::min(cap, float(width) - 2.0f * font_px - row_x0));
+  return g;
+}
+
 double view_turn_deg(const snapshot::Snapshot& s, View view) { return view == View::world ? s.slope_deg : 0.0; }
 
 namespace {
@@ -438,7 +454,6 @@ struct Renderer::Impl {
       text(dl, fs, ImVec2(float(top[0]) + 0.3f * fs, float(top[1]) + 2.4f * fs), rgba(255, 120, 60), "hydroplaning", 0.0f);
     }
     dl.PopClipRect();
-    if (s.submerged && std::isfinite(s.froude)) add_froude_gauge(dl, s, l);
     // frame around the domain
     if (l.turned()) {
       const auto corners = domain_corners(s, l);
@@ -454,13 +469,18 @@ struct Renderer::Impl {
     dl.AddRectFilled(ImVec2(sx0, sy), ImVec2(sx1, sy + 0.25f * fs), white);
     dl.AddLine(ImVec2(sx0, sy - 0.3f * fs), ImVec2(sx0, sy + 0.55f * fs), white, lw);
     dl.AddLine(ImVec2(sx1, sy - 0.3f * fs), ImVec2(sx1, sy + 0.55f * fs), white, lw);
-    text(dl, fs, ImVec2(0.5f * (sx0 + sx1), sy + 0.6f * fs), white, length_label(len), 0.5f);
+    const std::string scale_label = length_label(len);
+    text(dl, fs, ImVec2(0.5f * (sx0 + sx1), sy + 0.6f * fs), white, scale_label, 0.5f);
+    // what the row's left and right take: the gauge goes between
+    float row_left = std::max(sx1, 0.5f * (sx0 + sx1) + 0.5f * text_width(fs, scale_label));
+    float row_right = float(w) - 0.5f * m;
 
     // colorbar, bottom right: label and unit above, ticks below
     if (opt.field != Field::none && !field_values(s, opt.field).empty()) {
       const FieldStyle st = field_style(opt.field);
       const Colormap& cm = colormap(st.colormap);
-      const float cx1 = l.plot_x1, cx0 = cx1 - 0.3f * float(w);
+      // (at the frame's right, not the domain's: a narrow domain leaves the gauge room)
+      const float cx1 = std::max(l.plot_x1, float(w) - m), cx0 = cx1 - 0.3f * float(w);
       const float cy0 = l.plot_y1 + 0.06f * h, cy1 = cy0 + 0.9f * fs;
       const int segs = 128;
       for (int k = 0; k < segs; ++k) {
@@ -474,11 +494,14 @@ struct Renderer::Impl {
       const float lw_px = text_width(fs, b), right = float(w) - 0.5f * m;
       const float lx = std::min(0.5f * (cx0 + cx1) + 0.5f * lw_px, right) - lw_px;
       text(dl, fs, ImVec2(std::max(0.5f * m, lx), cy0 - 1.2f * fs), white, b, 0.0f);
+      row_right = std::min(cx0, std::max(0.5f * m, lx));
       const double mid = 0.5 * (double(range.lo) + double(range.hi));
       text(dl, fs, ImVec2(cx0, cy1 + 0.2f * fs), white, value_label(range.lo), 0.0f);
       text(dl, fs, ImVec2(0.5f * (cx0 + cx1), cy1 + 0.2f * fs), white, value_label(mid), 0.5f);
       text(dl, fs, ImVec2(cx1, cy1 + 0.2f * fs), white, value_label(range.hi), 1.0f);
     }
+    if (s.submerged && std::isfinite(s.froude))
+      add_froude_gauge(dl, s, l, row_left, row_right, sx0);
   }
 
   // the domain's corners in pixels, counter-clockwise from the bed's start
@@ -493,29 +516,33 @@ struct Renderer::Impl {
 
   // the front's densimetric Froude number as a small gauge below the domain, between the
   // scale bar and the colorbar: the bar filled to Fr_d, a tick at the threshold (0.4),
-  // orange above it, and since when it is
-  void add_froude_gauge(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l) {
+  // orange above it; under it (right of it when on the row below), whether it hydroplanes
+  // and since when, or when it first did
+  void add_froude_gauge(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, float left, float right, float row_x0) {
     const float fs = font_px;
-    const float gx0 = 0.32f * float(w), gx1 = 0.58f * float(w);
-    const float gy0 = l.plot_y1 + 0.06f * h, gy1 = gy0 + 0.6f * fs;
+    const bool planing = s.froude > s.froude_threshold;
+    const std::string title = "front Fr_d = " + fmt3(s.froude), threshold = fmt3(s.froude_threshold);
+    const GaugeSpan span = gauge_span(left, right, row_x0, w, fs, text_width(fs, title));
+    const float gx0 = span.x0, gx1 = span.x1;
+    const float gy0 = l.plot_y1 + 0.06f * h + (span.below ? 3.4f * fs : 0.0f), gy1 = gy0 + 0.6f * fs;
     const double top = std::max(1.0, std::ceil(1.2 * s.froude * 10.0) / 10.0);
     const auto at = [&](double v) { return gx0 + (gx1 - gx0) * float(std::clamp(v / top, 0.0, 1.0)); };
-    const bool planing = s.froude > s.froude_threshold;
     const ImU32 fill = planing ? rgba(255, 120, 60) : rgba(120, 200, 120);
     dl.AddRectFilled(ImVec2(gx0, gy0), ImVec2(gx1, gy1), rgba(70, 70, 76));
     dl.AddRectFilled(ImVec2(gx0, gy0), ImVec2(at(s.froude), gy1), fill);
     dl.AddRect(ImVec2(gx0 - 1, gy0 - 1), ImVec2(gx1 + 1, gy1 + 1), rgba(200, 200, 200));
     const float tx = at(s.froude_threshold);
     dl.AddLine(ImVec2(tx, gy0 - 0.3f * fs), ImVec2(tx, gy1 + 0.3f * fs), rgba(255, 255, 255), std::max(1.5f, fs / 10.0f));
-    char b[128];
-    std::snprintf(b, sizeof b, "%.2g", s.froude_threshold);
-    text(dl, fs, ImVec2(tx, gy1 + 0.3f * fs), rgba(240, 240, 240), b, 0.5f);
-    std::snprintf(b, sizeof b, "front Fr_d = %.2f%s", s.froude, planing ? ": hydroplaning" : "");
-    text(dl, fs, ImVec2(gx0, gy0 - 1.2f * fs), planing ? rgba(255, 150, 90) : rgba(240, 240, 240), b, 0.0f);
-    if (std::isfinite(s.hydroplaning_since)) {
-      std::snprintf(b, sizeof b, "above %.2g since %.2f tau_c", s.froude_threshold, s.hydroplaning_since);
-      text(dl, fs, ImVec2(gx1, gy1 + 0.3f * fs), rgba(200, 200, 200), b, 1.0f);
-    }
+    text(dl, fs, ImVec2(tx, gy1 + 0.3f * fs), rgba(240, 240, 240), threshold, 0.5f);
+    text(dl, fs, ImVec2(gx0, gy0 - 1.2f * fs), planing ? rgba(255, 150, 90) : rgba(240, 240, 240), title, 0.0f);
+    std::string state;
+    if (planing) state = "hydroplaning";
+    if (std::isfinite(s.hydroplaning_since))
+      state += planing ? ": above " + threshold + " since " + fmt3(s.hydroplaning_since) + " tau_c"
+                       : "first above " + threshold + " at " + fmt3(s.hydroplaning_since) + " tau_c";
+    if (state.empty()) return;
+    const ImVec2 at_state = span.below ? ImVec2(gx1 + fs, gy0 - 0.2f * fs) : ImVec2(gx0, gy1 + 1.6f * fs);
+    text(dl, fs, at_state, planing ? rgba(255, 150, 90) : rgba(200, 200, 200), state, 0.0f);
   }
 
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {

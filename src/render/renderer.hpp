@@ -62,6 +62,16 @@ struct Layout {
 // world view), that leaves room for the overlays (a band at the top for title and time, at
 // the right for the colorbar, at the bottom for the scale bar), centred in what remains
 Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0);
+// Where the Froude gauge goes in the band below the domain: between the scale bar (its right
+// end with its label, `left`, px) and the colorbar (its left end with its label, `right`),
+// centred in the gap with `font_px` of air each side, at most 0.26 of the frame's width but
+// at least 6 font_px and its title's width (`title_px`, drawn over it from x0); on the row
+// under them (below = true, from `row_x0`) when the gap is narrower than that.
+struct GaugeSpan {
+  float x0 = 0, x1 = 0;
+  bool below = false;
+};
+GaugeSpan gauge_span(float left, float right, float row_x0, int width, float font_px, float title_px);
 // the turn of a snapshot drawn in `view`: its slope in the world view, none in the bed's
 double view_turn_deg(const snapshot::Snapshot& s, View view);
 

@@ -176,18 +176,49 @@ TEST(Render, AHydroplaningFrontIsMarked) {
   const auto* gap = at(im, l, 0.55, 0.005);
   EXPECT_GT(int(gap[2]), 200) << rgb_str(gap);
   EXPECT_LT(int(gap[0]), 150) << rgb_str(gap);
-  // the gauge below the domain: filled orange past the threshold's tick
+  // the gauge below the domain: filled orange, from its left end to Fr_d
   const float gy = l.plot_y1 + 0.06f * H + 0.3f * std::max(13.0f, std::round(float(H) / 36.0f));
-  const auto* bar = im.pixel(int(0.32f * W + 0.45f * (0.26f * W)), int(gy));
-  EXPECT_LE(max_channel_diff(bar, Rgb{255, 120, 60}), 10) << rgb_str(bar);
+  const auto run_of = [&](const Image& img, const Rgb& c) {
+    int x0 = -1, x1 = -1;
+    for (int x = 0; x < W; ++x)
+      if (max_channel_diff(img.pixel(x, int(gy)), c) <= 10) {
+        if (x0 < 0) x0 = x;
+        x1 = x;
+      }
+    return std::pair(x0, x1);
+  };
+  const auto [o0, o1] = run_of(im, Rgb{255, 120, 60});
+  EXPECT_GT(o1 - o0, 0.05 * W) << o0 << " - " << o1;
+  // clear of the scale bar (at the left under the domain, up to 0.2 of its width)
+  EXPECT_GT(o0, l.plot_x0 + 0.2 * (l.plot_x1 - l.plot_x0));
   // below the threshold: green, and no band without lift-off
   s.froude = 0.2;
   s.lift_off = false;
   const Image calm = draw(s, o);
-  const auto* bar2 = calm.pixel(int(0.32f * W + 0.1f * (0.26f * W)), int(gy));
-  EXPECT_LE(max_channel_diff(bar2, Rgb{120, 200, 120}), 10) << rgb_str(bar2);
+  const auto [g0, g1] = run_of(calm, Rgb{120, 200, 120});
+  EXPECT_EQ(g0, o0);
+  EXPECT_NEAR(double(g1 - g0) / double(o1 - o0), 0.2 / 0.62, 0.05);
   const auto* nogap = at(calm, l, 0.55, 0.005);
   EXPECT_LT(int(nogap[2]), 200) << rgb_str(nogap);
+}
+
+TEST(Render, TheFroudeGaugeKeepsClearOfTheScaleBarAndTheColorbar) {
+  // a wide gap: centred in it, 0.26 of the width at most, a font size of air each side
+  const render::GaugeSpan wide = render::gauge_span(300, 1200, 50, 1920, 30, 280);
+  EXPECT_FALSE(wide.below);
+  EXPECT_NEAR(wide.x1 - wide.x0, 0.26 * 1920, 1e-3);
+  EXPECT_NEAR(0.5 * (wide.x0 + wide.x1), 750, 1e-3);
+  // a narrow one: no narrower than its title
+  const render::GaugeSpan tight = render::gauge_span(600, 960, 50, 1920, 30, 290);
+  EXPECT_FALSE(tight.below);
+  EXPECT_GE(tight.x0, 600 + 30 - 1e-3);
+  EXPECT_LE(tight.x1, 960 - 30 + 1e-3);
+  EXPECT_GE(tight.x1 - tight.x0, 290 - 1e-3);
+  // no room between them: the row below, from the scale bar's start
+  const render::GaugeSpan none = render::gauge_span(600, 800, 50, 1920, 30, 290);
+  EXPECT_TRUE(none.below);
+  EXPECT_EQ(none.x0, 50);
+  EXPECT_GE(none.x1 - none.x0, 290);
 }
 
 TEST(Render, GrainsWhereTheyAreInTheirLayerColours) {

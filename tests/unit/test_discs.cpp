@@ -361,3 +361,29 @@ TEST_P(SteadyMomentumBalance, DiscCarriesTheBodyForce) {
   EXPECT_NEAR(fl->disc_forces()[0].fy, 0.0, 0.01 * expected);
 }
 INSTANTIATE_TEST_SUITE_P(Coupling, SteadyMomentumBalance, ::testing::Values(false, true));
+
+// The averaged density (the pore pressure's) at a node a disc covers is NaN, and once the
+// disc has gone it starts again from the node's own density, not from what it was before.
+TEST(Discs, AnUncoveredNodeStartsItsDensityAverageAfresh) {
+  const int nx = 40, ny = 30;
+  FluidParams p;
+  p.tau = 0.6;
+  auto fl = make_fluid(Geometry(nx, ny, true, true), p);
+  fl->init_equilibrium([&](int x, int, double& rho, double&, double&) { rho = 1.0 + 0.01 * std::cos(0.3 * x); });
+  fl->average_density(1, 0.01);  // a slow average
+  const std::size_t at = 20 + std::size_t(nx) * 15;
+  for (int s = 0; s < 20; ++s) fl->step(1);
+  const float before = fl->density_average()[at];
+  ASSERT_TRUE(std::isfinite(before));
+  fl->set_discs({Disc{20.0, 15.0, 4.0}});
+  for (int s = 0; s < 20; ++s) fl->step(1);
+  EXPECT_TRUE(std::isnan(fl->density_average()[at])) << "covered";
+  fl->set_discs({});
+  fl->step(1);
+  Moments m;
+  fl->moments(m);
+  // the first sample after the uncovering: the node's own rho - 1 (the running average
+  // carried on from `before` would be before + 0.01 (rho - 1 - before))
+  EXPECT_NEAR(fl->density_average()[at], m.rho[at] - 1.0, 1e-6);
+  EXPECT_GT(std::abs((m.rho[at] - 1.0) - before), 1e-5) << "the test needs the density to have moved";
+}
