@@ -54,13 +54,13 @@ void relax(const dem::Model& model, dem::State& s, const Config& c, double t_min
     const double ke = dem::kinetic_energy(s) / double(n);
     if (progress && s.t_si >= next_report) {
       progress(std::string(what) + ": t = " + fmt(std::round((s.t_si - t0) * 1e4) / 1e4) +
-               " s, mean kinetic energy / (m g d) = " + fmt(ke / (m_mean * g_si * d_mean)));
+               " s, mean kinetic energy / (m g d) = " + fmt3(ke / (m_mean * g_si * d_mean)));
       next_report += 0.05;
     }
     if (s.t_si - t0 >= t_min && ke < ke_rest) return;
     if (s.t_si - t0 > c.setup.max_time) {
       log::warn(std::string(what) + ": not at rest after setup.max_time = " + fmt(c.setup.max_time) +
-                " s (mean kinetic energy / (m g d) = " + fmt(ke / (m_mean * g_si * d_mean)) + " > setup.rest_ke = " +
+                " s (mean kinetic energy / (m g d) = " + fmt3(ke / (m_mean * g_si * d_mean)) + " > setup.rest_ke = " +
                 fmt(c.setup.rest_ke) + "); using it as it is");
       return;
     }
@@ -272,8 +272,8 @@ Deposit deposit_column(const Config& c, const ProgressFn& progress) {
                                      dem_time_step(c), dem_skin(c), c.run.threads);
   dem::State st = dem::make_state(model, x, y, r);
   if (progress)
-    progress("deposition: " + std::to_string(n) + " grains released below " + fmt(release_top) + " m, dt = " +
-             fmt(model.dt_si) + " s");
+    progress("deposition: " + std::to_string(n) + " grains released below " + fmt3(release_top) + " m, dt = " +
+             fmt3(model.dt_si) + " s");
   const double t_fall = std::sqrt(2.0 * release_top / g_si);
   relax(model, st, c, t_fall, d.steps, progress, "deposition");
 
