@@ -55,7 +55,9 @@ void run_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
       ImGui::Text("%s, t = %.2f tau_c, %.2f tau_c/s", l.phase.c_str(), l.latest->t_tau, l.rate);
     else
       ImGui::Text("%s", l.phase.c_str());
-    if (!l.latest || l.phase == "failed") ImGui::TextWrapped("  %s", l.status.c_str());
+    // (a replay's: its directory, its frames, whether it is still being written, and a frame
+    // it could not read)
+    if (!l.latest || l.phase == "failed" || l.phase == "replay") ImGui::TextWrapped("  %s", l.status.c_str());
     if (l.latest) {
       // the live densimetric Froude number (submerged) and basal gap of the front (both lanes;
       // docs/metrics.md), once per snapshot
