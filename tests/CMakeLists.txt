@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# python with the Debian packages (h5py, matplotlib): /usr/bin first, whatever PATH says
+find_program(RUNOUT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RUNOUT_PYTHON)
+  find_program(RUNOUT_PYTHON python3 REQUIRED)
+endif()
+
 # unit tests: one executable, labelled `unit`
 add_executable(unit_tests
   unit/test_lattice.cpp unit/test_config.cpp unit/test_units.cpp unit/test_fluid.cpp unit/test_discs.cpp
@@ -90,9 +96,15 @@ set_tests_properties(paraview_xdmf PROPERTIES LABELS paraview TIMEOUT 300 SKIP_R
 
 # replays of saved runs: --seek, two runs side by side, bad run directories
 add_test(NAME gui_replay COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gui_replay.sh $<TARGET_FILE:runout> ${XVFB_RUN}
-         $<TARGET_FILE:check_png> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/gui_replay)
+         $<TARGET_FILE:check_png> ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/gui_replay
+         ${RUNOUT_PYTHON})
 set_tests_properties(gui_replay PROPERTIES LABELS render TIMEOUT 300
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;OMP_WAIT_POLICY=PASSIVE")
+# the pore pressure's coarse-graining, mask and the grains' opacity reach run.h5 and the frames
+add_test(NAME pore_pressure_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_pore_pressure_keys.sh $<TARGET_FILE:runout>
+         ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/pore_pressure_keys ${RUNOUT_PYTHON})
+set_tests_properties(pore_pressure_keys PROPERTIES LABELS render TIMEOUT 300
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # bad input: exit 2 with a message; no display: a clear exit 4
 add_test(NAME gui_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_FILE:runout>
          -DCONFIG=${PROJECT_SOURCE_DIR}/configs/teaching/hydroplaning.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}
@@ -168,11 +180,6 @@ add_test(NAME collapse_config_errors COMMAND ${CMAKE_COMMAND} -DRUNOUT=$<TARGET_
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/collapse_errors -P ${CMAKE_CURRENT_SOURCE_DIR}/check_collapse_errors.cmake)
 set_tests_properties(collapse_config_errors PROPERTIES LABELS unit)
 
-# python with the Debian packages (h5py, matplotlib): /usr/bin first, whatever PATH says
-find_program(RUNOUT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT RUNOUT_PYTHON)
-  find_program(RUNOUT_PYTHON python3 REQUIRED)
-endif()
 # OpenCL opened at run time: PoCL's device listed, no loader and no platform are states
 add_test(NAME opencl_devices
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_devices.sh $<TARGET_FILE:runout> ${RUNOUT_PYTHON}

@@ -4,9 +4,9 @@
 # of the pair, the dry run above whichever way round it is given), a running run's frames
 # in its run.h5 as they come, and a missing run, a damaged run.h5, a frame with a dataset
 # missing or a live-run option are refused before any window opens.
-# usage: check_gui_replay.sh RUNOUT XVFB_RUN CHECK_PNG CONFIG WORK
+# usage: check_gui_replay.sh RUNOUT XVFB_RUN CHECK_PNG CONFIG WORK PYTHON
 set -euo pipefail
-runout=$1 xvfb=$2 check_png=$3 config=$4 work=$5
+runout=$1 xvfb=$2 check_png=$3 config=$4 work=$5 py=$6
 rm -rf "$work" && mkdir -p "$work"
 sets=(--set run.t_end=0.6 --set output.frame_every=0.1 --threads 1)
 "$runout" -q run "$config" --out "$work/submerged" "${sets[@]}"
@@ -19,7 +19,6 @@ shot() {  # png args...
 }
 # (the panels right of the sidebar, 400 px of the 1600 x 900 window: the sidebar's slider
 # shows the time on its own)
-py=/usr/bin/python3
 shot "$work/early.png" "$work/submerged" --seek 0.1
 shot "$work/late.png" "$work/submerged" --seek 0.5
 "$py" - "$work/early.png" "$work/late.png" <<'PY'
@@ -60,10 +59,12 @@ grep -q "dry/run.h5 above .*submerged/run.h5" "$work/compare2.log" ||
   { echo "FAIL: render --compare DRY SUBMERGED: $(cat "$work/compare2.log")"; exit 1; }
 echo "render --compare DRY SUBMERGED: the dry run above"
 
-# a run being written: its frames reach run.h5 as they are saved, long before a checkpoint
-"$runout" -q run "$config" --out "$work/running" --threads 1 --set run.t_end=3 --set output.frame_every=0.1 \
+# a run being written: its frames reach run.h5 as they are saved, long before a checkpoint,
+# and a replay opens it while it runs
+"$runout" -q run "$config" --out "$work/running" --threads 1 --set run.t_end=6 --set output.frame_every=0.1 \
   --set run.checkpoint_every=600 &
 pid=$!
+trap 'kill $pid 2> /dev/null || true' EXIT
 "$py" - "$work/running" <<'PY'
 import os, sys, time
 import h5py
@@ -83,7 +84,12 @@ for _ in range(1200):
 print(f"replay: a running run: {seen} frames in run.h5 before it ended")
 sys.exit(0 if seen >= 3 else 1)
 PY
+if [ ! -e "$work/running/summary.json" ]; then
+  shot "$work/running.png" "$work/running"
+  echo "replay: a running run opens while it runs"
+fi
 wait $pid
+trap - EXIT
 
 expect() {  # code what args...
   local code=$1 what=$2

@@ -38,14 +38,15 @@ void ReplayLane::load() {
   std::vector<std::string> names = io::frame_names(f);
   std::sort(names.begin(), names.end());
   // every frame whole (from its metadata), so that a damaged file is refused before a
-  // window opens; the last frame of a run still being written may be half-written: it is
-  // left for the next look
+  // window opens; a run still being written may show frames half-written (or metadata its
+  // writer has not flushed yet): the frames from the first such one on are left for the
+  // next look
   for (std::size_t k = checked_; k < names.size(); ++k) {
     try {
       io::check_frame(f, names[k]);
     } catch (const Error&) {
-      if (finished || k + 1 < names.size()) throw;
-      names.pop_back();
+      if (finished) throw;
+      names.resize(k);
       break;
     }
   }
@@ -96,6 +97,9 @@ void ReplayLane::set_time(double t_tau) {
   long k = long(it - times_.begin());
   if (it == times_.end() || (it != times_.begin() && std::abs(*(it - 1) - t_tau) <= std::abs(*it - t_tau))) --k;
   if (k == shown_) return;
+  // (a frame that could not be read is tried again after a few seconds, not every pass)
+  const auto now = std::chrono::steady_clock::now();
+  if (k == failed_ && now - failed_at_ < std::chrono::seconds(3)) return;
   try {
     io::H5File f = io::H5File::open(h5_, false);
     slot_.publish(std::make_shared<const snapshot::Snapshot>(io::read_frame(f, names_[std::size_t(k)])));
@@ -106,6 +110,8 @@ void ReplayLane::set_time(double t_tau) {
     if (problem_.empty()) log::warn(std::string("runout gui: ") + e.what());
     problem_ = e.what();
     if (shown_ < 0) throw;  // (the first frame, before the window opens)
+    failed_ = k;
+    failed_at_ = now;
     return;
   }
   shown_ = k;

@@ -52,6 +52,8 @@ class ReplayLane final : public Lane {
   std::size_t checked_ = 0;         // frames whose metadata was checked whole
   std::string problem_;             // why the frame asked for last could not be read (empty: none)
   long shown_ = -1;
+  long failed_ = -1;                // the frame last found unreadable, and when
+  std::chrono::steady_clock::time_point failed_at_{};
   bool finished_ = false;
   std::chrono::steady_clock::time_point looked_{};
   snapshot::LatestSlot<snapshot::SnapshotPtr> slot_;

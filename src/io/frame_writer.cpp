@@ -30,7 +30,7 @@ void FrameWriter::run() {
     try {
       file_.write_frame(**s);
       // on disk at once, so that a replay of the running run (runout gui RUN_DIR) sees it
-      file_.flush();
+      file_.flush_data();
     } catch (...) {
       std::lock_guard<std::mutex> l(m_);
       error_ = std::current_exception();

@@ -198,6 +198,8 @@ void RunFile::flush() {
   write_xdmf();
 }
 
+void RunFile::flush_data() { f_.flush(); }
+
 void RunFile::close() {
   if (f_.id() < 0) return;
   flush();
@@ -285,8 +287,12 @@ void check_frame(const H5File& f, const std::string& name) {
       bad("particles/" + std::string(d) + " holds " + std::to_string(n) + " values, particles/x " + std::to_string(grains));
   }
   const std::string fg = g + "/fields";
-  if (!f.exists(fg)) return;
-  if (!f.has_attr(fg, "nx") || !f.has_attr(fg, "ny")) bad("fields without nx, ny");
+  if (!f.exists(fg)) {
+    if (f.attr_double(g, "submerged") != 0.0) bad("a submerged frame without its fields");
+    return;
+  }
+  for (const char* a : {"nx", "ny", "x0", "y0", "dx", "dy"})
+    if (!f.has_attr(fg, a)) bad(std::string("fields without the attribute '") + a + "'");
   const std::uint64_t nodes = std::uint64_t(f.attr_double(fg, "nx")) * std::uint64_t(f.attr_double(fg, "ny"));
   for (const auto& [field, units] : kFields)
     if (f.exists(fg + "/" + field) && count(fg + "/" + field) != nodes)

@@ -42,6 +42,8 @@ class RunFile {
   int frames() const { return frames_; }
   // flush to disk, and rewrite run.xdmf for the frames so far
   void flush();
+  // flush to disk only (after each frame: cheap, no run.xdmf and no fsync)
+  void flush_data();
   void close();
 
  private:

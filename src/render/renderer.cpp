@@ -517,7 +517,7 @@ struct Renderer::Impl {
   // the front's densimetric Froude number as a small gauge below the domain, between the
   // scale bar and the colorbar: the bar filled to Fr_d, a tick at the threshold (0.4),
   // orange above it; under it (right of it when on the row below), whether it hydroplanes
-  // and since when, or when it first did
+  // and when Fr_d first passed the threshold
   void add_froude_gauge(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, float left, float right, float row_x0) {
     const float fs = font_px;
     const bool planing = s.froude > s.froude_threshold;
@@ -525,6 +525,8 @@ struct Renderer::Impl {
     const GaugeSpan span = gauge_span(left, right, row_x0, w, fs, text_width(fs, title));
     const float gx0 = span.x0, gx1 = span.x1;
     const float gy0 = l.plot_y1 + 0.06f * h + (span.below ? 3.4f * fs : 0.0f), gy1 = gy0 + 0.6f * fs;
+    // (a frame too small for the row below: no gauge; the front's "hydroplaning" mark stays)
+    if (span.below && gy1 + 1.3f * fs > float(h)) return;
     const double top = std::max(1.0, std::ceil(1.2 * s.froude * 10.0) / 10.0);
     const auto at = [&](double v) { return gx0 + (gx1 - gx0) * float(std::clamp(v / top, 0.0, 1.0)); };
     const ImU32 fill = planing ? rgba(255, 120, 60) : rgba(120, 200, 120);
@@ -535,11 +537,13 @@ struct Renderer::Impl {
     dl.AddLine(ImVec2(tx, gy0 - 0.3f * fs), ImVec2(tx, gy1 + 0.3f * fs), rgba(255, 255, 255), std::max(1.5f, fs / 10.0f));
     text(dl, fs, ImVec2(tx, gy1 + 0.3f * fs), rgba(240, 240, 240), threshold, 0.5f);
     text(dl, fs, ImVec2(gx0, gy0 - 1.2f * fs), planing ? rgba(255, 150, 90) : rgba(240, 240, 240), title, 0.0f);
+    // (hydroplaning_since is the first time past the threshold: Fr_d may have dropped back
+    // and passed it again since)
     std::string state;
     if (planing) state = "hydroplaning";
     if (std::isfinite(s.hydroplaning_since))
-      state += planing ? ": above " + threshold + " since " + fmt3(s.hydroplaning_since) + " tau_c"
-                       : "first above " + threshold + " at " + fmt3(s.hydroplaning_since) + " tau_c";
+      state += (planing ? "; first" : "first") + std::string(" above ") + threshold + " at " +
+               fmt3(s.hydroplaning_since) + " tau_c";
     if (state.empty()) return;
     const ImVec2 at_state = span.below ? ImVec2(gx1 + fs, gy0 - 0.2f * fs) : ImVec2(gx0, gy1 + 1.6f * fs);
     text(dl, fs, at_state, planing ? rgba(255, 150, 90) : rgba(200, 200, 200), state, 0.0f);

@@ -185,7 +185,11 @@ void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, s
       f.uy[o] = float(uy);
       f.speed[o] = float(std::hypot(ux, uy));
       f.pressure[o] = float((at(m.rho, x, y) - 1.0) * cs2 * pnorm);
-      if (!avg.empty()) f.pore_pressure[o] = float(double(avg[std::size_t(x) + std::size_t(nx) * y]) * cs2 * pnorm);
+      if (!avg.empty()) {
+        // (a node uncovered since the average's last update has no average yet: its value now)
+        const float a = avg[std::size_t(x) + std::size_t(nx) * y];
+        f.pore_pressure[o] = std::isnan(a) ? f.pressure[o] : float(double(a) * cs2 * pnorm);
+      }
       // central differences, one-sided next to solids and the domain edge
       const int xm = x > 0 && fluid(x - 1, y) ? x - 1 : x, xp = x + 1 < nx && fluid(x + 1, y) ? x + 1 : x;
       const int ym = y > 0 && fluid(x, y - 1) ? y - 1 : y, yp = y + 1 < ny && fluid(x, y + 1) ? y + 1 : y;

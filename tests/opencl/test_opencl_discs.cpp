@@ -181,8 +181,12 @@ TEST(OpenClDiscs, TheDensityAverageMatchesTheCpuBitForBitAndComesBackFromACheckp
       }
     const auto c = cpu2->density_average(), d = p.dev->density_average();
     double worst = 0;
-    for (std::size_t i = 0; i < c.size(); ++i)
-      if (!std::isnan(c[i])) worst = std::max(worst, double(std::abs(c[i] - d[i])));
+    std::size_t nan_differ = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      nan_differ += std::isnan(c[i]) != std::isnan(d[i]);  // (NaN: under a grain, or no sample yet)
+      if (!std::isnan(c[i]) && !std::isnan(d[i])) worst = std::max(worst, double(std::abs(c[i] - d[i])));
+    }
+    EXPECT_EQ(nan_differ, 0u) << (single ? "float" : "double") << ": after the checkpoint";
     EXPECT_LE(worst, 1e-7) << (single ? "float" : "double") << ": after the checkpoint";
   }
 }
