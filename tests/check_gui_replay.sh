@@ -87,6 +87,8 @@ PY
 if [ ! -e "$work/running/summary.json" ]; then
   shot "$work/running.png" "$work/running"
   echo "replay: a running run opens while it runs"
+else
+  echo "replay: (the run ended before the replay could open it while running: not checked)"
 fi
 wait $pid
 trap - EXIT

@@ -66,10 +66,12 @@ void ReplayLane::load() {
   }
   // a running run writes its series at checkpoints, its frames as they come: the frames
   // carry the runout on from where the series ends
-  for (const auto& n : names_) {
-    const std::string g = "/frames/" + n;
-    const double t = f.attr_double(g, "t_over_tau_c"), li = f.attr_double(g, "initial_length");
-    if ((series_t_.empty() || t > series_t_.back()) && li > 0) {
+  for (std::size_t k = 0; k < names_.size(); ++k) {
+    const std::string g = "/frames/" + names_[k];
+    const double t = times_[k];
+    if (series_t_.empty() || t > series_t_.back()) {
+      const double li = f.attr_double(g, "initial_length");
+      if (!(li > 0)) continue;
       series_t_.push_back(float(t));
       series_runout_.push_back(float((f.attr_double(g, "runout") - li) / li));
     }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "core/error.hpp"
 #include "io/files.hpp"
@@ -277,14 +278,14 @@ void check_frame(const H5File& f, const std::string& name) {
     for (const auto d : f.dims(path)) n *= d;
     return n;
   };
-  std::uint64_t grains = 0;
+  std::optional<std::uint64_t> grains;  // (particles/x's count, which the others must match)
   for (const char* d : {"x", "y", "r", "vx", "vy", "angle", "omega", "layer"}) {
     const std::string p = g + "/particles/" + d;
     if (!f.exists(p)) bad(std::string("no dataset particles/") + d);
     const std::uint64_t n = count(p);
-    if (d[0] == 'x' && d[1] == 0) grains = n;
-    else if (n != grains)
-      bad("particles/" + std::string(d) + " holds " + std::to_string(n) + " values, particles/x " + std::to_string(grains));
+    if (!grains) grains = n;
+    else if (n != *grains)
+      bad("particles/" + std::string(d) + " holds " + std::to_string(n) + " values, particles/x " + std::to_string(*grains));
   }
   const std::string fg = g + "/fields";
   if (!f.exists(fg)) {
