@@ -14,7 +14,8 @@
 // The arithmetic is that of the CPU collider (src/lbm/collision.hpp) in the same order, with
 // no contraction into fused multiply-adds, so both give the same bits. Compile-time choices:
 // REAL float or double; OP_BGK, OP_TRT or OP_MRT; LES (Smagorinsky); MOVING_WALLS;
-// PRESSURE_NODES; DISCS.
+// PRESSURE_NODES; DISCS; SPONGE (an absorbing layer: sigma holds each node's fraction, 0
+// outside it, and a node with one collides as the CPU's Collider::layered does).
 #pragma OPENCL FP_CONTRACT OFF
 // doubles: the storage (REAL_IS_DOUBLE), or the moving walls' momentum term whatever REAL is
 #if defined(REAL_IS_DOUBLE) || defined(MOVING_WALLS) || defined(PRESSURE_NODES)
@@ -54,7 +55,7 @@ void les_rates(const REAL* neq, REAL rho, __constant const REAL* P, REAL* op, RE
 
 #ifndef OP_MRT
 // BGK and TRT (BGK: omega- = omega+)
-void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const REAL* P, int has_force) {
+void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const REAL* P, int has_force, REAL rho_les) {
   const REAL w0 = (REAL)4 / (REAL)9, w1 = (REAL)1 / (REAL)9, w2 = (REAL)1 / (REAL)36;
   const REAL uu15 = (REAL)1.5 * (ux * ux + uy * uy);
   const REAL cu[4] = {ux, uy, ux + uy, uy - ux};
@@ -74,7 +75,7 @@ void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const RE
     neq[a[p]] = g[a[p]] - (eqp[p] + eqm[p]);
     neq[b[p]] = g[b[p]] - (eqp[p] - eqm[p]);
   }
-  les_rates(neq, rho, P, &op, &om);
+  les_rates(neq, rho_les, P, &op, &om);
 #endif
   g[0] -= op * (g[0] - eq0);
   for (int p = 0; p < 4; ++p) {
@@ -100,7 +101,7 @@ void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const RE
 }
 #else
 // MRT (Lallemand & Luo 2000), moments (rho, e, eps, jx, qx, jy, qy, pxx, pxy)
-void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const REAL* P, int has_force) {
+void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const REAL* P, int has_force, REAL rho_les) {
   const REAL w0 = (REAL)4 / (REAL)9, w1 = (REAL)1 / (REAL)9, w2 = (REAL)1 / (REAL)36;
   const REAL uu = ux * ux + uy * uy;
   REAL n[9];
@@ -127,7 +128,7 @@ void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const RE
   m[8] = n[5] - n[6] + n[7] - n[8];
   REAL snu = P[P_OMEGA_P], sq = P[P_OMEGA_M];
 #ifdef LES
-  les_rates(n, rho, P, &snu, &sq);
+  les_rates(n, rho_les, P, &snu, &sq);
 #endif
   const REAL s_e = P[P_S_E], s_eps = P[P_S_EPS];
   REAL r[9];
@@ -174,10 +175,11 @@ void collide(REAL* g, REAL drho, REAL rho, REAL ux, REAL uy, __constant const RE
 // along x, 5 open boundary at the density wall_u[2 p] (read only with PRESSURE_NODES);
 // owner: the disc covering each padded node or -1 (read only with DISCS); P: the
 // parameters above, P[P_ADD + k] the mass correction added to population k as it is read
-// (zeros: none); periodic: bit 0 along x, bit 1 along y
+// (zeros: none); periodic: bit 0 along x, bit 1 along y; sigma: the absorbing layer's
+// fraction of each node, nx x ny (read only with SPONGE)
 __kernel void d2q9_step(__global const REAL* src, __global REAL* dst, __global const uchar* types,
                         __global const uchar* wall_u, __global const int* owner, __constant const REAL* P,
-                        const int nx, const int ny, const int periodic) {
+                        const int nx, const int ny, const int periodic, __global const REAL* sigma) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= nx || y >= ny) return;  // the launch is rounded up to whole work groups
   const int sx = nx + 2;
@@ -201,7 +203,32 @@ __kernel void d2q9_step(__global const REAL* src, __global REAL* dst, __global c
     ux += (REAL)0.5 * P[P_FX] * inv_rho;
     uy += (REAL)0.5 * P[P_FY] * inv_rho;
   }
-  collide(g, drho, rho, ux, uy, P, has_force);
+#ifdef SPONGE
+  // the layer: what the node read relaxed towards density 1 at its velocity by s, then
+  // collided (the CPU's Collider::layered, in its order)
+  const REAL s = sigma[i0];
+  const REAL sd = s * drho;
+  const REAL rho_les = s != (REAL)0 ? rho - sd : rho;
+#else
+  const REAL rho_les = rho;
+#endif
+  collide(g, drho, rho, ux, uy, P, has_force, rho_les);
+#ifdef SPONGE
+  if (s != (REAL)0) {
+    const REAL w0 = (REAL)4 / (REAL)9, w1 = (REAL)1 / (REAL)9, w2 = (REAL)1 / (REAL)36;
+    const REAL uu15 = (REAL)1.5 * (ux * ux + uy * uy);
+    const REAL cu[4] = {ux, uy, ux + uy, uy - ux};
+    const REAL wp[4] = {w1, w1, w2, w2};
+    const int a[4] = {1, 2, 5, 6}, b[4] = {3, 4, 7, 8};
+    g[0] -= sd * (w0 * ((REAL)1 - uu15));
+    for (int p = 0; p < 4; ++p) {
+      const REAL bs = wp[p] * ((REAL)1 + ((REAL)4.5 * cu[p] * cu[p] - uu15));
+      const REAL ba = wp[p] * ((REAL)3 * cu[p]);
+      g[a[p]] -= sd * (bs + ba);
+      g[b[p]] -= sd * (bs - ba);
+    }
+  }
+#endif
   for (int k = 0; k < 9; ++k) {
     int xd = x + CX[k], yd = y + CY[k];
     if (periodic & 1) xd = xd < 0 ? xd + nx : (xd >= nx ? xd - nx : xd);

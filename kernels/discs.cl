@@ -270,51 +270,6 @@ __kernel void fluid_mass(__global const REAL* f, __global const uchar* types, __
   count[x] = c;
 }
 
-// the absorbing layer: node node[j] relaxed towards density 1 by sigma[j], its velocity
-// kept (Fluid::set_sponge), on the populations with the pending correction P[9 + k] added,
-// before the step that reads them; the operations of lbm::detail::sponged (sweep.hpp), in
-// double the CPU's double formula, in float its float one
-__kernel void sponge(__global REAL* f, __global const int* owner, __global const uchar* types,
-                     __global const int* node, __global const double* sigma, const int count,
-                     __constant const REAL* P, const int nx, const int ny) {
-  __constant const REAL* add = P + 9;
-  const int j = get_global_id(0);
-  if (j >= count) return;
-  const int x = node[j] % nx, y = node[j] / nx;
-  if (!fluid_at(x, y, nx, ny, types, owner)) return;  // covered by a grain now
-  const long N = (long)nx * ny, i = node[j];
-#ifdef REAL_IS_DOUBLE
-  double g[9], rho = 0, jx = 0, jy = 0;
-  for (int k = 0; k < 9; ++k) {
-    g[k] = (double)(f[k * N + i] + add[k]) + W[k];
-    rho += g[k];
-    jx += (double)CX[k] * g[k];
-    jy += (double)CY[k] * g[k];
-  }
-  const double ux = jx / rho, uy = jy / rho, s = sigma[j];
-  for (int k = 0; k < 9; ++k) {
-    const double d = equilibrium(k, rho, ux, uy) - equilibrium(k, 1.0, ux, uy);
-    f[k * N + i] = (REAL)(g[k] - s * d - W[k] - (double)add[k]);
-  }
-#else
-  REAL g[9];
-  for (int k = 0; k < 9; ++k) g[k] = f[k * N + i] + add[k];
-  const REAL s = (REAL)sigma[j];
-  const REAL drho = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
-  const REAL jx = (g[1] - g[3]) + (g[5] - g[7]) + (g[8] - g[6]);
-  const REAL jy = (g[2] - g[4]) + (g[5] - g[7]) + (g[6] - g[8]);
-  const REAL inv = (REAL)1 / ((REAL)1 + drho);
-  const REAL ux = jx * inv, uy = jy * inv;
-  const REAL uu15 = (REAL)1.5 * (ux * ux + uy * uy);
-  const REAL cu[9] = {(REAL)0, ux, uy, -ux, -uy, ux + uy, uy - ux, -ux - uy, ux - uy};
-  const REAL sd = s * drho;
-  for (int k = 0; k < 9; ++k) {
-    const REAL b = (((REAL)1 + (REAL)3 * cu[k]) + (REAL)4.5 * cu[k] * cu[k]) - uu15;
-    f[k * N + i] = (g[k] - sd * (REAL)W[k] * b) - add[k];
-  }
-#endif
-}
-
 // every population of the covered nodes set to `value`
 __kernel void fill_covered(__global REAL* f, __global const int* owner, const REAL value, const int nx, const int ny) {
   const int x = get_global_id(0), y = get_global_id(1);

@@ -30,7 +30,21 @@ struct Collider {
   T s_e, s_eps;    // MRT rates of energy and energy square
   T fx, fy;        // uniform body force density
 
-  [[gnu::always_inline]] inline void operator()(T* g) const {
+  [[gnu::always_inline]] inline void operator()(T* g) const { collide<false>(g, T(0)); }
+
+  // The collision of a node of an absorbing layer with fraction s: as if the populations it
+  // read were first relaxed towards density 1 at their own velocity, g_i -= s (rho - 1) w_i
+  // b_i(u), b_i = 1 + 3 c_i.u + 4.5 (c_i.u)^2 - 1.5 u^2, then collided. That relaxation keeps
+  // u (with a body force, Guo's u, which it also keeps) and the non-equilibrium parts (f_eq
+  // is linear in rho at fixed u) and takes rho to rho - s (rho - 1); the collision of the
+  // relaxed populations is therefore this node's own collision, LES rates taken at the
+  // relaxed density, less the same s (rho - 1) w_i b_i(u): one set of moments, one division,
+  // where relaxing first and colliding after needs two (the layer then cost a node 1.7
+  // times a plain one; docs/perf-history.md).
+  [[gnu::always_inline]] inline void layered(T* g, T s) const { collide<true>(g, s); }
+
+  template <bool Layer>
+  [[gnu::always_inline]] inline void collide(T* g, T s) const {
     // moments (the shift drops out of the momentum since sum w c = 0)
     const T drho = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
     const T rho = T(1) + drho;
@@ -42,10 +56,28 @@ struct Collider {
       ux += T(0.5) * fx * inv_rho;
       uy += T(0.5) * fy * inv_rho;
     }
+    // the layer's share of the density deviation, and the density the LES rates see
+    const T sd = Layer ? s * drho : T(0);
+    const T rho_les = Layer ? rho - sd : rho;
     if constexpr (O == Op::mrt) {
-      mrt(g, drho, rho, ux, uy);
+      mrt(g, drho, rho, ux, uy, rho_les);
     } else {
-      two_relaxation(g, drho, rho, ux, uy);
+      two_relaxation(g, drho, rho, ux, uy, rho_les);
+    }
+    if constexpr (Layer) {
+      constexpr T w0 = T(4) / T(9), w1 = T(1) / T(9), w2 = T(1) / T(36);
+      const T uu15 = T(1.5) * (ux * ux + uy * uy);
+      const T cu[4] = {ux, uy, ux + uy, uy - ux};
+      const T wp[4] = {w1, w1, w2, w2};
+      const int a[4] = {1, 2, 5, 6}, b[4] = {3, 4, 7, 8};
+      g[0] -= sd * (w0 * (T(1) - uu15));
+#pragma GCC unroll 4
+      for (int p = 0; p < 4; ++p) {
+        const T bs = wp[p] * (T(1) + (T(4.5) * cu[p] * cu[p] - uu15));
+        const T ba = wp[p] * (T(3) * cu[p]);
+        g[a[p]] -= sd * (bs + ba);
+        g[b[p]] -= sd * (bs - ba);
+      }
     }
   }
 
@@ -60,7 +92,7 @@ struct Collider {
     om = (O == Op::bgk) ? op : T(1) / (T(0.5) + magic / (tau - T(0.5)));
   }
 
-  [[gnu::always_inline]] inline void two_relaxation(T* g, T drho, T rho, T ux, T uy) const {
+  [[gnu::always_inline]] inline void two_relaxation(T* g, T drho, T rho, T ux, T uy, T rho_les) const {
     constexpr T w0 = T(4) / T(9), w1 = T(1) / T(9), w2 = T(1) / T(36);
     const T uu15 = T(1.5) * (ux * ux + uy * uy);
     // symmetric and antisymmetric equilibrium parts per direction pair (i, opp i)
@@ -84,7 +116,7 @@ struct Collider {
         neq[a[p]] = g[a[p]] - (eqp[p] + eqm[p]);
         neq[b[p]] = g[b[p]] - (eqp[p] - eqm[p]);
       }
-      les_rates(neq, rho, op, om);
+      les_rates(neq, rho_les, op, om);
     }
     g[0] -= op * (g[0] - eq0);
 #pragma GCC unroll 4
@@ -111,7 +143,7 @@ struct Collider {
     }
   }
 
-  [[gnu::always_inline]] inline void mrt(T* g, T drho, T rho, T ux, T uy) const {
+  [[gnu::always_inline]] inline void mrt(T* g, T drho, T rho, T ux, T uy, T rho_les) const {
     // non-equilibrium moments m - m_eq (the shift cancels in g - g_eq)
     constexpr T w0 = T(4) / T(9), w1 = T(1) / T(9), w2 = T(1) / T(36);
     const T uu = ux * ux + uy * uy;
@@ -141,7 +173,7 @@ struct Collider {
     m[7] = n[1] - n[2] + n[3] - n[4];
     m[8] = n[5] - n[6] + n[7] - n[8];
     T snu = omega_p, sq = omega_m;
-    if constexpr (Les) les_rates(n, rho, snu, sq);
+    if constexpr (Les) les_rates(n, rho_les, snu, sq);
     // change of each moment: -s (m - m_eq); rho, jx, jy are conserved (s = 0)
     T r[9];
     r[0] = T(0);

@@ -130,7 +130,7 @@ class FluidT final : public Fluid {
   }
   // the absorbing layer, applied by the sweep to what it reads (SpongeRuns in sweep.hpp):
   // between steps the state is the one the layer will act on
-  detail::SpongeRuns sponge_;
+  detail::SpongeRuns<T> sponge_;
 
   void hold_mass(int every) override {
     s_.hold_every = every;

@@ -370,10 +370,11 @@ struct Behind {
   }
 };
 
-// The absorbing layer (Fluid::set_sponge) as runs of nodes in each row. The sweep applies
-// it to what it reads at the layer's fluid nodes, before the collision: the populations as
-// they would be had the layer acted after the previous step (sponged() below), without a
-// separate pass over a third of the lattice.
+// The absorbing layer (Fluid::set_sponge) as runs of nodes in each row. The sweep collides
+// the layer's fluid nodes with Collider::layered: what they read relaxed towards density 1
+// by their fraction, then collided, in one set of moments, without a separate pass over a
+// third of the lattice. The fractions in the storage precision.
+template <class T>
 struct SpongeRuns {
   struct Run {
     std::int64_t begin, end;  // padded indices [begin, end) in one row
@@ -381,12 +382,12 @@ struct SpongeRuns {
   };
   std::vector<std::size_t> row;  // the runs of row y: runs[row[y]] .. runs[row[y + 1]]
   std::vector<Run> runs;
-  std::vector<double> sigma;     // the relaxation fraction of each node of the runs
+  std::vector<T> sigma;          // the relaxation fraction of each node of the runs
   bool empty() const { return runs.empty(); }
   // from the layer's nodes in increasing padded index, and their fractions
   void make(const Geometry& geo, const std::vector<std::int64_t>& nodes, const std::vector<double>& s) {
     runs.clear();
-    sigma = s;
+    sigma.assign(s.begin(), s.end());
     row.assign(std::size_t(geo.ny()) + 1, 0);
     for (std::size_t q = 0; q < nodes.size(); ++q) {
       const std::int64_t i = nodes[q];
@@ -401,57 +402,6 @@ struct SpongeRuns {
   static int row_of(const Geometry& geo, std::int64_t i) { return int(i / geo.stride() - 1); }
 };
 
-// The layer's change of the populations g (as the sweep reads them, mass correction added)
-// at a node with fraction s: f_i -= s (f_eq_i(rho, u) - f_eq_i(1, u)) = s w_i (rho - 1)
-// b_i(u), b_i = 1 + 3 c_i.u + 4.5 (c_i.u)^2 - 1.5 u^2, then stored less the correction and
-// read again as the sweep reads (+ add), as a separate pass over the layer between steps
-// would leave it. In the storage precision: in float, the layer costs the sweep ~10 % where
-// the same in double cost it ~35 % (a third of the nodes at twice the cost of a collision;
-// docs/perf-history.md). The OpenCL kernel `sponge` does the same operations in the same order.
-template <class T>
-[[gnu::always_inline]] inline void sponged(T* g, const std::array<T, Q>& add, double sigma) {
-  if constexpr (std::is_same_v<T, double>) {
-    // (in double: the arithmetic of the separate pass this replaced, to the bit: f = g + w;
-    // rho, jx, jy summed over k in order; d = f_eq(rho, u) - f_eq(1, u), written out without
-    // the products with the velocities' zero components, which the compiler may not drop
-    // (0 x stays a multiplication under IEEE rules; adding the +-0 it gives changes no value
-    // but a zero's sign, which no later operation here can see), f_eq's bracket once for both
-    // densities, w 1.0 = w)
-    double f[Q];
-#pragma GCC unroll 9
-    for (int k = 0; k < Q; ++k) f[k] = g[k] + w[k];
-    const double rho = (((((((f[0] + f[1]) + f[2]) + f[3]) + f[4]) + f[5]) + f[6]) + f[7]) + f[8];
-    const double jx = ((((f[1] - f[3]) + f[5]) - f[6]) - f[7]) + f[8];
-    const double jy = ((((f[2] - f[4]) + f[5]) + f[6]) - f[7]) - f[8];
-    const double ux = jx / rho, uy = jy / rho;
-    const double uu15 = 1.5 * (ux * ux + uy * uy);
-    const double cu[Q] = {0.0, ux, uy, -ux, -uy, ux + uy, -ux + uy, -ux + -uy, ux - uy};
-#pragma GCC unroll 9
-    for (int k = 0; k < Q; ++k) {
-      const double b = ((1.0 + 3.0 * cu[k]) + 4.5 * cu[k] * cu[k]) - uu15;
-      const double d = w[k] * rho * b - w[k] * b;
-      const double r = f[k] - sigma * d - w[k] - add[std::size_t(k)];
-      g[k] = r + add[std::size_t(k)];
-    }
-  } else {
-    const T s = T(sigma);
-    const T drho = ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
-    const T jx = (g[1] - g[3]) + (g[5] - g[7]) + (g[8] - g[6]);
-    const T jy = (g[2] - g[4]) + (g[5] - g[7]) + (g[6] - g[8]);
-    const T inv = T(1) / (T(1) + drho);
-    const T ux = jx * inv, uy = jy * inv;
-    const T uu15 = T(1.5) * (ux * ux + uy * uy);
-    const T cu[Q] = {T(0), ux, uy, -ux, -uy, ux + uy, uy - ux, -ux - uy, ux - uy};
-    const T sd = s * drho;
-#pragma GCC unroll 9
-    for (int k = 0; k < Q; ++k) {
-      const T b = ((T(1) + T(3) * cu[k]) + T(4.5) * cu[k] * cu[k]) - uu15;
-      const T r = (g[k] - sd * T(w[k]) * b) - add[std::size_t(k)];
-      g[k] = r + add[std::size_t(k)];
-    }
-  }
-}
-
 // One sweep over the sweep segments (Odd selects the AA step), the regions of `behind` by
 // their threads, with the items done behind it (after(id, up to row)); add[k] is added to
 // population k of every node as it is read (a mass correction; zeros otherwise). The order
@@ -459,7 +409,7 @@ template <class T>
 // writes only its own nine slots.
 template <class T, bool Odd, class C, class After>
 void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& geo, const C& col,
-           const std::array<T, Q>& add, int threads, Behind& behind, const After& after, const SpongeRuns& sponge) {
+           const std::array<T, Q>& add, int threads, Behind& behind, const After& after, const SpongeRuns<T>& sponge) {
   T* const f0 = f[0];
   T* const f1 = f[1];
   T* const f2 = f[2];
@@ -539,8 +489,8 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     }
   };
   // nodes [b, e) of a run of the layer that starts at node `origin` with fraction s[0]
-  const SpongeRuns* sp = &sponge;
-  const auto layer = [=](std::int64_t b, std::int64_t e, const double* s, std::int64_t origin) {
+  const SpongeRuns<T>* sp = &sponge;
+  const auto layer = [=](std::int64_t b, std::int64_t e, const T* s, std::int64_t origin) {
     const C c = col;
     const std::array<T, Q> a = add;
     bool all_fluid = true;
@@ -554,8 +504,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
         load(i, g);
 #pragma GCC unroll 9
         for (int k = 0; k < Q; ++k) g[k] += a[std::size_t(k)];
-        sponged(g, a, s[i - origin]);
-        c(g);
+        c.layered(g, s[i - origin]);
         store(i, g);
       }
     } else {  // (a grain in the layer: its covered nodes are left alone)
@@ -563,8 +512,8 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
         T g[Q];
         load(i, g);
         for (int k = 0; k < Q; ++k) g[k] += a[std::size_t(k)];
-        if (type[i] == Node::fluid) sponged(g, a, s[i - origin]);
-        c(g);
+        if (type[i] == Node::fluid) c.layered(g, s[i - origin]);
+        else c(g);
         store(i, g);
       }
     }
@@ -575,7 +524,7 @@ void sweep(T* const* f, const std::array<std::int64_t, Q>& off, const Geometry& 
     if (!sp->empty()) {
       const std::size_t y = std::size_t(b / stride - 1);
       for (std::size_t q = sp->row[y]; q < sp->row[y + 1] && b < e; ++q) {
-        const SpongeRuns::Run& r = sp->runs[q];
+        const typename SpongeRuns<T>::Run& r = sp->runs[q];
         if (r.end <= b) continue;
         const std::int64_t lo = std::max(b, r.begin), hi = std::min(e, r.end);
         if (lo >= hi) break;

@@ -70,16 +70,11 @@ class DeviceFluid final : public lbm::Fluid {
   }
 
   void step(long n) override {
-    if (hold_every_ == 0 && !sponge_ && avg_every_ == 0) {
+    if (hold_every_ == 0 && avg_every_ == 0) {
       Timed t(time_.step);
       fluid_->step(n);
     } else {
       for (long s = 0; s < n; ++s) {
-        // the absorbing layer acts on what the step reads, as the CPU solver's sweep applies it
-        if (sponge_) {
-          Timed t(time_.sponge);
-          fluid_->sponge();
-        }
         {
           Timed t(time_.step);
           fluid_->step(1);
@@ -97,7 +92,6 @@ class DeviceFluid final : public lbm::Fluid {
   }
   Timing timing() const override {
     return {{"fluid_sweep", time_.step, "fluid on the device: the step kernel, the discs' links and forces, their read-back"},
-            {"fluid_sponge", time_.sponge, "fluid on the device: the absorbing layer's kernel"},
             {"solid_map", time_.discs, "fluid on the device: the discs' solid map and refill"},
             {"fluid_between", time_.between, "fluid on the device: pore-pressure average, mass correction"}};
   }
@@ -220,7 +214,6 @@ class DeviceFluid final : public lbm::Fluid {
           }
         }
     fluid_->set_sponge(nodes, frac);
-    sponge_ = !nodes.empty();
   }
   double mass_corrected() const override { return mass_corrected_; }
   std::uint64_t hash() const override {
@@ -374,12 +367,11 @@ class DeviceFluid final : public lbm::Fluid {
   double mass_target_ = 0, mass_corrected_ = 0;
   int avg_every_ = 0;  // the running average of rho - 1 (average_density)
   double avg_weight_ = 0;
-  bool sponge_ = false;
   mutable bool covered_stale_ = false;
   mutable std::vector<double> g_;
   mutable bool cached_ = false;
   struct {
-    double step = 0, sponge = 0, discs = 0, between = 0;
+    double step = 0, discs = 0, between = 0;
   } time_;
 };
 

@@ -23,18 +23,18 @@ struct LatticeFluid::Impl {
   const DeviceContext* ctx = nullptr;
   const DeviceContext::Impl* c = nullptr;
   std::string options;  // REAL, the collision
-  bool moving = false, pressure = false, discs_on = false;
+  bool moving = false, pressure = false, discs_on = false, layer = false;
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, sponge = nullptr, fill = nullptr, average = nullptr, flow = nullptr;
+            mass = nullptr, fill = nullptr, average = nullptr, flow = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
-  cl_mem sponge_node = nullptr, sponge_sigma = nullptr, avg = nullptr, flags_col = nullptr;
+  cl_mem sigma = nullptr, avg = nullptr, flags_col = nullptr;  // sigma: the layer's fractions (a dummy without)
   std::size_t disc_capacity = 0;
-  int n_discs = 0, sponge_count = 0;
+  int n_discs = 0;
   int nx = 0, ny = 0, periodic = 0;
   bool single = false;
   double P[kParams] = {};
@@ -45,10 +45,10 @@ struct LatticeFluid::Impl {
 
   ~Impl() {
     if (!c) return;
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, sponge, fill, average, flow})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
-                     count_col, sponge_node, sponge_sigma, avg, flags_col})
+                     count_col, sigma, avg, flags_col})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -115,6 +115,7 @@ struct LatticeFluid::Impl {
     if (moving) o += " -DMOVING_WALLS";
     if (pressure) o += " -DPRESSURE_NODES";
     if (discs_on) o += " -DDISCS";
+    if (layer) o += " -DSPONGE";
     step_program = std::make_unique<Program>(*ctx, std::string(asset("kernels/d2q9_step.cl")), o, "kernels/d2q9_step.cl");
     step = kernel(*step_program, "d2q9_step");
   }
@@ -123,7 +124,7 @@ struct LatticeFluid::Impl {
     if (disc_program) return;
     if (!ctx->device().doubles)
       throw config_error("OpenCL device " + ctx->device().name +
-                         " has no doubles, which the discs, the mass correction and the absorbing layers need; allowed: "
+                         " has no doubles, which the discs, the mass correction and the pore-pressure average need; allowed: "
                          "fluid.backend = \"cpu\"");
     disc_program = std::make_unique<Program>(*ctx, std::string(asset("kernels/discs.cl")),
                                              options + " -DLINK_GROUP=" + std::to_string(kLinkGroup), "kernels/discs.cl");
@@ -134,7 +135,6 @@ struct LatticeFluid::Impl {
     refill = kernel(*disc_program, "solid_refill");
     forget = kernel(*disc_program, "solid_forget");
     mass = kernel(*disc_program, "fluid_mass");
-    sponge = kernel(*disc_program, "sponge");
     fill = kernel(*disc_program, "fill_covered");
     average = kernel(*disc_program, "density_average");
     flow = kernel(*disc_program, "flow_check");
@@ -227,6 +227,7 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
   m.wall_u = m.moving || m.pressure ? m.buffer(wall_u.size() * sizeof(double), wall_u.data()) : m.buffer(8);
   const std::vector<cl_int> none(padded, -1);
   m.owner = m.buffer(none.size() * sizeof(cl_int), none.data());
+  m.sigma = m.buffer(8);  // no absorbing layer until set_sponge()
   m.params = m.buffer(kParams * m.real());
   m.write_params();
   for (auto& b : m.buf) b = m.buffer(m.bytes());
@@ -276,7 +277,7 @@ void LatticeFluid::step(long n) {
   Impl& m = *impl_;
   for (long s = 0; s < n; ++s) {
     cl_mem src = m.buf[steps_ & 1], dst = m.buf[(steps_ + 1) & 1];
-    m.args(m.step, src, dst, m.types, m.wall_u, m.owner, m.params, m.nx, m.ny, m.periodic);
+    m.args(m.step, src, dst, m.types, m.wall_u, m.owner, m.params, m.nx, m.ny, m.periodic, m.sigma);
     m.launch_lattice(m.step, "clEnqueueNDRangeKernel(d2q9_step)");
     if (m.n_discs > 0) {
       m.args(m.links, dst, m.types, m.owner, m.discs[0], m.forces, m.nx, m.ny, m.periodic);
@@ -388,25 +389,22 @@ std::pair<double, std::int64_t> LatticeFluid::mass() const {
 void LatticeFluid::set_sponge(const std::vector<std::int32_t>& nodes, const std::vector<double>& sigma) {
   Impl& m = *impl_;
   if (nodes.size() != sigma.size()) throw config_error("OpenCL fluid: set_sponge() needs a fraction for every node");
-  for (cl_mem* b : {&m.sponge_node, &m.sponge_sigma})
-    if (*b) {
-      m.c->api->ReleaseMemObject(*b);
-      *b = nullptr;
-    }
-  m.sponge_count = int(nodes.size());
-  if (nodes.empty()) return;
-  m.ensure_aux();
-  m.sponge_node = m.buffer(nodes.size() * sizeof(std::int32_t), nodes.data());
-  m.sponge_sigma = m.buffer(sigma.size() * sizeof(double), sigma.data());
-}
-
-void LatticeFluid::sponge() {
-  Impl& m = *impl_;
-  if (m.sponge_count == 0) return;
-  m.args(m.sponge, m.buf[steps_ & 1], m.owner, m.types, m.sponge_node, m.sponge_sigma, m.sponge_count, m.params, m.nx,
-         m.ny);
-  m.launch_1d(m.sponge, std::size_t(m.sponge_count), "clEnqueueNDRangeKernel(sponge)");
-  check(m.c->api->Finish(m.c->queue), "clFinish");
+  // every node's fraction in the storage precision (0 outside the layer), as the CPU
+  // solver's sweep keeps them
+  std::vector<double> all(m.nodes(), 0.0);
+  for (std::size_t j = 0; j < nodes.size(); ++j) all[std::size_t(nodes[j])] = sigma[j];
+  if (m.sigma) m.c->api->ReleaseMemObject(m.sigma);
+  m.sigma = nullptr;
+  if (m.single) {
+    const std::vector<float> f(all.begin(), all.end());
+    m.sigma = m.buffer(f.size() * sizeof(float), f.data());
+  } else {
+    m.sigma = m.buffer(all.size() * sizeof(double), all.data());
+  }
+  if (m.layer != !nodes.empty()) {
+    m.layer = !nodes.empty();
+    m.build_step();
+  }
 }
 
 void LatticeFluid::update_average(double weight) {

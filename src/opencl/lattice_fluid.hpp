@@ -64,9 +64,8 @@ class LatticeFluid {
   // the mass of the fluid nodes (sum of rho, the pending correction left out) and their count
   std::pair<double, std::int64_t> mass() const;
   // an absorbing layer over these nodes (x + nx y) with these fractions (empty: none),
-  // applied by sponge() on the populations as the next step reads them
+  // applied by the step to what each of its nodes reads (kernels/d2q9_step.cl, SPONGE)
   void set_sponge(const std::vector<std::int32_t>& nodes, const std::vector<double>& sigma);
-  void sponge();
   // the running average of rho - 1 (lbm::Fluid::average_density): one update with `weight`,
   // and the average (nx * ny, NaN where no sample was taken); set_average restores one
   void update_average(double weight);

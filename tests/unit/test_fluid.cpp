@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "lbm/collision.hpp"
 #include "lbm/fluid.hpp"
 #include "lbm/lattice.hpp"
 
@@ -356,10 +357,66 @@ static double box_layer(int x, int y) {
   return 0.05 * d * d;
 }
 
-// The layer is applied in the storage precision (lbm::detail::sponged): in float it follows
+// The absorbing layer's collision (Collider::layered) is, to round-off, the populations
+// relaxed towards density 1 at their velocity (with a body force, Guo's) by the fraction s,
+// g_i -= s (rho - 1) w_i b_i(u), and then collided: for every operator, with and without
+// the Smagorinsky model and a body force, at a node well off equilibrium (within 1e-15;
+// the populations are ~1e-2).
+template <Op O, bool Les, bool Force>
+static double layered_against_relaxed_then_collided() {
+  Collider<double, O, Les, Force> c{};
+  const double tau = 0.504;
+  c.omega_p = 1 / tau;
+  c.omega_m = O == Op::bgk ? c.omega_p : 1 / (0.5 + 0.1875 / (tau - 0.5));
+  c.tau0 = tau;
+  c.magic = 0.1875;
+  c.les_c = 18 * std::sqrt(2.0) * 0.2 * 0.2;
+  c.s_e = 1.1;
+  c.s_eps = 1.2;
+  c.fx = Force ? 2e-5 : 0;
+  c.fy = Force ? -3e-5 : 0;
+  double worst = 0;
+  for (int n = 0; n < 20; ++n) {
+    double g[Q], h[Q];
+    for (int k = 0; k < Q; ++k) g[k] = 0.01 * std::sin(1.7 * k + 0.9 * n) * (k == 0 ? 1 : w[k] * 9);
+    const double s = 0.05 * (n + 1);
+    std::copy(g, g + Q, h);
+    // the relaxation by hand, then the node's own collision
+    double drho = 0, jx = 0, jy = 0;
+    for (int k = 0; k < Q; ++k) {
+      drho += g[k];
+      jx += cx[k] * g[k];
+      jy += cy[k] * g[k];
+    }
+    const double rho = 1 + drho, ux = (jx + 0.5 * c.fx) / rho, uy = (jy + 0.5 * c.fy) / rho;
+    for (int k = 0; k < Q; ++k) {
+      const double cu = cx[k] * ux + cy[k] * uy;
+      h[k] -= s * drho * w[k] * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
+    }
+    c(h);
+    c.layered(g, s);
+    for (int k = 0; k < Q; ++k) worst = std::max(worst, std::abs(g[k] - h[k]));
+  }
+  return worst;
+}
+
+TEST(Fluid, TheLayersCollisionIsTheRelaxationThenTheCollision) {
+  const double d[] = {layered_against_relaxed_then_collided<Op::bgk, false, false>(),
+                      layered_against_relaxed_then_collided<Op::trt, false, false>(),
+                      layered_against_relaxed_then_collided<Op::trt, true, false>(),
+                      layered_against_relaxed_then_collided<Op::trt, true, true>(),
+                      layered_against_relaxed_then_collided<Op::mrt, false, true>(),
+                      layered_against_relaxed_then_collided<Op::mrt, true, false>(),
+                      layered_against_relaxed_then_collided<Op::bgk, true, true>()};
+  for (double v : d) EXPECT_LT(v, 1e-15);
+  std::printf("the layer's collision against relaxing then colliding: largest difference %.3g\n",
+              *std::max_element(std::begin(d), std::end(d)));
+}
+
+// The layer is applied in the storage precision (Collider::layered): in float it follows
 // the double layer to float round-off. A pulse crossing the layer of the box above for 600
 // steps: the density and velocity of every node agree within 2e-8 (the pulse is 1e-3;
-// measured 2.3e-10).
+// measured 2.1e-10).
 TEST(Fluid, TheFloatSpongeLayerTracksTheDoubleOne) {
   const auto run = [](bool single) {
     Geometry g(96, 48);
