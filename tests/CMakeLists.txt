@@ -298,6 +298,11 @@ add_test(NAME sweep_collect_threshold
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_collect.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_collect)
 set_tests_properties(sweep_collect_threshold PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME sweep_results_budget
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_results.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_results)
+set_tests_properties(sweep_results_budget PROPERTIES LABELS smoke TIMEOUT 600
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 add_test(NAME sweep_findings_over_deposits
          COMMAND ${RUNOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_findings.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep_findings_over_deposits PROPERTIES LABELS unit TIMEOUT 60)

@@ -127,6 +127,13 @@ int main_cli(int argc, char** argv) {
   sw->add_option("--case", sweep.case_index, "run only case K (0-based; what a SLURM array task does)")->check(CLI::Range(0, 1000000));
   sw->add_flag("--collect", sweep.collect, "only write sweep.csv and sweep.json from the case folders");
   sw->add_flag("--check", sweep.check, "check every case, print the cases and the expected cost, run nothing");
+  sw->add_option("--results", sweep.results,
+                 "folder of finished cases' compact results: cases found there are skipped, each case that ends well is "
+                 "copied there (default: the sweep file's `results`)");
+  sw->add_option("--budget", sweep.budget, "seconds to run in: start no case whose plan does not fit in the time left")
+      ->check(finite_number(1, 1e9));
+  sw->add_option("--until", sweep.until,
+                 "finish by this local time (HH:MM, or YYYY-MM-DDTHH:MM[:SS]): start no case whose plan ends later");
   sw->add_option("--wait-timeout", sweep.wait_timeout, "under mpirun: rank 0 gives up on a rank silent this long, s")
       ->check(finite_number(1.0, 1e7))->capture_default_str();
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -12,11 +13,46 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/files.hpp"
+#include "scenario/submerged.hpp"
 #include "sweep/plan.hpp"
 #include "sweep/run.hpp"
 
 namespace runout::app {
 namespace fs = std::filesystem;
+
+// --until: seconds from now to a local time, HH:MM (the next one) or YYYY-MM-DDTHH:MM[:SS]
+static double seconds_until(const std::string& text) {
+  const std::time_t now = std::time(nullptr);
+  std::tm t{};
+  localtime_r(&now, &t);
+  int h = 0, m = 0, sec = 0, y = 0, mo = 0, d = 0;
+  char tail = 0;
+  const auto bad = [&](const std::string& why) {
+    return config_error("--until '" + text + "': " + why +
+                        "; allowed: a local time later than now, HH:MM or YYYY-MM-DDTHH:MM[:SS] (e.g. 17:30, "
+                        "2026-12-24T17:30)");
+  };
+  if (std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d%c", &y, &mo, &d, &h, &m, &sec, &tail) >= 5 && tail == 0) {
+    t.tm_year = y - 1900;
+    t.tm_mon = mo - 1;
+    t.tm_mday = d;
+  } else if (std::sscanf(text.c_str(), "%d:%d%c", &h, &m, &tail) == 2) {
+    sec = 0;
+  } else {
+    throw bad("not a time");
+  }
+  if (h < 0 || h > 23 || m < 0 || m > 59 || sec < 0 || sec > 60 || (y && (mo < 1 || mo > 12 || d < 1 || d > 31)))
+    throw bad("out of range");
+  t.tm_hour = h;
+  t.tm_min = m;
+  t.tm_sec = sec;
+  t.tm_isdst = -1;
+  std::time_t end = std::mktime(&t);
+  if (!y && end <= now) end += 24 * 3600;  // HH:MM already past today: tomorrow's
+  const double left = std::difftime(end, now);
+  if (left <= 0) throw bad("it is past");
+  return left;
+}
 
 int cmd_sweep(const SweepArgs& a) {
   using namespace sweep;
@@ -30,6 +66,23 @@ int cmd_sweep(const SweepArgs& a) {
                        std::to_string(n) + " cases; allowed: 0.." + std::to_string(n - 1));
   const Ranks ranks = a.case_index >= 0 ? Ranks{} : ranks_from_env();
   const int threads = a.threads > 0 ? a.threads : default_threads(a.jobs, ranks);
+  Limits limits;
+  const std::string results = !a.results.empty() ? a.results : sw.results;
+  if (!results.empty()) limits.results = fs::absolute(results).lexically_normal();
+  if (a.budget > 0) limits.seconds = a.budget;
+  if (!a.until.empty()) limits.seconds = std::min(limits.seconds, seconds_until(a.until));
+  // each case's plan at the threads it will get (the sweep file's estimates are at the
+  // config's own thread count)
+  limits.planned.resize(std::size_t(n), 0.0);
+  for (const auto& c : sw.cases) {
+    if (c.config.run.scenario != Scenario::collapse) continue;
+    Config cc = c.config;
+    cc.run.threads = threads;
+    limits.planned[std::size_t(c.index)] = scenario::plan_collapse(cc).expected_wall_s_max;
+  }
+  const auto in_results = [&](const SweepCase& c) {
+    return !limits.results.empty() && fs::exists(limits.results / c.name / "summary.json");
+  };
 
   // --check: the cases and their expected cost, nothing run
   if (a.check) {
@@ -37,19 +90,35 @@ int cmd_sweep(const SweepArgs& a) {
     std::printf("%s: %d cases of %s", a.sweep.c_str(), n, sw.base.c_str());
     for (const auto& vk : sw.vary) std::printf(", %s x %zu", vk.key.c_str(), vk.values.size());
     std::printf("; output %s\n", out.string().c_str());
+    double left = 0;
+    int finished = 0;
+    std::vector<int> all;
     for (const auto& c : sw.cases) {
-      const std::string state = decide(out / c.name) == Action::skip ? " (finished)" : "";
-      std::printf("  %3d %s: expected at most %s%s\n", c.index, c.name.c_str(), hours(c.expected_seconds).c_str(),
-                  state.c_str());
-      total += c.expected_seconds;
-      longest = std::max(longest, c.expected_seconds);
+      const double p = limits.planned[std::size_t(c.index)];
+      const bool here = decide(out / c.name) == Action::skip, there = in_results(c);
+      const std::string state = here ? " (finished)" : there ? " (finished, in " + limits.results.string() + ")" : "";
+      std::printf("  %3d %s: expected at most %s%s\n", c.index, c.name.c_str(), hours(p).c_str(), state.c_str());
+      total += p;
+      longest = std::max(longest, p);
+      if (here || there) ++finished;
+      else {
+        left += p;
+        all.push_back(c.index);
+      }
     }
-    // the estimates are for 2 threads each: on this machine's cores about total * 2 / cores
     const int cores = usable_cores();
-    std::printf("expected at most %s of 2-thread run time in all (run --check estimates), longest case %s; "
-                "on %d cores about %s\n",
-                hours(total).c_str(), hours(longest).c_str(), cores,
-                hours(std::max(longest, total * 2.0 / cores)).c_str());
+    const int at_once = std::max(1, std::min(a.jobs, cores / std::max(1, threads)));
+    std::printf("expected at most %s of %d-thread run time in all (run --check estimates), longest case %s; "
+                "%d finished, %s left; %d at a time: about %s\n",
+                hours(total).c_str(), threads, hours(longest).c_str(), finished, hours(left).c_str(), at_once,
+                hours(std::max(all.empty() ? 0.0 : longest, left / at_once)).c_str());
+    const std::vector<int> order = run_order(sw, all, limits.planned);
+    if (!order.empty()) {
+      std::printf("runs next:");
+      for (std::size_t k = 0; k < order.size() && k < 6; ++k) std::printf(" %d", order[k]);
+      std::printf("%s (the smallest and largest slope first, the longest plan first within them)\n",
+                  order.size() > 6 ? " ..." : "");
+    }
     return 0;
   }
   if (!a.emit_slurm.empty()) {
@@ -70,7 +139,8 @@ int cmd_sweep(const SweepArgs& a) {
 
   // --case K: one case (a SLURM array task); no tables
   if (a.case_index >= 0) {
-    const int failed = run_cases(sw, {a.case_index}, out, 1, threads, ranks, [] {});
+    if (!limits.results.empty()) import_results(sw, {a.case_index}, out, limits.results);
+    const int failed = run_cases(sw, {a.case_index}, out, 1, threads, ranks, [] {}, limits);
     if (stop_signal()) return 128 + stop_signal();
     return failed ? int(Exit::check_failed) : 0;
   }
@@ -104,7 +174,13 @@ int cmd_sweep(const SweepArgs& a) {
   };
   log::info("sweep " + sw.name + ": " + std::to_string(mine.size()) + " cases, " + std::to_string(a.jobs) +
             " at a time, " + std::to_string(threads) + " threads each; output " + out.string());
-  const int my_failed = run_cases(sw, mine, out, std::max(1, a.jobs), threads, ranks, beat);
+  if (!limits.results.empty()) import_results(sw, mine, out, limits.results);
+  mine = run_order(sw, mine, limits.planned);
+  int not_started = 0;
+  const int my_failed = run_cases(sw, mine, out, std::max(1, a.jobs), threads, ranks, beat, limits, &not_started);
+  if (not_started > 0)
+    std::printf("sweep %s: %d case(s) left for a later start (none fits in the time given); run the same command "
+                "again to go on\n", sw.name.c_str(), not_started);
   if (stop_signal()) {
     if (ranks.rank == 0) write_tables(sw, out);
     return 128 + stop_signal();
@@ -146,6 +222,7 @@ int cmd_sweep(const SweepArgs& a) {
     }
   }
   const int failed = write_tables(sw, out);
+  if (!limits.results.empty() && fs::exists(limits.results)) write_tables(sw, limits.results);
   std::printf("sweep %s: %d cases, %d failed; %s/sweep.csv, sweep.json\n", sw.name.c_str(), n, failed,
               out.string().c_str());
   return (failed || my_failed) ? int(Exit::check_failed) : 0;

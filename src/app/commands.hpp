@@ -45,6 +45,9 @@ struct SweepArgs {
   bool collect = false;    // only (re)write sweep.csv and sweep.json from the case folders
   bool check = false;      // check every case, print them and their expected cost, run nothing
   double wait_timeout = 600;  // rank 0: give up on a rank silent for this long, s
+  std::string results;     // the results folder (empty: the sweep file's `results`, if any)
+  double budget = 0;       // seconds to start cases in (0: no limit)
+  std::string until;       // a time to finish by (HH:MM or YYYY-MM-DDTHH:MM[:SS], local)
 };
 struct BenchArgs {
   std::string what = "lbm";

@@ -130,6 +130,28 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
+std::vector<int> run_order(const Sweep& sw, std::vector<int> cases, const std::vector<double>& planned) {
+  double lo = 1e300, hi = -1e300;
+  std::size_t slopes = 0;
+  for (const auto& vk : sw.vary)
+    if (vk.key == "bed.slope_deg") slopes = vk.values.size();
+  for (const auto& c : sw.cases) {
+    lo = std::min(lo, c.config.bed.slope_deg);
+    hi = std::max(hi, c.config.bed.slope_deg);
+  }
+  const auto tier = [&](int i) {
+    const double s = sw.cases[std::size_t(i)].config.bed.slope_deg;
+    return slopes >= 3 && s != lo && s != hi ? 1 : 0;
+  };
+  const auto plan = [&](int i) { return std::size_t(i) < planned.size() ? planned[std::size_t(i)] : 0.0; };
+  std::stable_sort(cases.begin(), cases.end(), [&](int a, int b) {
+    if (tier(a) != tier(b)) return tier(a) < tier(b);
+    if (plan(a) != plan(b)) return plan(a) > plan(b);
+    return a < b;
+  });
+  return cases;
+}
+
 Sweep load_sweep(const std::string& path) {
   Sweep sw;
   sw.file = path;
@@ -144,12 +166,12 @@ Sweep load_sweep(const std::string& path) {
                        ": TOML syntax error: " + std::string(e.description()));
   }
 
-  // top-level keys: base, name, [vary], [set]
-  const std::vector<std::string> top = {"base", "name", "vary", "set"};
+  // top-level keys: base, name, results, [vary], [set]
+  const std::vector<std::string> top = {"base", "name", "results", "vary", "set"};
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (std::find(top.begin(), top.end(), key) == top.end()) {
-      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, [vary], [set]";
+      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, results, [vary], [set]";
       if (auto s = closest(key, top)) msg += " (did you mean '" + *s + "'?)";
       throw config_error(msg);
     }
@@ -167,6 +189,12 @@ Sweep load_sweep(const std::string& path) {
   if (const auto* n = root.get("name")) {
     if (!n->is_string()) throw config_error(at(path, *n) + "sweep key 'name' = " + toml_text(*n) + " is not a string");
     sw.name = *n->value<std::string>();
+  }
+  if (const auto* r = root.get("results")) {
+    if (!r->is_string() || r->value<std::string>()->empty())
+      throw config_error(at(path, *r) + "sweep key 'results' = " + toml_text(*r) +
+                         " is not a folder; allowed: a folder, relative to the sweep file (results = \"../../results/study\")");
+    sw.results = fs::absolute(fs::path(path).parent_path() / *r->value<std::string>()).lexically_normal().string();
   }
 
   // [set]: fixed overrides of every case

@@ -37,6 +37,7 @@ struct Sweep {
   std::string file;        // the sweep file, as given
   std::string base;        // the base config, absolute
   std::string name;        // `name` in the file, else the file's stem
+  std::string results;     // `results` in the file (absolute; empty: none): finished cases' compact results
   std::vector<std::string> sets;  // [set] table as KEY=VALUE
   std::vector<VaryKey> vary;      // in file order; the last one varies fastest
   std::vector<SweepCase> cases;
@@ -75,6 +76,13 @@ struct Threshold {
   std::string note;                 // "interpolated", "below the smallest volume", "not reached"...
 };
 Threshold threshold_volume(std::vector<ThresholdPoint> points);
+
+// The order a sweep runs its cases in: when it varies bed.slope_deg over three values or
+// more, the cases of its smallest and largest slope first (the two ends of the threshold
+// curve are known before its middle); within each of the two, the longest planned first
+// (`planned` per case index, s; then by index), so that under a time budget the large cases
+// go while there is time and the small ones fill what is left.
+std::vector<int> run_order(const Sweep& sw, std::vector<int> cases, const std::vector<double>& planned);
 
 // CSV field quoting (RFC 4180: quotes when needed)
 std::string csv_field(const std::string& s);

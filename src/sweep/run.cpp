@@ -174,9 +174,49 @@ static pid_t spawn_case(const std::string& exe, const Sweep& sw, const SweepCase
 // run the given cases, `jobs` at a time; a case with a deposit that is not cached yet does
 // not start next to another case of the same deposit (it would deposit the same grains
 // twice). Returns the number of failed cases.
+void export_result(const fs::path& run_dir, const fs::path& result_dir) {
+  // into a fresh folder beside it, then renamed over the old one: never half a result
+  const fs::path tmp = result_dir.string() + ".part";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  io::make_dir(tmp.string());
+  for (const char* f : {"summary.json", "series.csv", "config.toml", "sweep_case.json"}) {
+    if (!fs::exists(run_dir / f)) continue;
+    fs::copy_file(run_dir / f, tmp / f, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw io_error("cannot copy '" + (run_dir / f).string() + "' to '" + (tmp / f).string() + "': " + ec.message());
+  }
+  fs::remove_all(result_dir, ec);
+  fs::rename(tmp, result_dir, ec);
+  if (ec) throw io_error("cannot write '" + result_dir.string() + "': " + ec.message());
+}
+
+int import_results(const Sweep& sw, const std::vector<int>& cases, const fs::path& out, const fs::path& results) {
+  int n = 0;
+  for (int i : cases) {
+    const SweepCase& c = sw.cases[std::size_t(i)];
+    const fs::path from = results / c.name, to = out / c.name;
+    if (!fs::exists(from / "summary.json") || fs::exists(to / "summary.json")) continue;
+    io::make_dir(to.string());
+    for (const char* f : {"summary.json", "series.csv", "config.toml", "sweep_case.json"}) {
+      std::error_code ec;
+      if (fs::exists(from / f)) fs::copy_file(from / f, to / f, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw io_error("cannot copy '" + (from / f).string() + "' to '" + (to / f).string() + "': " + ec.message());
+    }
+    log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished in " + results.string());
+    ++n;
+  }
+  return n;
+}
+
 int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out, int jobs, int threads,
-              const Ranks& ranks, const std::function<void()>& heartbeat) {
+              const Ranks& ranks, const std::function<void()>& heartbeat, const Limits& limits, int* not_started) {
   const std::string exe = self_exe();
+  const auto t_start = Clock::now();
+  const auto plan = [&](int i) { return std::size_t(i) < limits.planned.size() ? limits.planned[std::size_t(i)] : 0.0; };
+  const auto fits = [&](int i) {
+    return std::chrono::duration<double>(Clock::now() - t_start).count() + plan(i) <= limits.seconds;
+  };
+  if (not_started) *not_started = 0;
   int failed = 0;
   std::deque<int> queue;
   for (int i : mine) {
@@ -218,12 +258,26 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     while (!stopping && int(running.size()) < jobs && !queue.empty()) {
       auto it = std::find_if(queue.begin(), queue.end(), [&](int i) {
         const SweepCase& c = sw.cases[i];
+        if (!fits(i)) return false;
         if (c.deposit_key == 0 || fs::exists(setup::cache_path(c.config))) return true;
         for (const auto& [pid, r] : running)
           if (sw.cases[r.index].deposit_key == c.deposit_key) return false;
         return true;
       });
-      if (it == queue.end()) break;
+      if (it == queue.end()) {
+        // nothing running and nothing that fits: the time left is too short for every case
+        // still queued (it only shrinks), so the sweep stops here
+        if (running.empty()) {
+          log::warn("sweep: " + std::to_string(queue.size()) + " case(s) not started: none fits in the time left (" +
+                    hours(std::max(0.0, limits.seconds - std::chrono::duration<double>(Clock::now() - t_start).count())) +
+                    "; the shortest plans " + hours(plan(*std::min_element(queue.begin(), queue.end(), [&](int a, int b) {
+                      return plan(a) < plan(b);
+                    }))) + ")");
+          if (not_started) *not_started = int(queue.size());
+          queue.clear();
+        }
+        break;
+      }
       const int i = *it;
       queue.erase(it);
       const SweepCase& c = sw.cases[i];
@@ -259,6 +313,17 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     const SweepCase& c = sw.cases[r.index];
     write_record(out / c.name, c, action_name(r.action), code, wall, ranks);
     if (code != 0) ++failed;
+    if (code == 0 && !limits.results.empty() && fs::exists(out / c.name / "summary.json")) {
+      try {
+        io::make_dir(limits.results.string());
+        export_result(out / c.name, limits.results / c.name);
+        write_tables(sw, limits.results);
+        log::info("sweep: case " + std::to_string(r.index) + " " + c.name + ": result in " +
+                  (limits.results / c.name).string());
+      } catch (const Error& e) {
+        log::warn("sweep: case " + std::to_string(r.index) + " " + c.name + ": its result was not copied: " + e.what());
+      }
+    }
     char b[64];
     std::snprintf(b, sizeof b, "%.1f s", wall);
     // an interrupted case counts as failed; it is run (or resumed) at the next start

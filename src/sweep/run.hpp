@@ -29,12 +29,32 @@ int default_threads(int jobs, const Ranks& r);
 enum class Action { skip, resume, fresh };
 Action decide(const std::filesystem::path& dir);
 
-// run the given cases, `jobs` at a time, `threads` each; a case with a deposit that is not
-// cached yet does not start next to another case of the same deposit (it would deposit the
-// same grains twice); `heartbeat` is called while waiting. SIGINT/SIGTERM stop the running
-// cases (stop_signal() then says which signal). Returns the number of failed cases.
-int run_cases(const Sweep& sw, const std::vector<int>& mine, const std::filesystem::path& out, int jobs, int threads,
-              const Ranks& ranks, const std::function<void()>& heartbeat);
+// What bounds a run of cases: the time it may start cases in (--budget, --until) and what
+// each case's plan says it takes at the threads it gets; the folder of committed results.
+struct Limits {
+  double seconds = 1e300;              // from the start of run_cases; a case starts only if its plan fits
+  std::vector<double> planned;         // per case index: the plan's upper end, s (empty: none known)
+  std::filesystem::path results;       // empty: none
+};
+
+// run the given cases in the given order, `jobs` at a time, `threads` each; a case with a
+// deposit that is not cached yet does not start next to another case of the same deposit
+// (it would deposit the same grains twice); a case whose plan does not fit in the time left
+// is not started (the next one that fits is); `heartbeat` is called while waiting.
+// SIGINT/SIGTERM stop the running cases (stop_signal() then says which signal). A case that
+// ends well is copied to the results folder (export_result) and its tables rewritten there.
+// Returns the number of failed cases; `not_started` the cases left for want of time.
+int run_cases(const Sweep& sw, const std::vector<int>& order, const std::filesystem::path& out, int jobs, int threads,
+              const Ranks& ranks, const std::function<void()>& heartbeat, const Limits& limits = {},
+              int* not_started = nullptr);
+
+// the compact result of a finished case (summary.json, series.csv, config.toml,
+// sweep_case.json) copied from its run folder to RESULTS/CASE, whole or not at all
+void export_result(const std::filesystem::path& run_dir, const std::filesystem::path& result_dir);
+// cases found finished in the results folder and not in the sweep folder: copied into it
+// (so that they are skipped and the tables hold them); returns how many
+int import_results(const Sweep& sw, const std::vector<int>& cases, const std::filesystem::path& out,
+                   const std::filesystem::path& results);
 // the signal that stopped run_cases (0: none)
 int stop_signal();
 

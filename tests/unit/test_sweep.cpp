@@ -75,3 +75,33 @@ TEST(SweepThreshold, ByMoreThanTheSpreadBetweenDeposits) {
   EXPECT_NEAR(*t.volume_m2, 0.01 + 0.01 * 0.03 / 0.15, 1e-12);
   EXPECT_EQ(t.note.find("not measured"), std::string::npos);
 }
+
+// The study's order: the smallest and largest slope first, the longest plan first within
+// each; with two slopes every case is an end case, and plans alone decide.
+static Sweep slopes_sweep(const std::vector<double>& slopes, int volumes) {
+  Sweep sw;
+  VaryKey vk{"bed.slope_deg", {}};
+  for (double s : slopes) vk.values.push_back({std::to_string(s), std::to_string(s)});
+  sw.vary.push_back(vk);
+  for (int v = 0; v < volumes; ++v)
+    for (double s : slopes) {
+      SweepCase c;
+      c.index = int(sw.cases.size());
+      c.config.bed.slope_deg = s;
+      sw.cases.push_back(c);
+    }
+  return sw;
+}
+
+TEST(SweepOrder, EndSlopesFirstThenTheLongestPlan) {
+  const Sweep sw = slopes_sweep({0.0, 2.5, 5.0, 7.5}, 2);  // cases 0-3 volume 1, 4-7 volume 2
+  const std::vector<double> planned = {10, 11, 12, 13, 20, 21, 22, 23};
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5, 6, 7};
+  EXPECT_EQ(run_order(sw, all, planned), (std::vector<int>{7, 4, 3, 0, 6, 5, 2, 1}));
+  // equal plans: by index
+  EXPECT_EQ(run_order(sw, all, std::vector<double>(8, 1.0)), (std::vector<int>{0, 3, 4, 7, 1, 2, 5, 6}));
+  // only some cases (a rank's share)
+  EXPECT_EQ(run_order(sw, {1, 2, 4}, planned), (std::vector<int>{4, 2, 1}));
+  const Sweep two = slopes_sweep({0.0, 5.0}, 2);
+  EXPECT_EQ(run_order(two, {0, 1, 2, 3}, {1, 4, 2, 3}), (std::vector<int>{1, 3, 2, 0}));
+}

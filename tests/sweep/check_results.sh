@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# A study that survives being stopped: the 4-case tiny sweep with a results folder copies each
+# finished case's compact result there; a second sweep folder with the same results folder
+# runs nothing and tabulates all four; a budget too short for a case does not start it and
+# says so; --until past the end of a day is refused; --check names the cases found in the results.
+# usage: check_results.sh RUNOUT SOURCE_DIR OUT_DIR
+set -euo pipefail
+runout=$1 src=$2 out=$3
+sweep="$src/tests/sweep/tiny.toml"
+rm -rf "$out"
+mkdir -p "$out"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+res="$out/results"
+
+# a budget shorter than the submerged cases' plans: they do not start, the dry ones (each
+# planned under a second) still do, and the sweep stops cleanly and says why
+"$runout" sweep "$sweep" --out "$out/short" --results "$out/short_results" --budget 1 > "$out/short.log" 2>&1 || { cat "$out/short.log"; fail "--budget 1 exited $?"; }
+! grep -q "enabled-true: running" "$out/short.log" || { cat "$out/short.log"; fail "--budget 1 started a submerged case"; }
+grep -q "2 case(s) not started: none fits in the time left" "$out/short.log" || { cat "$out/short.log"; fail "no word on the cases left"; }
+grep -q "left for a later start" "$out/short.log" || fail "no word on going on later"
+
+# the first start: every case runs and its compact result lands in the results folder
+"$runout" sweep "$sweep" --out "$out/a" --results "$res" --jobs 1 > "$out/a.log" 2>&1 || { cat "$out/a.log"; fail "first start exited $?"; }
+[ "$(grep -c ": running" "$out/a.log")" -eq 4 ] || fail "first start did not run 4 cases"
+n=0
+for d in "$res"/*/; do
+  [ -f "$d/summary.json" ] && [ -f "$d/series.csv" ] && [ -f "$d/config.toml" ] && [ -f "$d/sweep_case.json" ] || fail "result $d incomplete"
+  [ ! -e "$d/run.h5" ] && [ ! -e "$d/checkpoint.h5" ] || fail "result $d holds more than the compact files"
+  n=$((n + 1))
+done
+[ $n -eq 4 ] || fail "$n results, not 4"
+[ -f "$res/sweep.json" ] && [ -f "$res/sweep.csv" ] || fail "no tables in the results folder"
+[ "$(tail -n +2 "$res/sweep.csv" | cut -d, -f6 | sort -u)" = done ] || fail "results' sweep.csv: $(cut -d, -f6 "$res/sweep.csv")"
+[ "$(du -sk "$res" | cut -f1)" -lt 4096 ] || fail "results take $(du -sk "$res" | cut -f1) kB"
+
+# another machine, a fresh sweep folder, the committed results: nothing runs
+"$runout" sweep "$sweep" --check --out "$out/b" --results "$res" > "$out/check.log" 2>&1 || fail "--check failed"
+[ "$(grep -c "(finished, in " "$out/check.log")" -eq 4 ] || { cat "$out/check.log"; fail "--check does not name the 4 results"; }
+"$runout" sweep "$sweep" --out "$out/b" --results "$res" > "$out/b.log" 2>&1 || { cat "$out/b.log"; fail "second start exited $?"; }
+! grep -q ": running" "$out/b.log" || fail "second start ran a case"
+[ "$(grep -c "finished in $res" "$out/b.log")" -eq 4 ] || { cat "$out/b.log"; fail "second start did not take 4 cases from the results"; }
+[ "$(tail -n +2 "$out/b/sweep.csv" | cut -d, -f6 | sort -u)" = done ] || fail "second sweep.csv: $(cut -d, -f6 "$out/b/sweep.csv")"
+
+# the figures from the results folder alone
+python=python3
+"$python" -c "import matplotlib" 2> /dev/null || python=/usr/bin/python3
+"$python" "$src/tools/plot_sweep.py" "$res" --out "$out/fig" > "$out/plot.log" 2>&1 || { cat "$out/plot.log"; fail "plot_sweep.py on the results failed"; }
+[ -s "$out/fig/fig3_runout_time.png" ] || fail "no figure from the results"
+
+# bad times
+rc=0; "$runout" sweep "$sweep" --out "$out/c" --until 25:00 > "$out/until.log" 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q "until '25:00'.*allowed" "$out/until.log" || { cat "$out/until.log"; fail "--until 25:00: exit $rc"; }
+rc=0; "$runout" sweep "$sweep" --out "$out/c" --until 2001-01-01T00:00 > "$out/until.log" 2>&1 || rc=$?
+[ $rc -eq 2 ] && grep -q "it is past" "$out/until.log" || { cat "$out/until.log"; fail "--until in the past: exit $rc"; }
+echo "sweep results: 4 cases copied, taken back by a fresh sweep folder, budget and --until honoured"
