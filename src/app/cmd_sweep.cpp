@@ -32,11 +32,12 @@ static double seconds_until(const std::string& text) {
                         "; allowed: a local time later than now, HH:MM or YYYY-MM-DDTHH:MM[:SS] (e.g. 17:30, "
                         "2026-12-24T17:30)");
   };
-  if (std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d%c", &y, &mo, &d, &h, &m, &sec, &tail) >= 5 && tail == 0) {
+  const int full = std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d%c", &y, &mo, &d, &h, &m, &sec, &tail);
+  if ((full == 5 || full == 6) && text.find('T') != std::string::npos) {
     t.tm_year = y - 1900;
     t.tm_mon = mo - 1;
     t.tm_mday = d;
-  } else if (std::sscanf(text.c_str(), "%d:%d%c", &h, &m, &tail) == 2) {
+  } else if (y = 0, h = m = sec = 0, tail = 0; std::sscanf(text.c_str(), "%d:%d%c", &h, &m, &tail) == 2) {
     sec = 0;
   } else {
     throw bad("not a time");

@@ -47,7 +47,9 @@ python=python3
 "$python" "$src/tools/plot_sweep.py" "$res" --out "$out/fig" > "$out/plot.log" 2>&1 || { cat "$out/plot.log"; fail "plot_sweep.py on the results failed"; }
 [ -s "$out/fig/fig3_runout_time.png" ] || fail "no figure from the results"
 
-# bad times
+# good and bad times (--check reads them too)
+"$runout" sweep "$sweep" --check --out "$out/c" --until 23:59 > /dev/null 2>&1 || fail "--until 23:59 refused"
+"$runout" sweep "$sweep" --check --out "$out/c" --until 2999-01-01T00:00 > /dev/null 2>&1 || fail "--until 2999-01-01T00:00 refused"
 rc=0; "$runout" sweep "$sweep" --out "$out/c" --until 25:00 > "$out/until.log" 2>&1 || rc=$?
 [ $rc -eq 2 ] && grep -q "until '25:00'.*allowed" "$out/until.log" || { cat "$out/until.log"; fail "--until 25:00: exit $rc"; }
 rc=0; "$runout" sweep "$sweep" --out "$out/c" --until 2001-01-01T00:00 > "$out/until.log" 2>&1 || rc=$?
