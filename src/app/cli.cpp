@@ -108,6 +108,9 @@ int main_cli(int argc, char** argv) {
   rd->add_option("--grain-opacity", rend.grain_opacity,
                  "the grains' opacity, 0-1 (below 1 the field shows through them); default: the run's output.grain_opacity")
       ->check(finite_number(0.0, 1.0));
+  rd->add_option("--text-scale", rend.text_scale,
+                 "text size over its default (1/36 of the frame height), 0.5-4; default: the run's output.text_scale")
+      ->check(finite_number(0.5, 4.0));
   rd->add_option("--width", rend.width, "frame width, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_option("--height", rend.height, "frame height, px")->check(CLI::Range(16, 16384))->capture_default_str();
   rd->add_flag("--video", rend.video, "write <field>.mp4 (needs the ffmpeg program); PNG frames only with --frames too");

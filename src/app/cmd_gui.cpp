@@ -144,6 +144,7 @@ class Window {
     g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
     g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
     g_.opt.grain_opacity = float(base_.output.grain_opacity);
+    g_.opt.text_scale = float(base_.output.text_scale);
   }
 
   ~Window() {
@@ -246,7 +247,7 @@ class Window {
     };
     return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
            a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view &&
-           a.grain_opacity == b.grain_opacity;
+           a.grain_opacity == b.grain_opacity && a.text_scale == b.text_scale;
   }
 
   Rect panel_rect(std::size_t k, int fw, int fh) const {

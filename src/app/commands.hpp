@@ -82,6 +82,7 @@ struct RenderArgs {
   std::string view;                 // "world" or "bed" (empty: the run's output.view)
   std::string compare;              // a second run drawn below the first, in step in t/tau_c (empty: none)
   double grain_opacity = -1;        // 0-1 (negative: the run's output.grain_opacity)
+  double text_scale = 0;            // 0.5-4 (0: the run's output.text_scale)
   int width = 1920;
   int height = 1080;
   bool video = false;               // <field>.mp4

@@ -175,6 +175,7 @@ struct OutputConfig {
   double pore_pressure_min_solid_fraction = 0;  // drawn only where the grains' solid fraction reaches this (0: everywhere)
   View view = View::world;  // frames and the window: gravity down and the bed tilted, or the bed level
   double grain_opacity = 1.0;  // of the grains in frames and the window (below 1 the field shows through)
+  double text_scale = 1.0;     // text in frames and the window over its size for the frame (1/36 of its height)
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
   bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
@@ -447,6 +448,9 @@ void describe(Config& c, V& v) {
   v("output.grain_opacity", c.output.grain_opacity,
     range("", "the grains' opacity in frames and the window (below 1 the field shows through them: the pore "
           "pressure inside the granular mass; 1: opaque)", 0.0, 1.0, false, false));
+  v("output.text_scale", c.output.text_scale,
+    range("", "the size of the frames' text over its default (1/36 of the frame height: 30 px at 1080), and of the "
+          "bands kept for it", 0.5, 4.0, false, false));
   v("output.width", c.output.width, range("px", "frame width", 16.0, 16384.0, false, false));
   v("output.height", c.output.height, range("px", "frame height", 16.0, 16384.0, false, false));
   v("output.h5", c.output.h5,

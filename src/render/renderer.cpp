@@ -19,10 +19,12 @@
 
 namespace runout::render {
 
-Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays, double turn_deg) {
-  // bands kept free for the overlays: title and time on top, scale bar and colorbar below
-  const double top = overlays ? 0.13 * height : 0.0;
-  const double bottom = overlays ? 0.17 * height : 0.0;
+Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays, double turn_deg, double text_scale) {
+  // bands kept free for the overlays: title and time on top, scale bar and colorbar below,
+  // growing with the text (the domain keeps at least 40 % of the height)
+  const double grow = std::min(std::max(text_scale, 0.5), 2.0);
+  const double top = overlays ? 0.13 * grow * height : 0.0;
+  const double bottom = overlays ? 0.17 * grow * height : 0.0;
   const double side = overlays ? 0.03 * width : 0.0;
   const double aw = std::max(1.0, width - 2.0 * side), ah = std::max(1.0, height - top - bottom);
   Layout l;
@@ -182,27 +184,7 @@ struct Renderer::Impl {
     gl.GetFloatv(GL_POINT_SIZE_RANGE, range);
     max_point_px = range[1];
 
-    // font atlas: ImGui's built-in font at a size that follows the frame height
-    font_px = std::max(13.0f, std::round(float(h) / 36.0f));
-    ImFontConfig cfg;
-    cfg.SizePixels = font_px;
-    cfg.OversampleH = 2;
-    cfg.OversampleV = 2;
-    font = atlas.AddFontDefault(&cfg);
-    unsigned char* pixels = nullptr;
-    int aw = 0, ah = 0;
-    atlas.GetTexDataAsRGBA32(&pixels, &aw, &ah);
-    if (!pixels || !font) throw io_error("ImGui: cannot build the font atlas");
-    gl.GenTextures(1, &atlas_tex);
-    gl.BindTexture(GL_TEXTURE_2D, atlas_tex);
-    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, aw, ah, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
-    set_sampling(GL_LINEAR);
-    atlas.SetTexID(reinterpret_cast<ImTextureID>(std::intptr_t(atlas_tex)));
-    shared.Font = font;
-    shared.FontSize = font_px;
-    shared.TexUvWhitePixel = atlas.TexUvWhitePixel;
-    shared.TexUvLines = atlas.TexUvLines;
+    build_font(1.0f);
     shared.CurveTessellationTol = 1.25f;
     shared.SetCircleTessellationMaxError(0.30f);
     shared.ClipRectFullscreen = ImVec4(0.0f, 0.0f, float(w), float(h));
@@ -549,8 +531,39 @@ struct Renderer::Impl {
     text(dl, fs, at_state, planing ? rgba(255, 150, 90) : rgba(200, 200, 200), state, 0.0f);
   }
 
+  // the font atlas: ImGui's built-in font at a size that follows the frame height (1/36 of
+  // it, 30 px at 1080, at least 13), times `scale` (RenderOptions::text_scale); built again
+  // when the scale changes, so text stays sharp at any size
+  float font_scale = 0.0f;
+  void build_font(float scale) {
+    font_scale = scale;
+    font_px = std::max(13.0f, std::round(scale * float(h) / 36.0f));
+    atlas.Clear();
+    ImFontConfig cfg;
+    cfg.SizePixels = font_px;
+    cfg.OversampleH = 2;
+    cfg.OversampleV = 2;
+    font = atlas.AddFontDefault(&cfg);
+    unsigned char* pixels = nullptr;
+    int aw = 0, ah = 0;
+    atlas.GetTexDataAsRGBA32(&pixels, &aw, &ah);
+    if (!pixels || !font) throw io_error("ImGui: cannot build the font atlas");
+    if (!atlas_tex) gl.GenTextures(1, &atlas_tex);
+    gl.BindTexture(GL_TEXTURE_2D, atlas_tex);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, aw, ah, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+    set_sampling(GL_LINEAR);
+    atlas.SetTexID(reinterpret_cast<ImTextureID>(std::intptr_t(atlas_tex)));
+    shared.Font = font;
+    shared.FontSize = font_px;
+    shared.TexUvWhitePixel = atlas.TexUvWhitePixel;
+    shared.TexUvLines = atlas.TexUvLines;
+  }
+
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {
-    const Layout l = make_layout(s.domain, w, h, opt.overlays, view_turn_deg(s, opt.view));
+    const float ts = std::clamp(opt.text_scale, 0.5f, 4.0f);
+    if (ts != font_scale) build_font(ts);
+    const Layout l = make_layout(s.domain, w, h, opt.overlays, view_turn_deg(s, opt.view), ts);
     const ValueRange range = opt.range ? *opt.range : auto_range(s, opt.field);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.Viewport(0, 0, w, h);

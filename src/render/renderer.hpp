@@ -41,6 +41,7 @@ struct RenderOptions {
   bool arrows = false;                      // fluid velocity arrows (needs field.ux, field.uy)
   bool overlays = true;                     // title, time, runout, colorbar, scale bar
   float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)
+  float text_scale = 1.0f;                  // text and the overlays' bands over their size for the frame, 0.5-4
 };
 
 // Where the domain lands in a frame. A point (x, y) of the snapshot's frame (x along the
@@ -60,8 +61,10 @@ struct Layout {
 };
 // the largest domain of the right aspect ratio, turned by `turn_deg` (the slope, in the
 // world view), that leaves room for the overlays (a band at the top for title and time, at
-// the right for the colorbar, at the bottom for the scale bar), centred in what remains
-Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0);
+// the right for the colorbar, at the bottom for the scale bar; wider with text_scale, up to
+// twice), centred in what remains
+Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0,
+                   double text_scale = 1.0);
 // Where the Froude gauge goes in the band below the domain: between the scale bar (its right
 // end with its label, `left`, px) and the colorbar (its left end with its label, `right`),
 // centred in the gap with `font_px` of air each side, at most 0.26 of the frame's width but

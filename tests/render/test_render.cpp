@@ -403,6 +403,42 @@ TEST(Render, OverlaysPresent) {
   EXPECT_GT(bright_in(full, int(l.plot_x0), int(l.plot_y1 + 0.03 * H), int(l.plot_x0 + 0.15 * W), int(l.plot_y1 + 0.09 * H)), 200);
 }
 
+// Text readable on a projector: the title's letters are 1/36 of the frame height high by
+// default (2.8 %, 30 px at 1080; here 15 px at 540), and output.text_scale makes them larger
+// with room for them (the domain moves down): the rows holding bright title pixels, measured.
+TEST(Render, TextFollowsTheFrameHeightAndTheTextScale) {
+  const auto s = scene();
+  render::RenderOptions o;
+  o.field = Field::vorticity;
+  // the rows of the first line of bright text at the top left (the title), and the domain's top
+  const auto title_rows = [&](float scale) {
+    o.text_scale = scale;
+    const Image im = draw(s, o);
+    const auto l = render::make_layout(s.domain, W, H, true, 0.0, scale);
+    int first = -1, last = -1;
+    for (int y = 0; y < H / 2; ++y) {
+      bool lit = false;
+      for (int x = 0; x < W / 3 && !lit; ++x) {
+        const auto* p = im.pixel(x, y);
+        lit = p[0] > 180 && p[1] > 180 && p[2] > 180;
+      }
+      if (lit && first < 0) first = y;
+      if (lit) last = y;
+      if (!lit && first >= 0) break;
+    }
+    return std::pair(last - first + 1, float(last) < l.plot_y0);
+  };
+  const auto [one, clear1] = title_rows(1.0f);
+  const auto [two, clear2] = title_rows(2.0f);
+  o.text_scale = 1.0f;
+  std::printf("title text %d px high at scale 1, %d at 2 (frame %d px)\n", one, two, H);
+  // the title is drawn at 1.4 times the text size; its letters fill most of that
+  EXPECT_GE(one, int(0.5 * 1.4 * H / 36.0));
+  EXPECT_LE(one, int(1.4 * H / 36.0) + 2);
+  EXPECT_NEAR(double(two) / one, 2.0, 0.35);
+  EXPECT_TRUE(clear1 && clear2) << "the title runs into the domain";
+}
+
 TEST(Render, ReadBackIsTopRowFirst) {
   // a grain near the top of the domain lands in the upper half of the image rows
   auto s = scene();
