@@ -217,6 +217,11 @@ add_test(NAME numeric_flags COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_numeri
 set_tests_properties(numeric_flags PROPERTIES LABELS cli)
 
 # several unknown keys reported at once, --set keys' did-you-mean, exit 4 for a missing input
+add_test(NAME damaged_runs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_damaged.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/damaged_runs)
+set_tests_properties(damaged_runs PROPERTIES LABELS cli
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 add_test(NAME config_errors
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_config_errors.sh $<TARGET_FILE:runout>
                  ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/config_errors)

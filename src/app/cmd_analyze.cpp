@@ -14,6 +14,7 @@
 #include "app/results_json.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "io/h5.hpp"
 #include "scenario/collapse.hpp"
 
 namespace runout::app {
@@ -90,12 +91,12 @@ Csv read_series(const std::string& path) {
       char* end = nullptr;
       const double v = std::strtod(field.c_str(), &end);
       if (field.empty() || end != field.c_str() + field.size())
-        throw io_error("'" + path + "' line " + std::to_string(lineno) + ": '" + field + "' is not a number");
+        throw io_error("'" + path + "' is damaged at line " + std::to_string(lineno) + ": '" + field + "' is not a number");
       row.push_back(v);
     }
     if (row.size() != csv.names.size())
-      throw io_error("'" + path + "' line " + std::to_string(lineno) + " has " + std::to_string(row.size()) +
-                     " fields, the header " + std::to_string(csv.names.size()));
+      throw io_error("'" + path + "' is truncated or damaged at line " + std::to_string(lineno) + ": " +
+                     std::to_string(row.size()) + " fields, the header " + std::to_string(csv.names.size()));
     csv.rows.push_back(std::move(row));
   }
   return csv;
@@ -168,8 +169,10 @@ int cmd_analyze(const AnalyzeArgs& args) {
   try {
     summary = nlohmann::json::parse(io::read_text(summary_path));
   } catch (const nlohmann::json::exception& e) {
-    throw io_error("'" + summary_path + "' is not valid JSON: " + e.what());
+    throw io_error("'" + summary_path + "' is damaged or truncated (not valid JSON): " + e.what());
   }
+  // the run's run.h5, when it has one, must be whole too: analyze speaks for the run
+  if (const std::string h5 = a.run_dir + "/run.h5"; fs::exists(h5)) io::H5File::open(h5, false);
   if (!summary.is_object() || !summary.contains("final_runout_normalized") ||
       summary.value("scenario", "") != "collapse")
     throw io_error("'" + summary_path + "' is not the summary of a collapse run (no final_runout_normalized)");

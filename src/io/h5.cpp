@@ -97,9 +97,16 @@ H5File H5File::open(const std::string& path, bool writable) {
   H5File f;
   f.path_ = path;
   if (!std::filesystem::exists(path)) fail(path, "does not exist");
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "is not an HDF5 file (damaged or truncated?)");
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  const std::string size = ec ? std::string() : " (" + std::to_string(bytes) + " bytes)";
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "is damaged or truncated" + size + ": not an HDF5 file");
   f.file_ = H5Handle(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!f.file_.valid()) fail(path, std::string("cannot open it ") + (writable ? "for writing" : "for reading"));
+  // (an HDF5 signature that the library cannot open: cut short, or overwritten, or without
+  // the permission asked for)
+  if (!f.file_.valid())
+    fail(path, "is damaged or truncated" + size + ": HDF5 cannot open it " +
+                   (writable ? "for writing (or it is not writable)" : "for reading"));
   return f;
 }
 
