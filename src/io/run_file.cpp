@@ -142,6 +142,7 @@ void RunFile::write_frame(const snapshot::Snapshot& s) {
   f_.set_attr(g, "step", double(s.step));
   f_.set_attr(g, "runout", s.runout);
   f_.set_attr(g, "front", s.front);
+  f_.set_attr(g, "runout_max", s.runout_max);
   f_.set_attr(g, "initial_length", s.length_initial);
   f_.set_attr(g, "initial_height", s.height_initial);
   f_.set_attr(g, "slope_deg", s.slope_deg);
@@ -311,6 +312,7 @@ snapshot::Snapshot read_frame(const H5File& f, const std::string& name) {
   s.step = long(f.attr_double(g, "step"));
   s.runout = f.attr_double(g, "runout");
   if (f.has_attr(g, "front")) s.front = f.attr_double(g, "front");
+  if (f.has_attr(g, "runout_max")) s.runout_max = f.attr_double(g, "runout_max");
   s.length_initial = f.attr_double(g, "initial_length");
   s.height_initial = f.attr_double(g, "initial_height");
   s.slope_deg = f.attr_double(g, "slope_deg");

@@ -390,7 +390,15 @@ struct Renderer::Impl {
     std::snprintf(b, sizeof b, "slope %.1f deg, %s, step %ld", s.slope_deg, s.submerged ? "submerged" : "dry", s.step);
     text(dl, fs, ImVec2(m, line2), rgba(200, 200, 200), b);
     if (s.length_initial > 0.0) {
-      std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g", s.runout_normalized());
+      // the paper's three-contact front, and beside it the furthest any row reached: the
+      // former falls back (below zero early on) when toe grains lose their contacts
+      const double lf = s.runout_normalized();
+      const double far = s.runout_max > 0.0 ? (s.runout_max - s.length_initial) / s.length_initial : lf;
+      if (far > lf + 5e-4)
+        std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g (furthest %.3g)%s", lf, far,
+                      lf < 0.0 ? ": the front of three contacts is behind the gate" : "");
+      else
+        std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g", lf);
       text(dl, fs, ImVec2(float(w) - m, one_line ? line2 : line2 + 1.2f * fs), rgba(200, 200, 200), b, 1.0f);
     }
 
@@ -410,11 +418,13 @@ struct Renderer::Impl {
     if (s.length_initial > 0.0) {
       const auto [p0, p1] = across(s.domain.x0 + s.length_initial);
       const float len = std::hypot(p1.x - p0.x, p1.y - p0.y), dash = fs * 0.6f;
-      for (float t = 0; t < len; t += 2.0f * dash) {
-        const float t1 = std::min(t + dash, len);
-        dl.AddLine(ImVec2(p0.x + (p1.x - p0.x) * t / len, p0.y + (p1.y - p0.y) * t / len),
-                   ImVec2(p0.x + (p1.x - p0.x) * t1 / len, p0.y + (p1.y - p0.y) * t1 / len), rgba(255, 255, 255, 200), lw);
-      }
+      // white dashes over dark ones a little wider: seen on a white field as on a dark one
+      for (const auto& [col, width] : {std::pair{rgba(20, 20, 24, 220), lw + 2.0f}, std::pair{rgba(255, 255, 255, 230), lw}})
+        for (float t = 0; t < len; t += 2.0f * dash) {
+          const float t1 = std::min(t + dash, len);
+          dl.AddLine(ImVec2(p0.x + (p1.x - p0.x) * t / len, p0.y + (p1.y - p0.y) * t / len),
+                     ImVec2(p0.x + (p1.x - p0.x) * t1 / len, p0.y + (p1.y - p0.y) * t1 / len), col, width);
+        }
       text(dl, fs, ImVec2(p1.x + 0.3f * fs, p1.y + 1.3f * fs), rgba(255, 255, 255), "L_i");
     }
     // the head's basal gap while it is off the bed (submerged runs): a band from the bed to

@@ -112,6 +112,7 @@ std::shared_ptr<snapshot::Snapshot> Observer::snapshot_at(const dem::State& s, d
   snap->tau_c = res_.tau_c;
   snap->runout = res_.final_runout_si;
   snap->front = front_now_;
+  snap->runout_max = runout_max_;
   snap->length_initial = length_;
   snap->height_initial = height_;
   snap->step = step;

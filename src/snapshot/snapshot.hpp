@@ -73,6 +73,7 @@ struct Snapshot {
   double runout = 0.0;      // runout L_f, m (from the back wall at x = domain.x0): the furthest
                             // the front has reached so far
   double front = 0.0;       // the front now, m (0: unknown; then runout stands for it)
+  double runout_max = 0.0;  // the furthest front of any row so far, m (0: unknown)
   double length_initial = 0.0;  // initial column length L_i, m
   double height_initial = 0.0;  // initial column height H_i, m
   long step = 0;            // LBM step
