@@ -372,34 +372,69 @@ struct Renderer::Impl {
     const ImU32 white = rgba(240, 240, 240);
     const float m = 0.03f * float(w);
     char b[256];
-    // title and time, just above the domain
-    const float ty = std::max(0.02f * h, l.plot_y0 - 0.12f * h);
+    // the header above the domain: the title and the clock, then the slope line (left) and
+    // the runout (right), on one row when both fit, else stacked; in a small frame what does
+    // not fit above the domain goes, the slope line first, then the runout's "furthest"
     const std::string title = s.title.empty() ? std::string("runout") : s.title;
     std::snprintf(b, sizeof b, "t = %.3g s   t/tau_c = %.2f", s.t, s.t_tau);
     const std::string clock = b;
-    // the clock beside the title when both fit on the line, else on the line below (the
-    // runout then one further down)
-    const float room = float(w) - 2.0f * m, gap = 2.0f * fs;
-    const bool one_line = text_width(big, title) + text_width(big, clock) + gap <= room;
-    // (a title too long for the line on its own is drawn smaller)
-    const float title_px = std::min(big, big * room / std::max(1.0f, text_width(big, title)));
-    text(dl, title_px, ImVec2(m, ty), white, title);
-    const float line2 = ty + 1.25f * big;
-    if (one_line) text(dl, big, ImVec2(float(w) - m, ty), white, clock, 1.0f);
-    else text(dl, fs, ImVec2(float(w) - m, line2), white, clock, 1.0f);
     std::snprintf(b, sizeof b, "slope %.1f deg, %s, step %ld", s.slope_deg, s.submerged ? "submerged" : "dry", s.step);
-    text(dl, fs, ImVec2(m, line2), rgba(200, 200, 200), b);
+    const std::string slope_line = b;
+    std::string runout_full, runout_short;
     if (s.length_initial > 0.0) {
       // the paper's three-contact front, and beside it the furthest any row reached: the
       // former falls back (below zero early on) when toe grains lose their contacts
       const double lf = s.runout_normalized();
       const double far = s.runout_max > 0.0 ? (s.runout_max - s.length_initial) / s.length_initial : lf;
+      std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g", lf);
+      runout_short = b;
       if (far > lf + 5e-4)
         std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g (furthest %.3g)%s", lf, far,
                       lf < 0.0 ? ": the front of three contacts is behind the gate" : "");
-      else
-        std::snprintf(b, sizeof b, "runout (L_f - L_i)/L_i = %.3g", lf);
-      text(dl, fs, ImVec2(float(w) - m, one_line ? line2 : line2 + 1.2f * fs), rgba(200, 200, 200), b, 1.0f);
+      runout_full = b;
+    }
+    const float room = float(w) - 2.0f * m, gap = 2.0f * fs;
+    // the clock beside the title when both fit on the line, else on the row below
+    const bool one_line = text_width(big, title) + text_width(big, clock) + gap <= room;
+    // (a title too long for the line on its own is drawn smaller)
+    const float title_px = std::min(big, big * room / std::max(1.0f, text_width(big, title)));
+    struct Row {
+      std::string left, right;
+    };
+    const auto pack = [&](bool with_slope, const std::string& runout) {
+      std::vector<std::string> lefts, rights;
+      if (!one_line) rights.push_back(clock);
+      if (with_slope) lefts.push_back(slope_line);
+      if (!runout.empty()) rights.push_back(runout);
+      std::vector<Row> rows;
+      std::size_t i = 0, j = 0;
+      while (i < lefts.size() || j < rights.size()) {
+        if (i < lefts.size() && j < rights.size() && text_width(fs, lefts[i]) + text_width(fs, rights[j]) + gap <= room)
+          rows.push_back({lefts[i++], rights[j++]});
+        else if (i < lefts.size())
+          rows.push_back({lefts[i++], ""});
+        else
+          rows.push_back({"", rights[j++]});
+      }
+      return rows;
+    };
+    const float avail = l.plot_y0 - 0.2f * fs - 0.01f * h;
+    const auto height_of = [&](const std::vector<Row>& rows) { return 1.25f * big + 1.2f * fs * float(rows.size()); };
+    std::vector<Row> rows;
+    for (const auto& [with_slope, runout] : {std::pair{true, runout_full}, std::pair{false, runout_full},
+                                             std::pair{false, runout_short}, std::pair{false, std::string()}}) {
+      rows = pack(with_slope, runout);
+      if (height_of(rows) <= avail) break;
+    }
+    float ty = std::max(0.02f * h, l.plot_y0 - 0.12f * h);
+    if (ty + height_of(rows) > l.plot_y0 - 0.2f * fs) ty = std::max(0.01f * h, l.plot_y0 - 0.2f * fs - height_of(rows));
+    text(dl, title_px, ImVec2(m, ty), white, title);
+    if (one_line) text(dl, big, ImVec2(float(w) - m, ty), white, clock, 1.0f);
+    float y = ty + 1.25f * big;
+    for (const Row& r : rows) {
+      if (!r.left.empty()) text(dl, fs, ImVec2(m, y), rgba(200, 200, 200), r.left);
+      if (!r.right.empty()) text(dl, fs, ImVec2(float(w) - m, y), r.right == clock ? white : rgba(200, 200, 200), r.right, 1.0f);
+      y += 1.2f * fs;
     }
 
     // runout marker (solid, L_f) and initial length (dashed, L_i): across the domain, normal

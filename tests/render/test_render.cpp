@@ -439,6 +439,30 @@ TEST(Render, TextFollowsTheFrameHeightAndTheTextScale) {
   EXPECT_TRUE(clear1 && clear2) << "the title runs into the domain";
 }
 
+// In small frames the header stacks or drops its lines rather than run into the domain
+// (the slope line first, then the runout's "furthest"): the top of the domain, right of the
+// runout marker's label, holds only the plain background, at 1920 x 1080 down to 320 x 180.
+TEST(Render, TheHeaderKeepsOutOfTheDomainInSmallFrames) {
+  auto s = scene();
+  s.runout_max = s.runout + 0.05;  // "furthest" printed beside the runout
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.grains = false;
+  for (const auto& [fw, fh] : {std::pair{1920, 1080}, std::pair{640, 360}, std::pair{480, 270}, std::pair{320, 180}}) {
+    render::Renderer r{*gpu().ctx, fw, fh};
+    r.draw(s, o);
+    const Image im = r.read_back();
+    const auto l = render::make_layout(s.domain, fw, fh, true);
+    const int x0 = int(l.to_px(0.72, 0.0)[0]), x1 = int(l.plot_x1) - 2;
+    const int y0 = int(l.plot_y0) + 2, y1 = int(l.plot_y0 + 0.3f * (l.plot_y1 - l.plot_y0));
+    const std::uint8_t* bg = im.pixel(x1, y1);
+    int text = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) text += max_channel_diff(im.pixel(x, y), Rgb{bg[0], bg[1], bg[2]}) > 8;
+    EXPECT_EQ(text, 0) << fw << " x " << fh << ": " << text << " pixels of text over the domain";
+  }
+}
+
 TEST(Render, ReadBackIsTopRowFirst) {
   // a grain near the top of the domain lands in the upper half of the image rows
   auto s = scene();
