@@ -83,8 +83,11 @@ int render_compare(const RenderArgs& a, const std::vector<render::Field>& fields
       for (int i = 0; i < 2; ++i) s[i] = io::read_frame(runs[std::size_t(i)].file, runs[std::size_t(i)].names[runs[std::size_t(i)].at(clock.times[k])]);
       const snapshot::Extent d{std::min(s[0].domain.x0, s[1].domain.x0), std::min(s[0].domain.y0, s[1].domain.y0),
                                std::max(s[0].domain.x1, s[1].domain.x1), std::max(s[0].domain.y1, s[1].domain.y1)};
+      // one scale for both: the smaller of the two that fit (a tilted run's turned domain
+      // needs more room than a flat one's)
+      for (int i = 0; i < 2; ++i) s[i].domain = d;
+      o.px_per_m = std::min(render::fit_px_per_m(s[0], o, a.width, half), render::fit_px_per_m(s[1], o, a.width, half));
       for (int i = 0; i < 2; ++i) {
-        s[i].domain = d;
         r.draw(s[i], o);
         const render::Image im = r.read_back();
         std::copy(im.rgb.begin(), im.rgb.end(), frame.rgb.begin() + std::ptrdiff_t(i) * std::ptrdiff_t(im.rgb.size()));

@@ -19,7 +19,8 @@
 
 namespace runout::render {
 
-Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays, double turn_deg, double text_scale) {
+Layout make_layout(const snapshot::Extent& d, int width, int height, bool overlays, double turn_deg, double text_scale,
+                   double px_per_m) {
   // bands kept free for the overlays: title and time on top, scale bar and colorbar below,
   // growing with the text (the domain keeps at least 40 % of the height)
   const double grow = std::min(std::max(text_scale, 0.5), 2.0);
@@ -45,6 +46,7 @@ Layout make_layout(const snapshot::Extent& d, int width, int height, bool overla
     }
   const double bw = std::max(1e-300, X1 - X0), bh = std::max(1e-300, Y1 - Y0);
   l.s = std::min(aw / bw, ah / bh);
+  if (px_per_m > 0.0) l.s = std::min(l.s, px_per_m);
   const double pw = l.s * bw, ph = l.s * bh;
   const double px0 = side + 0.5 * (aw - pw), py0 = top + 0.5 * (ah - ph);
   l.ox = px0 - l.s * X0;
@@ -73,6 +75,12 @@ GaugeSpan gauge_span(float left, float right, float row_x0, int width, float fon
 }
 
 double view_turn_deg(const snapshot::Snapshot& s, View view) { return view == View::world ? s.slope_deg : 0.0; }
+
+double fit_px_per_m(const snapshot::Snapshot& s, const RenderOptions& opt, int width, int height) {
+  return make_layout(s.domain, width, height, opt.overlays, view_turn_deg(s, opt.view),
+                     std::clamp(opt.text_scale, 0.5f, 4.0f))
+      .s;
+}
 
 namespace {
 
@@ -608,7 +616,7 @@ struct Renderer::Impl {
   void draw(const snapshot::Snapshot& s, const RenderOptions& opt) {
     const float ts = std::clamp(opt.text_scale, 0.5f, 4.0f);
     if (ts != font_scale) build_font(ts);
-    const Layout l = make_layout(s.domain, w, h, opt.overlays, view_turn_deg(s, opt.view), ts);
+    const Layout l = make_layout(s.domain, w, h, opt.overlays, view_turn_deg(s, opt.view), ts, opt.px_per_m);
     const ValueRange range = opt.range ? *opt.range : auto_range(s, opt.field);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
     gl.Viewport(0, 0, w, h);

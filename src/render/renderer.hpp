@@ -42,6 +42,7 @@ struct RenderOptions {
   bool overlays = true;                     // title, time, runout, colorbar, scale bar
   float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)
   float text_scale = 1.0f;                  // text and the overlays' bands over their size for the frame, 0.5-4
+  double px_per_m = 0.0;                    // the domain's scale, at most the largest that fits (0: that one)
 };
 
 // Where the domain lands in a frame. A point (x, y) of the snapshot's frame (x along the
@@ -64,7 +65,7 @@ struct Layout {
 // the right for the colorbar, at the bottom for the scale bar; wider with text_scale, up to
 // twice), centred in what remains
 Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0,
-                   double text_scale = 1.0);
+                   double text_scale = 1.0, double px_per_m = 0.0);
 // Where the Froude gauge goes in the band below the domain: between the scale bar (its right
 // end with its label, `left`, px) and the colorbar (its left end with its label, `right`),
 // centred in the gap with `font_px` of air each side, at most 0.26 of the frame's width but
@@ -77,6 +78,9 @@ struct GaugeSpan {
 GaugeSpan gauge_span(float left, float right, float row_x0, int width, float font_px, float title_px);
 // the turn of a snapshot drawn in `view`: its slope in the world view, none in the bed's
 double view_turn_deg(const snapshot::Snapshot& s, View view);
+// the scale (pixels per metre) at which `s` fills a frame of this size with these options:
+// two runs drawn side by side at the smaller of their two scales share one
+double fit_px_per_m(const snapshot::Snapshot& s, const RenderOptions& opt, int width, int height);
 
 class Renderer {
  public:

@@ -300,6 +300,32 @@ TEST(Render, DiscsAreRoundAtTheRightSize) {
   EXPECT_NEAR(left, r_px, 2.5);
 }
 
+// render --compare draws a flat and a tilted run at one scale: the smaller of the two that
+// fit (the turned domain needs more room); the big grain's radius in pixels then agrees.
+TEST(Render, AFlatAndATiltedRunComparedShareOneScale) {
+  auto flat = scene(), tilted = scene();
+  tilted.slope_deg = 7.5;
+  render::RenderOptions o;
+  o.field = Field::none;
+  o.view = render::View::world;
+  const double f0 = render::fit_px_per_m(flat, o, W, H), f1 = render::fit_px_per_m(tilted, o, W, H);
+  EXPECT_LT(f1, f0);
+  o.px_per_m = std::min(f0, f1);
+  const auto radius_px = [&](const snapshot::Snapshot& s) {
+    const Image im = draw(s, o);
+    const auto l = render::make_layout(s.domain, W, H, true, render::view_turn_deg(s, o.view), 1.0, o.px_per_m);
+    EXPECT_DOUBLE_EQ(l.s, o.px_per_m);
+    const auto c = l.to_px(0.50, 0.12);
+    const Rgb col = render::layer_colour(0);
+    int n = 7;  // from 8 px below the centre (clear of the orientation mark) to the rim
+    for (int k = 8; k < 200 && max_channel_diff(im.pixel(int(c[0]), int(c[1]) + k), col) <= 100; ++k) ++n;
+    return n;
+  };
+  const int r0 = radius_px(flat), r1 = radius_px(tilted);
+  EXPECT_NEAR(r0, 0.04 * o.px_per_m, 2.5);
+  EXPECT_NEAR(r1, r0, 1.5);
+}
+
 TEST(Render, FieldExtremesTakeTheColormapEndpoints) {
   const auto s = scene();
   render::RenderOptions o;
