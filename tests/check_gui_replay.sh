@@ -43,6 +43,24 @@ print(f"replay: dry and submerged side by side: {top} and {bottom} px of grains 
 sys.exit(0 if top > 500 and bottom > 500 else 1)
 PY
 
+# --field picks the panels' field: the speed in viridis (its dark end, (68, 1, 84), where
+# the water is still), which the vorticity's blue-white-red never shows
+shot "$work/speed.png" "$work/submerged" --seek 0.4 --field speed
+shot "$work/vort.png" "$work/submerged" --seek 0.4 --field vorticity
+"$py" - "$work/speed.png" "$work/vort.png" <<'PY'
+import sys
+import numpy as np
+import matplotlib.image as mi
+dark = []
+for p in sys.argv[1:]:
+    im = (mi.imread(p)[:, 400:, :3] * 255).round()
+    dark.append(int((np.abs(im - np.array([68, 1, 84])).max(axis=2) <= 24).sum()))
+print(f"replay --field: {dark[0]} px of viridis' dark end with speed, {dark[1]} with vorticity")
+sys.exit(0 if dark[0] > 20000 and dark[1] < 100 else 1)
+PY
+"$runout" gui "$work/submerged" --field nonsense > "$work/field.log" 2>&1 && { echo "FAIL: gui --field nonsense accepted"; exit 1; }
+grep -q "field" "$work/field.log" || { echo "FAIL: gui --field nonsense: $(cat "$work/field.log")"; exit 1; }
+
 # the same pair as one panel for lectures: PNG frames and one MP4, in step
 "$runout" -q render "$work/dry" --compare "$work/submerged" --field vorticity --width 320 --height 360 --video --frames \
   --out "$work/compare"

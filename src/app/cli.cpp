@@ -76,6 +76,8 @@ int main_cli(int argc, char** argv) {
   g->add_option("--set", gui.sets, "override a config key: --set bed.slope_deg=5 (repeatable)");
   g->add_option("--view", gui.view, "runs shown (default: both when fluid.enabled, else dry)")
       ->check(CLI::IsMember({"both", "dry", "submerged"}));
+  g->add_option("--field", gui.field, "the field shown first (default: the run's first output.fields)")
+      ->check(CLI::IsMember({"vorticity", "pore_pressure", "pressure", "speed", "solid", "none"}));
   auto* exit_after = g->add_option("--exit-after-frames", gui.exit_after_frames, "close the window after N window frames (automation)")
       ->check(CLI::Range(1L, 100000000L));
   g->add_option("--screenshot", gui.screenshot, "write a PNG of the whole window at the last of --exit-after-frames")

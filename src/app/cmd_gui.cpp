@@ -141,7 +141,9 @@ class Window {
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOther(ctx_.window(), true);
     ui_ = std::make_unique<UiBackend>(ctx_.loader());
-    g_.opt.field = base_.output.fields.empty() ? render::Field::vorticity : render::parse_field(base_.output.fields.front());
+    g_.opt.field = !args_.field.empty()          ? render::parse_field(args_.field)
+                   : base_.output.fields.empty() ? render::Field::vorticity
+                                                 : render::parse_field(base_.output.fields.front());
     g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
     g_.opt.grain_opacity = float(base_.output.grain_opacity);
     g_.opt.text_scale = float(base_.output.text_scale);

@@ -24,6 +24,7 @@ struct GuiArgs {
   double seek = -1.0;               // a replay: start paused at this t/tau_c (negative: play from the start)
   std::vector<std::string> sets;
   std::string view;             // "both", "dry", "submerged"; empty: both when fluid.enabled, else dry
+  std::string field;            // the field the panels show first (empty: the run's first output.fields)
   long exit_after_frames = 0;   // 0: run until the window is closed
   std::string screenshot;       // PNG of the whole window at the last frame (empty: none)
 };
