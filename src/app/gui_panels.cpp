@@ -104,11 +104,21 @@ void display_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
   snapshot::SnapshotPtr fluid;
   for (const auto& l : lanes)
     if (l.latest && !l.latest->field.vorticity.empty()) fluid = l.latest;
-  if (ImGui::Checkbox("auto colour range", &g.auto_range) && !g.auto_range) {
+  // what the box means for this field: the averaged pore pressure keeps the run's own range
+  // (output.pore_pressure_range) and the solid fraction 0-1; the others follow the data's
+  // 99th percentile. While it is on, the range below shows what is drawn.
+  const bool own = fluid ? render::fixed_range(*fluid, g.opt.field)
+                         : g.opt.field == render::Field::solid || g.opt.field == render::Field::none;
+  const char* what = own ? "the field's own colour range###auto" : "auto colour range (99th percentile)###auto";
+  const render::ValueRange now = fluid ? render::auto_range(*fluid, g.opt.field) : render::ValueRange{-1.0f, 1.0f};
+  if (ImGui::Checkbox(what, &g.auto_range) && !g.auto_range) {
     // start the fixed range from what the automatic one shows now
-    const render::ValueRange r = fluid ? render::auto_range(*fluid, g.opt.field) : render::ValueRange{-1.0f, 1.0f};
-    g.range_lo = r.lo;
-    g.range_hi = r.hi;
+    g.range_lo = now.lo;
+    g.range_hi = now.hi;
+  }
+  if (g.auto_range) {
+    g.range_lo = now.lo;
+    g.range_hi = now.hi;
   }
   if (g.auto_range) ImGui::BeginDisabled();
   const float step = std::max(1e-4f, 0.005f * (g.range_hi - g.range_lo));

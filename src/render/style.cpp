@@ -118,6 +118,10 @@ ValueRange auto_range(const snapshot::Snapshot& s, Field f) {
   return {-a, a};
 }
 
+bool fixed_range(const snapshot::Snapshot& s, Field f) {
+  return f == Field::solid || f == Field::none || (f == Field::pore_pressure && s.pore_pressure_range > 0);
+}
+
 Rgb layer_colour(int k) {
   return (k % 2 == 0) ? Rgb{226, 190, 110} : Rgb{122, 78, 46};
 }

@@ -56,6 +56,9 @@ struct ValueRange {
 std::span<const float> field_values(const snapshot::Snapshot& s, Field f);
 // the documented automatic colour range above
 ValueRange auto_range(const snapshot::Snapshot& s, Field f);
+// whether auto_range is the field's own fixed range rather than one taken from the data
+// (the averaged pore pressure with output.pore_pressure_range set, the solid fraction, none)
+bool fixed_range(const snapshot::Snapshot& s, Field f);
 // the q-quantile (0..1) of |v| over finite values (0 when none)
 float abs_quantile(std::span<const float> v, double q);
 

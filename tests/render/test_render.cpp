@@ -326,6 +326,23 @@ TEST(Render, AFlatAndATiltedRunComparedShareOneScale) {
   EXPECT_NEAR(r1, r0, 1.5);
 }
 
+// The window's range box says "the field's own colour range" exactly where auto_range does
+// not look at the data: the averaged pore pressure at output.pore_pressure_range, the solid
+// fraction; and the range it shows is the one drawn.
+TEST(Render, TheAutomaticRangeSaysWhenItIsTheFieldsOwn) {
+  auto s = scene();
+  s.pore_pressure_range = 0.3;
+  EXPECT_TRUE(render::fixed_range(s, Field::pore_pressure));
+  EXPECT_TRUE(render::fixed_range(s, Field::solid));
+  EXPECT_FALSE(render::fixed_range(s, Field::vorticity));
+  EXPECT_FALSE(render::fixed_range(s, Field::speed));
+  EXPECT_EQ(render::auto_range(s, Field::pore_pressure).hi, 0.3f);
+  s.pore_pressure_range = 0;  // 0: from the data, as the pressure
+  EXPECT_FALSE(render::fixed_range(s, Field::pore_pressure));
+  // the vorticity's range follows the data: its 99th percentile of |value|
+  EXPECT_NEAR(render::auto_range(s, Field::vorticity).hi, 5.0f, 1e-6f);
+}
+
 TEST(Render, FieldExtremesTakeTheColormapEndpoints) {
   const auto s = scene();
   render::RenderOptions o;
