@@ -4,15 +4,18 @@
 The paper's volumes of 10,000-60,000 "cm^3" are read as 2D areas in mm^2 (DESIGN.md): with
 aspect ratio a = 0.2, L_i = sqrt(V / 0.2) = 224-548 mm. Grains, fluid and lattice are the
 defaults, which are the paper's (r 0.5-0.9 mm, dx = 0.1 mm, tau = 0.504, hydro radius 0.8).
-Run from the repository root: tools/make_paper_configs.py
+Usage: tools/make_paper_configs.py            write them
+       tools/make_paper_configs.py --check    exit 1, naming the files, when configs/paper/
+                                              differs from what this script writes (a test)
 """
 import math
 import os
+import sys
 
 volumes_k = [10, 20, 30, 40, 50, 60]
 slopes = [0.0, 2.5, 5.0, 7.5]
 out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "configs", "paper")
-os.makedirs(out, exist_ok=True)
+configs = {}
 for v in volumes_k:
     area = v * 1000 * 1e-6  # mm^2 -> m^2
     length = math.sqrt(area / 0.2)
@@ -47,6 +50,23 @@ sponge_end = 0.3
 scenario = "collapse"
 t_end = 20.0
 """
-            with open(os.path.join(out, name), "w") as f:
-                f.write(text)
-print(f"wrote {len(volumes_k) * len(slopes) * 2} configs to configs/paper/")
+            configs[name] = text
+
+if sys.argv[1:] == ["--check"]:
+    bad = []
+    for name, text in sorted(configs.items()):
+        path = os.path.join(out, name)
+        if not os.path.exists(path) or open(path).read() != text:
+            bad.append(name)
+    if bad:
+        sys.exit("configs/paper/ differs from tools/make_paper_configs.py in: " + ", ".join(bad) +
+                 " (edit the script and run it, not the files)")
+    print(f"configs/paper/: the {len(configs)} configs are what tools/make_paper_configs.py writes")
+elif sys.argv[1:]:
+    sys.exit("usage: tools/make_paper_configs.py [--check]")
+else:
+    os.makedirs(out, exist_ok=True)
+    for name, text in configs.items():
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
+    print(f"wrote {len(configs)} configs to configs/paper/")
