@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "app/commands.hpp"
+#include "core/hash.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "lbm/lattice.hpp"
@@ -170,14 +171,14 @@ int bench_dem(const BenchArgs& a) {
     nlohmann::json j = {{"bench", "dem"}, {"grains", long(n)}, {"steps", a.steps}, {"repeat", a.repeat},
                         {"threads", a.threads}, {"dt", model.dt_si}, {"particle_steps_per_s", m},
                         {"particle_steps_per_s_runs", rates}, {"rebuilds_per_run", rebuilds}, {"candidate_pairs_per_grain", pairs_per_grain},
-                        {"state_hash", dem::hash_hex(hash)}, {"deposit_cache", d.cache_file}};
+                        {"state_hash", hash_hex(hash)}, {"deposit_cache", d.cache_file}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("dem %ld grains, %d threads, %ld steps x %d (dt %.3g s, %ld list rebuilds per run, %.2f candidate pairs per grain): "
                 "median %.3g particle-steps/s (runs:",
                 long(n), a.threads, a.steps, a.repeat, model.dt_si, rebuilds, pairs_per_grain, m);
     for (double v : rates) std::printf(" %.3g", v);
-    std::printf("); state %s\n", dem::hash_hex(hash).c_str());
+    std::printf("); state %s\n", hash_hex(hash).c_str());
   }
   return 0;
 }

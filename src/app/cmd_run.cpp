@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "core/hash.hpp"
 #include "app/results_json.hpp"
 #include "core/config.hpp"
 #include "core/archive.hpp"
@@ -299,7 +300,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
                       {"series_rows", r.series.rows.size()},
                       {"version", version()},
                       {"git_hash", git_hash()},
-                      {"state_hash", dem::hash_hex(r.state_hash)},
+                      {"state_hash", hash_hex(r.state_hash)},
                       {"notes", r.notes}};
   j.update(metrics_json(r));
   // where the time went, and what the plan said it would take (the plan counts the wall

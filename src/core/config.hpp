@@ -13,18 +13,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/choices.hpp"
+
 namespace runout {
 
-// Keys that take one of a few words are enums, parsed when the config is loaded. Each enum's
-// Names lists its words in the order of its values.
-enum class Precision { f64, f32 };                 // "double", "float"
-enum class Collision { trt, mrt, bgk };             // "trt", "mrt", "bgk"
-enum class Coupling { ibb, psm };                   // "ibb", "psm"
-enum class CheckpointClock { wall, sim };           // "wall", "sim"
-enum class FroudeDensity { bulk, grain };           // "bulk", "grain"
-enum class Scenario { collapse, cavity, poiseuille, taylor_green, cylinder };
-enum class Backend { cpu, opencl };                 // "cpu", "opencl"
-enum class View { world, bed };                     // "world", "bed"
+// Keys that take one of a few words are enums (core/choices.hpp), parsed when the config is
+// loaded. Each enum's Names lists its words in the order of its values.
 
 template <class E>
 struct Names;

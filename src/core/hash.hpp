@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace runout {
@@ -20,6 +21,17 @@ struct Fnv1a {
   }
   void text(std::string_view s) { bytes(s.data(), s.size()); }
 };
+
+// a hash as 16 lower-case hex digits (cache file names, the state hashes in summaries)
+inline std::string hash_hex(std::uint64_t h) {
+  static const char* d = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int k = 15; k >= 0; --k) {
+    s[std::size_t(k)] = d[h & 15];
+    h >>= 4;
+  }
+  return s;
+}
 
 // h2 folded into h1 as one more FNV-1a round on a 64-bit word (the coupled state's hash)
 inline std::uint64_t hash_combine(std::uint64_t h1, std::uint64_t h2) { return (h1 ^ h2) * 1099511628211ull; }

@@ -198,18 +198,6 @@ std::uint64_t state_hash(const State& s) {
   return f.h;
 }
 
-std::string hash_hex(std::uint64_t h) {
-  char buf[17];
-  static const char* d = "0123456789abcdef";
-  for (int k = 15; k >= 0; --k) {
-    buf[k] = d[h & 15];
-    h >>= 4;
-  }
-  buf[16] = 0;
-  return buf;
-}
-
-
 std::vector<double> wall_normal_forces(const Model& model, const State& s, const std::string& wall) {
   std::vector<double> out(size(s), 0.0);
   const double kn = model.material.kn_si;

@@ -161,8 +161,6 @@ std::vector<std::pair<int, int>> contact_pairs(const Model& model, State& s, dou
 std::vector<int> wall_contact_counts(const Model& model, State& s);
 // 64-bit FNV-1a hash of positions, velocities, angles, angular velocities and time.
 std::uint64_t state_hash(const State& s);
-// Hash as 16 hex digits.
-std::string hash_hex(std::uint64_t h);
 
 // Every array of the state that changes while stepping (contact history included) into `a`
 // under `prefix` (checkpoints, src/dem/state_io.cpp).

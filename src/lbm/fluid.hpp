@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/archive.hpp"
-#include "core/config.hpp"
+#include "core/choices.hpp"
 #include "core/timing.hpp"
 #include "lbm/disc.hpp"
 #include "lbm/geometry.hpp"

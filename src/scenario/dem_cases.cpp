@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "analysis/runout.hpp"
+#include "core/hash.hpp"
 #include "core/error.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"
@@ -254,7 +255,7 @@ CaseResult run_dem_determinism(const Config& c, const ProgressFn&) {
   const auto [h2, n2] = run();
   res.metrics.push_back({"hash_mismatch", h1 == h2 ? 0.0 : 1.0, 0.0, 0.0, h1 == h2});
   res.notes.push_back("600 grains, 20000 steps, " + std::to_string(c.run.threads) + " threads: hashes " +
-                      dem::hash_hex(h1) + " and " + dem::hash_hex(h2) + ", " + std::to_string(n1) +
+                      hash_hex(h1) + " and " + hash_hex(h2) + ", " + std::to_string(n1) +
                       " neighbour-list rebuilds");
   return res;
 }

@@ -124,7 +124,7 @@ std::string cache_dir(const Config& c) {
 }
 
 std::string cache_path(const Config& c) {
-  return cache_dir(c) + "/deposit-" + dem::hash_hex(deposit_key(c)) + ".bin";
+  return cache_dir(c) + "/deposit-" + hash_hex(deposit_key(c)) + ".bin";
 }
 
 void write_deposit(const std::string& path, std::uint64_t key, const Deposit& d) {
@@ -199,7 +199,7 @@ bool read_deposit(const std::string& path, std::uint64_t key, Deposit& d, std::s
     return false;
   }
   if (k != key) {
-    why = "made from other inputs (key " + dem::hash_hex(k) + ", expected " + dem::hash_hex(key) + ")";
+    why = "made from other inputs (key " + hash_hex(k) + ", expected " + hash_hex(key) + ")";
     return false;
   }
   double meta[4];

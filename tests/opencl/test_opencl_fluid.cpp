@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/config.hpp"
 #include "lbm/fluid.hpp"
 #include "lbm/lattice.hpp"
 #include "opencl/assets.hpp"

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "dem/dem.hpp"
 
 using namespace runout;
@@ -137,7 +138,7 @@ TEST(Dem, ContactsAndHashes) {
   EXPECT_EQ(dem::state_hash(s), dem::state_hash(t));
   t.vx[2] = 1e-300;
   EXPECT_NE(dem::state_hash(s), dem::state_hash(t));
-  EXPECT_EQ(dem::hash_hex(0xabcULL), "0000000000000abc");
+  EXPECT_EQ(runout::hash_hex(0xabcULL), "0000000000000abc");
 }
 
 TEST(Dem, HistorySurvivesNeighbourListRebuilds) {
