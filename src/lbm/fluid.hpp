@@ -136,6 +136,8 @@ class Fluid {
   virtual Timing timing() const = 0;
   // where it runs, for logs and summaries: "cpu (N threads)", or the device's name
   virtual std::string backend() const = 0;
+  // on an accelerator, the times the host waited for it so far (0 on the CPU)
+  virtual long host_syncs() const { return 0; }
   // The complete mutable state (distributions, covered nodes, discs, counters) into `a`
   // under `prefix`. The distributions are a view of the solver's memory: write the archive
   // before the next step.

@@ -86,6 +86,7 @@ class DeviceFluid final : public lbm::Fluid {
     }
     cached_ = false;
   }
+  long host_syncs() const override { return fluid_->host_syncs(); }
   std::string backend() const override {
     const Device& d = ctx_->device();
     return "opencl: " + d.name + " (" + d.vendor + ", " + d.version + ")";

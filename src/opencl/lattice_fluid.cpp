@@ -1,6 +1,7 @@
 #include "opencl/lattice_fluid.hpp"
 
 #include <algorithm>
+#include <list>
 #include <climits>
 #include <cmath>
 #include <string>
@@ -45,6 +46,7 @@ struct LatticeFluid::Impl {
 
   ~Impl() {
     if (!c) return;
+    if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
     for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
@@ -59,11 +61,40 @@ struct LatticeFluid::Impl {
     check(e, "clCreateBuffer");
     return b;
   }
+  // Every blocking call waits for the queue: counted (host_syncs). Uploads that need no
+  // wait (the discs, the parameters) are staged: copied into host memory kept until the next
+  // blocking call, then written without waiting (the queue is in order: what comes after
+  // them sees them).
+  mutable long syncs = 0;
+  mutable std::list<std::vector<unsigned char>> staged;
+  void waited() const {
+    ++syncs;
+    staged.clear();
+  }
   void write(cl_mem b, const void* p, std::size_t bytes) const {
-    if (bytes) check(c->api->EnqueueWriteBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueWriteBuffer");
+    if (!bytes) return;
+    check(c->api->EnqueueWriteBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueWriteBuffer");
+    waited();
   }
   void read(cl_mem b, void* p, std::size_t bytes) const {
-    if (bytes) check(c->api->EnqueueReadBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+    if (!bytes) return;
+    check(c->api->EnqueueReadBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+    waited();
+  }
+  // a read that does not wait: `p` must outlive the next blocking call
+  void read_later(cl_mem b, void* p, std::size_t bytes) const {
+    if (bytes) check(c->api->EnqueueReadBuffer(c->queue, b, CL_FALSE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+  }
+  void finish() const {
+    check(c->api->Finish(c->queue), "clFinish");
+    waited();
+  }
+  void stage(cl_mem b, const void* p, std::size_t bytes) const {
+    if (!bytes) return;
+    const auto* s = static_cast<const unsigned char*>(p);
+    staged.emplace_back(s, s + bytes);
+    check(c->api->EnqueueWriteBuffer(c->queue, b, CL_FALSE, 0, bytes, staged.back().data(), 0, nullptr, nullptr),
+          "clEnqueueWriteBuffer");
   }
   cl_kernel kernel(const Program& p, const char* name) const {
     cl_int e = CL_SUCCESS;
@@ -103,9 +134,9 @@ struct LatticeFluid::Impl {
     if (single) {
       float f[kParams];
       for (int i = 0; i < kParams; ++i) f[i] = float(P[i]);
-      write(params, f, sizeof f);
+      stage(params, f, sizeof f);
     } else {
-      write(params, P, sizeof P);
+      stage(params, P, sizeof P);
     }
   }
   void build_step() {
@@ -273,6 +304,8 @@ std::vector<double> LatticeFluid::get() const {
   return g;
 }
 
+long LatticeFluid::host_syncs() const { return impl_->syncs; }
+
 void LatticeFluid::step(long n) {
   Impl& m = *impl_;
   for (long s = 0; s < n; ++s) {
@@ -291,8 +324,9 @@ void LatticeFluid::step(long n) {
     std::vector<double> f(3 * std::size_t(m.n_discs));
     m.read(m.forces, f.data(), f.size() * sizeof(double));
     for (std::size_t d = 0; d < forces_.size(); ++d) forces_[d] = {f[3 * d], f[3 * d + 1], f[3 * d + 2]};
+  } else {
+    m.finish();  // (with discs the forces' read above was the step's one wait: the queue is in order)
   }
-  check(m.c->api->Finish(m.c->queue), "clFinish");
 }
 
 void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
@@ -303,7 +337,7 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   std::vector<double> d;
   d.reserve(6 * discs.size());
   for (const lbm::Disc& q : discs) d.insert(d.end(), {q.x, q.y, q.r, q.ux, q.uy, q.omega});
-  m.write(m.discs[1], d.data(), d.size() * sizeof(double));
+  m.stage(m.discs[1], d.data(), d.size() * sizeof(double));
   const int n_old = m.n_discs, n_new = int(discs.size());
   cl_mem f = m.buf[steps_ & 1];
   // incremental when every disc is still there and moved less than a cell along each axis
@@ -332,7 +366,8 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   m.n_discs = n_new;
   discs_ = discs;
   forces_.assign(discs.size(), lbm::DiscForce{});
-  check(m.c->api->Finish(m.c->queue), "clFinish");
+  // no wait: the upload and the map's kernels go before the next step's in the queue, and
+  // the step's read of the forces waits for all of them
 }
 
 std::vector<std::int32_t> LatticeFluid::owners() const {
@@ -365,7 +400,7 @@ void LatticeFluid::fill_covered(double value) {
   check(m.c->api->SetKernelArg(m.fill, 3, sizeof(int), &m.nx), "clSetKernelArg");
   check(m.c->api->SetKernelArg(m.fill, 4, sizeof(int), &m.ny), "clSetKernelArg");
   m.launch_lattice(m.fill, "clEnqueueNDRangeKernel(fill_covered)");
-  check(m.c->api->Finish(m.c->queue), "clFinish");
+  m.finish();
 }
 
 std::pair<double, std::int64_t> LatticeFluid::mass() const {
@@ -375,8 +410,8 @@ std::pair<double, std::int64_t> LatticeFluid::mass() const {
   m.launch_1d(m.mass, std::size_t(m.nx), "clEnqueueNDRangeKernel(fluid_mass)");
   std::vector<double> col(std::size_t(m.nx));
   std::vector<cl_int> cnt(std::size_t(m.nx));
-  m.read(m.mass_col, col.data(), col.size() * sizeof(double));
-  m.read(m.count_col, cnt.data(), cnt.size() * sizeof(cl_int));
+  m.read_later(m.mass_col, col.data(), col.size() * sizeof(double));
+  m.read(m.count_col, cnt.data(), cnt.size() * sizeof(cl_int));  // (one wait for both)
   double total = 0;
   std::int64_t count = 0;
   for (std::size_t x = 0; x < col.size(); ++x) {
@@ -437,9 +472,9 @@ lbm::FlowCheck LatticeFluid::flow_check() const {
   m.launch_1d(m.flow, std::size_t(m.nx), "clEnqueueNDRangeKernel(flow_check)");
   std::vector<double> fastest(std::size_t(m.nx));
   std::vector<cl_int> row(std::size_t(m.nx)), flags(std::size_t(m.nx));
-  m.read(m.mass_col, fastest.data(), fastest.size() * sizeof(double));
-  m.read(m.count_col, row.data(), row.size() * sizeof(cl_int));
-  m.read(m.flags_col, flags.data(), flags.size() * sizeof(cl_int));
+  m.read_later(m.mass_col, fastest.data(), fastest.size() * sizeof(double));
+  m.read_later(m.count_col, row.data(), row.size() * sizeof(cl_int));
+  m.read(m.flags_col, flags.data(), flags.size() * sizeof(cl_int));  // (one wait for the three)
   lbm::FlowCheck c;
   double best = 0;
   for (int x = 0; x < m.nx; ++x) {

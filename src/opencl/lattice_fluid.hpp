@@ -46,6 +46,9 @@ class LatticeFluid {
   const std::vector<double>& pending() const { return add_; }
   void step(long n = 1);
   long steps() const { return steps_; }
+  // the calls so far that waited for the device (blocking transfers, clFinish): a coupled
+  // step (set_discs, then step) makes one, its read of the forces
+  long host_syncs() const;
   void set_steps(long s) { steps_ = s; }
 
   // Replace the discs: the solid map follows them, the nodes they left are refilled.

@@ -65,6 +65,27 @@ TEST(OpenClDiscs, MovingDiscsMatchTheCpuBitForBitInFloat) {
   run_moving(true);
 }
 
+// A coupled step on the device waits for it once: the discs' upload and the solid map's
+// kernels are queued without waiting, and the step's read of the forces is the one wait;
+// the fluid stays the CPU's to the bit meanwhile.
+TEST(OpenClDiscs, ACoupledStepWaitsForTheDeviceOnce) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  for (const bool single : {false, true}) {
+    Pair p(61, 47, single);
+    p.set_discs(discs_at(8, 0));
+    p.step();
+    const long s0 = p.dev->host_syncs();
+    const long steps = 30;
+    for (long s = 1; s <= steps; ++s) {
+      p.set_discs(discs_at(8, s));
+      p.step();
+    }
+    EXPECT_EQ(p.dev->host_syncs() - s0, steps) << (single ? "float" : "double");
+    EXPECT_EQ(p.cpu->host_syncs(), 0);
+    expect_same_fluid(*p.cpu, *p.dev, 0.0, single ? "one wait a step, float" : "one wait a step, double");
+  }
+}
+
 TEST(OpenClDiscs, NoFluidNodeReadsWhatACoveredNodeHolds) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   Pair p(45, 37, false);
