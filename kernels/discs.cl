@@ -270,6 +270,35 @@ __kernel void fluid_mass(__global const REAL* f, __global const uchar* types, __
   count[x] = c;
 }
 
+// the moments of every node (lbm::Fluid::moments): at a fluid node the density and the
+// velocity of its populations as the next step reads them (the pending correction P[9 + k]
+// added in REAL, then summed in double in lbm::sum_moments' order; Guo's half force in the
+// velocity), elsewhere density 1 at rest; one value a node, x + nx y, so that a frame reads
+// three arrays back instead of nine populations
+__kernel void moments(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                      __constant const REAL* P, const double fx, const double fy, const int nx, const int ny,
+                      __global double* rho_out, __global double* ux_out, __global double* uy_out) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= nx || y >= ny) return;
+  const long N = (long)nx * ny, i = x + (long)nx * y;
+  if (!fluid_at(x, y, nx, ny, types, owner)) {
+    rho_out[i] = 1.0;
+    ux_out[i] = 0.0;
+    uy_out[i] = 0.0;
+    return;
+  }
+  double rho = 1, jx = 0, jy = 0;
+  for (int k = 0; k < 9; ++k) {
+    const double g = (double)(f[k * N + i] + P[9 + k]);
+    rho += g;
+    jx += g * (double)CX[k];
+    jy += g * (double)CY[k];
+  }
+  rho_out[i] = rho;
+  ux_out[i] = (jx + 0.5 * fx) / rho;
+  uy_out[i] = (jy + 0.5 * fy) / rho;
+}
+
 // every population of the covered nodes set to `value`
 __kernel void fill_covered(__global REAL* f, __global const int* owner, const REAL value, const int nx, const int ny) {
   const int x = get_global_id(0), y = get_global_id(1);

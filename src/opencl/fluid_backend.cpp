@@ -140,25 +140,11 @@ class DeviceFluid final : public lbm::Fluid {
     cached_ = false;
   }
 
+  // on the device (LatticeFluid::moments): a frame reads three arrays, not the populations
   void moments(lbm::Moments& m) const override {
-    const auto& g = populations();
-    const lbm::Geometry& geo = geometry();
-    const int nx = geo.nx(), ny = geo.ny();
-    m.nx = nx;
-    m.ny = ny;
-    m.rho.assign(std::size_t(nx) * ny, 1.0);
-    m.ux.assign(std::size_t(nx) * ny, 0.0);
-    m.uy.assign(std::size_t(nx) * ny, 0.0);
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        if (geo.type(x, y) != lbm::Node::fluid) continue;
-        double rho, jx, jy;
-        lbm::sum_moments([&](int k) { return corrected(g, k, x, y); }, rho, jx, jy);
-        const std::size_t o = std::size_t(x) + std::size_t(nx) * y;
-        m.rho[o] = rho;
-        m.ux[o] = (jx + 0.5 * p_.force_x) / rho;
-        m.uy[o] = (jy + 0.5 * p_.force_y) / rho;
-      }
+    m.nx = geo_.nx();
+    m.ny = geo_.ny();
+    fluid_->moments(m.rho, m.ux, m.uy);
   }
   void distributions(int x, int y, double* f) const override {
     const auto& g = populations();

@@ -28,12 +28,13 @@ struct LatticeFluid::Impl {
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, fill = nullptr, average = nullptr, flow = nullptr;
+            mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
-  cl_mem sigma = nullptr, avg = nullptr, flags_col = nullptr;  // sigma: the layer's fractions (a dummy without)
+  cl_mem sigma = nullptr, avg = nullptr, flags_col = nullptr;
+  cl_mem mom[3] = {nullptr, nullptr, nullptr};  // rho, ux, uy of every node (moments(), on first use)  // sigma: the layer's fractions (a dummy without)
   std::size_t disc_capacity = 0;
   int n_discs = 0;
   int nx = 0, ny = 0, periodic = 0;
@@ -47,10 +48,10 @@ struct LatticeFluid::Impl {
   ~Impl() {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
-                     count_col, sigma, avg, flags_col})
+                     count_col, sigma, avg, flags_col, mom[0], mom[1], mom[2]})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -167,6 +168,7 @@ struct LatticeFluid::Impl {
     forget = kernel(*disc_program, "solid_forget");
     mass = kernel(*disc_program, "fluid_mass");
     fill = kernel(*disc_program, "fill_covered");
+    moments = kernel(*disc_program, "moments");
     average = kernel(*disc_program, "density_average");
     flow = kernel(*disc_program, "flow_check");
     mass_col = buffer(sizeof(double) * std::size_t(nx));
@@ -305,6 +307,21 @@ std::vector<double> LatticeFluid::get() const {
 }
 
 long LatticeFluid::host_syncs() const { return impl_->syncs; }
+
+void LatticeFluid::moments(std::vector<double>& rho, std::vector<double>& ux, std::vector<double>& uy) const {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  if (!m.mom[0])
+    for (cl_mem& b : m.mom) b = m.buffer(m.nodes() * sizeof(double));
+  m.args(m.moments, m.buf[steps_ & 1], m.types, m.owner, m.params, m.P[7], m.P[8], m.nx, m.ny, m.mom[0], m.mom[1], m.mom[2]);
+  m.launch_lattice(m.moments, "clEnqueueNDRangeKernel(moments)");
+  rho.resize(m.nodes());
+  ux.resize(m.nodes());
+  uy.resize(m.nodes());
+  m.read_later(m.mom[0], rho.data(), rho.size() * sizeof(double));
+  m.read_later(m.mom[1], ux.data(), ux.size() * sizeof(double));
+  m.read(m.mom[2], uy.data(), uy.size() * sizeof(double));  // (one wait for the three)
+}
 
 void LatticeFluid::step(long n) {
   Impl& m = *impl_;

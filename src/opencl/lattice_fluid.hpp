@@ -49,6 +49,9 @@ class LatticeFluid {
   // the calls so far that waited for the device (blocking transfers, clFinish): a coupled
   // step (set_discs, then step) makes one, its read of the forces
   long host_syncs() const;
+  // every node's density and velocity (lbm::Fluid::moments), computed on the device: three
+  // arrays of nx ny doubles (x + nx y) read back instead of the populations
+  void moments(std::vector<double>& rho, std::vector<double>& ux, std::vector<double>& uy) const;
   void set_steps(long s) { steps_ = s; }
 
   // Replace the discs: the solid map follows them, the nodes they left are refilled.

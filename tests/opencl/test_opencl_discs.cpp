@@ -86,6 +86,39 @@ TEST(OpenClDiscs, ACoupledStepWaitsForTheDeviceOnce) {
   }
 }
 
+// The moments a frame reads are computed on the device: every node's density and velocity
+// the CPU's to the bit (moving discs, a body force), in both precisions; with a pending mass
+// correction to round-off (the two sum the mass in other orders, so their corrections differ
+// there: TheMassCorrectionHoldsTheMassAsTheCpuDoes).
+TEST(OpenClDiscs, TheDevicesMomentsAreTheCpus) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  for (const bool single : {false, true})
+    for (const bool held : {false, true}) {
+      Pair p(61, 47, single);
+      p.cpu->set_force(1e-6, -2e-6);
+      p.dev->set_force(1e-6, -2e-6);
+      if (held) {  // (after the 25th step a correction is pending: the moments add it)
+        p.cpu->hold_mass(5);
+        p.dev->hold_mass(5);
+      }
+      for (long s = 0; s < 25; ++s) {
+        p.set_discs(discs_at(8, s));
+        p.step();
+      }
+      lbm::Moments a, b;
+      p.cpu->moments(a);
+      p.dev->moments(b);
+      ASSERT_EQ(a.rho.size(), b.rho.size());
+      std::size_t differ = 0;
+      const double tol = held ? 1e-13 : 0.0;
+      for (std::size_t i = 0; i < a.rho.size(); ++i)
+        differ += std::abs(a.rho[i] - b.rho[i]) > tol || std::abs(a.ux[i] - b.ux[i]) > tol ||
+                  std::abs(a.uy[i] - b.uy[i]) > tol;
+      EXPECT_EQ(differ, 0u) << (single ? "float" : "double") << (held ? ", mass held" : "")
+                            << ": nodes whose moments differ";
+    }
+}
+
 TEST(OpenClDiscs, NoFluidNodeReadsWhatACoveredNodeHolds) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   Pair p(45, 37, false);
