@@ -311,6 +311,11 @@ set_tests_properties(sweep_results_budget PROPERTIES LABELS smoke TIMEOUT 600
 # configs/paper/ is generated: the files are what tools/make_paper_configs.py writes
 add_test(NAME paper_configs_generated COMMAND ${RUNOUT_PYTHON} ${PROJECT_SOURCE_DIR}/tools/make_paper_configs.py --check)
 set_tests_properties(paper_configs_generated PROPERTIES LABELS unit)
+add_test(NAME sweep_further_deposits
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_further.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_further)
+set_tests_properties(sweep_further_deposits PROPERTIES LABELS smoke TIMEOUT 600
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 add_test(NAME sweep_findings_over_deposits
          COMMAND ${RUNOUT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_findings.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep_findings_over_deposits PROPERTIES LABELS unit TIMEOUT 60)

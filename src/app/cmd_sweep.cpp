@@ -97,12 +97,13 @@ int cmd_sweep(const SweepArgs& a) {
     for (const auto& c : sw.cases) {
       const double p = limits.planned[std::size_t(c.index)];
       const bool here = decide(out / c.name) == Action::skip, there = in_results(c);
-      const std::string state = here ? " (finished)" : there ? " (finished, in " + limits.results.string() + ")" : "";
+      std::string state = here ? " (finished)" : there ? " (finished, in " + limits.results.string() + ")" : "";
+      if (c.further && !here && !there) state = " (a further deposit: runs where its column's first ones are close)";
       std::printf("  %3d %s: expected at most %s%s\n", c.index, c.name.c_str(), hours(p).c_str(), state.c_str());
       total += p;
       longest = std::max(longest, p);
       if (here || there) ++finished;
-      else {
+      else if (!c.further) {
         left += p;
         all.push_back(c.index);
       }
@@ -141,6 +142,20 @@ int cmd_sweep(const SweepArgs& a) {
   // --case K: one case (a SLURM array task); no tables
   if (a.case_index >= 0) {
     if (!limits.results.empty()) import_results(sw, {a.case_index}, out, limits.results);
+    if (sw.cases[std::size_t(a.case_index)].further && decide(out / sw.cases[std::size_t(a.case_index)].name) != Action::skip) {
+      // a further deposit runs only where its column's first ones are close
+      if (!limits.results.empty()) {
+        std::vector<int> all(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) all[std::size_t(i)] = i;
+        import_results(sw, all, out, limits.results);
+      }
+      const auto need = further_deposits(sw, out, nullptr);
+      if (std::find(need.begin(), need.end(), a.case_index) == need.end()) {
+        log::info("sweep: case " + std::to_string(a.case_index) + " " + sw.cases[std::size_t(a.case_index)].name +
+                  ": a further deposit, not run (its column's first deposits are not all finished, or not close)");
+        return 0;
+      }
+    }
     const int failed = run_cases(sw, {a.case_index}, out, 1, threads, ranks, [] {}, limits);
     if (stop_signal()) return 128 + stop_signal();
     return failed ? int(Exit::check_failed) : 0;
@@ -176,6 +191,16 @@ int cmd_sweep(const SweepArgs& a) {
   log::info("sweep " + sw.name + ": " + std::to_string(mine.size()) + " cases, " + std::to_string(a.jobs) +
             " at a time, " + std::to_string(threads) + " threads each; output " + out.string());
   if (!limits.results.empty()) import_results(sw, mine, out, limits.results);
+  // further deposits: only those whose column's first deposits are finished and close
+  {
+    std::vector<std::string> notes;
+    const auto need = further_deposits(sw, out, &notes);
+    for (const auto& s : notes) log::info("sweep: " + s);
+    std::erase_if(mine, [&](int i) {
+      return sw.cases[std::size_t(i)].further && decide(out / sw.cases[std::size_t(i)].name) != Action::skip &&
+             std::find(need.begin(), need.end(), i) == need.end();
+    });
+  }
   mine = run_order(sw, mine, limits.planned);
   int not_started = 0;
   const int my_failed = run_cases(sw, mine, out, std::max(1, a.jobs), threads, ranks, beat, limits, &not_started);

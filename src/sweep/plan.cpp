@@ -167,11 +167,11 @@ Sweep load_sweep(const std::string& path) {
   }
 
   // top-level keys: base, name, results, [vary], [set]
-  const std::vector<std::string> top = {"base", "name", "results", "vary", "set"};
+  const std::vector<std::string> top = {"base", "name", "results", "further_seeds", "vary", "set"};
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (std::find(top.begin(), top.end(), key) == top.end()) {
-      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, results, [vary], [set]";
+      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, results, further_seeds, [vary], [set]";
       if (auto s = closest(key, top)) msg += " (did you mean '" + *s + "'?)";
       throw config_error(msg);
     }
@@ -239,6 +239,28 @@ Sweep load_sweep(const std::string& path) {
     for (const auto& e : *arr) vk.values.push_back({toml_text(e), label_text(e)});
     sw.vary.push_back(std::move(vk));
   }
+  // further deposits: more setup.seed values, run for a column only where its first ones
+  // leave submerged minus dry within twice their spread (further_deposits, sweep/run.hpp)
+  std::size_t n_first_seeds = 0;
+  if (const auto* fs_node = root.get("further_seeds")) {
+    const auto* arr = fs_node->as_array();
+    auto seed_key = std::find_if(sw.vary.begin(), sw.vary.end(), [](const VaryKey& k) { return k.key == "setup.seed"; });
+    const bool wet = std::any_of(sw.vary.begin(), sw.vary.end(), [](const VaryKey& k) { return k.key == "fluid.enabled"; });
+    if (!arr || arr->empty() || seed_key == sw.vary.end() || !wet)
+      throw config_error(at(path, *fs_node) + "sweep key 'further_seeds' = " + toml_text(*fs_node) +
+                         ": allowed: a non-empty list of setup.seed values, with setup.seed and fluid.enabled in [vary]");
+    n_first_seeds = seed_key->values.size();
+    for (const auto& e : *arr) {
+      if (!e.is_integer())
+        throw config_error(at(path, *fs_node) + "sweep key 'further_seeds': " + toml_text(e) + " is not a whole number");
+      const VaryValue v{toml_text(e), label_text(e)};
+      if (std::any_of(seed_key->values.begin(), seed_key->values.end(), [&](const VaryValue& o) { return o.toml == v.toml; }))
+        throw config_error(at(path, *fs_node) + "sweep key 'further_seeds': " + v.toml + " is already in [vary] setup.seed");
+      seed_key->values.push_back(v);
+      sw.further_seeds.push_back(v.toml);
+    }
+  }
+
   // each value must load (range, type, choices; the loader names what is allowed), next to
   // the first value of every other varied key (keys that go together, like column.area and
   // column.aspect_ratio, are then checked together)
@@ -282,6 +304,8 @@ Sweep load_sweep(const std::string& path) {
       what += (k ? ", " : "") + sw.vary[k].key + " = " + val.toml;
     }
     c.name = case_name(vkeys, labels);
+    for (std::size_t k = 0; k < sw.vary.size(); ++k)
+      if (sw.vary[k].key == "setup.seed" && n_first_seeds > 0 && c.choice[k] >= n_first_seeds) c.further = true;
     try {
       c.config = load_config(sw.base, c.overrides);
       if (c.config.run.scenario == Scenario::collapse) {

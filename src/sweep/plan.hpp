@@ -29,6 +29,7 @@ struct SweepCase {
   std::vector<std::string> overrides;  // --set assignments: the sweep's [set], then its values
   Config config;                       // resolved and checked
   double volume_m2 = 0;                // column area (2D volume), m^2
+  bool further = false;                // a further deposit (`further_seeds`): run only when its column needs it
   double expected_seconds = 0;         // from the run --check plan (0: unknown)
   std::uint64_t deposit_key = 0;       // cases with equal keys share a cached deposit
 };
@@ -38,6 +39,7 @@ struct Sweep {
   std::string base;        // the base config, absolute
   std::string name;        // `name` in the file, else the file's stem
   std::string results;     // `results` in the file (absolute; empty: none): finished cases' compact results
+  std::vector<std::string> further_seeds;  // `further_seeds` (setup.seed values run where the first ones are close)
   std::vector<std::string> sets;  // [set] table as KEY=VALUE
   std::vector<VaryKey> vary;      // in file order; the last one varies fastest
   std::vector<SweepCase> cases;

@@ -17,6 +17,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -174,6 +176,59 @@ static pid_t spawn_case(const std::string& exe, const Sweep& sw, const SweepCase
 // run the given cases, `jobs` at a time; a case with a deposit that is not cached yet does
 // not start next to another case of the same deposit (it would deposit the same grains
 // twice). Returns the number of failed cases.
+std::vector<int> further_deposits(const Sweep& sw, const fs::path& out, std::vector<std::string>* notes) {
+  std::vector<int> run;
+  if (sw.further_seeds.empty()) return run;
+  // a column: the values of every varied key but setup.seed and fluid.enabled
+  const auto column_of = [&](const SweepCase& c) {
+    std::string k;
+    for (std::size_t v = 0; v < sw.vary.size(); ++v)
+      if (sw.vary[v].key != "setup.seed" && sw.vary[v].key != "fluid.enabled") k += sw.vary[v].values[c.choice[v]].toml + "|";
+    return k;
+  };
+  const auto final_runout = [&](const SweepCase& c) -> std::optional<double> {
+    const json s = read_json(out / c.name / "summary.json");
+    if (s.is_object() && s.contains("final_runout_normalized") && s["final_runout_normalized"].is_number())
+      return s["final_runout_normalized"].get<double>();
+    return std::nullopt;
+  };
+  std::map<std::string, std::vector<int>> columns;
+  for (const auto& c : sw.cases) columns[column_of(c)].push_back(c.index);
+  for (const auto& [key, members] : columns) {
+    std::vector<double> dry, wet;
+    std::vector<int> further;
+    bool complete = true;
+    std::string name;
+    for (int i : members) {
+      const SweepCase& c = sw.cases[std::size_t(i)];
+      if (c.further) {
+        further.push_back(i);
+        continue;
+      }
+      if (name.empty()) name = c.name;
+      const auto r = final_runout(c);
+      if (!r) {
+        complete = false;
+        break;
+      }
+      (c.config.fluid.enabled ? wet : dry).push_back(*r);
+    }
+    if (further.empty() || !complete || dry.empty() || wet.empty()) continue;
+    const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size()); };
+    const auto range = [](const std::vector<double>& v) {
+      return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+    };
+    const double diff = mean(wet) - mean(dry), spread = std::max(range(wet), range(dry));
+    const bool close = std::abs(diff) < 2.0 * spread;
+    if (close) run.insert(run.end(), further.begin(), further.end());
+    if (notes)
+      notes->push_back("the column of " + name + ": submerged minus dry " + fmt(diff) + " L_i, spread " + fmt(spread) +
+                       (close ? ": within twice the spread, its further deposits run"
+                              : ": beyond twice the spread, no further deposit needed"));
+  }
+  return run;
+}
+
 void export_result(const fs::path& run_dir, const fs::path& result_dir) {
   // into a fresh folder beside it, then renamed over the old one: never half a result
   const fs::path tmp = result_dir.string() + ".part";

@@ -48,6 +48,13 @@ int run_cases(const Sweep& sw, const std::vector<int>& order, const std::filesys
               const Ranks& ranks, const std::function<void()>& heartbeat, const Limits& limits = {},
               int* not_started = nullptr);
 
+// The further deposits (`further_seeds`) to run now: those of each column (the cases that
+// differ only in setup.seed and fluid.enabled) whose first deposits are all finished in
+// `out` and leave the submerged minus dry final runout (means over the deposits) within
+// twice their spread (the larger range of dry and of submerged). `notes` says, per column
+// decided, why.
+std::vector<int> further_deposits(const Sweep& sw, const std::filesystem::path& out, std::vector<std::string>* notes);
+
 // the compact result of a finished case (summary.json, series.csv, config.toml,
 // sweep_case.json) copied from its run folder to RESULTS/CASE, whole or not at all
 void export_result(const std::filesystem::path& run_dir, const std::filesystem::path& result_dir);
