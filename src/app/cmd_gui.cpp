@@ -147,6 +147,7 @@ class Window {
     g_.opt.view = base_.output.view == runout::View::bed ? render::View::bed : render::View::world;
     g_.opt.grain_opacity = float(base_.output.grain_opacity);
     g_.opt.text_scale = float(base_.output.text_scale);
+    g_.opt.front_inset = base_.output.front_inset;
   }
 
   ~Window() {
@@ -249,7 +250,8 @@ class Window {
     };
     return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
            a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view &&
-           a.grain_opacity == b.grain_opacity && a.text_scale == b.text_scale;
+           a.grain_opacity == b.grain_opacity && a.text_scale == b.text_scale &&
+           a.front_inset == b.front_inset;
   }
 
   Rect panel_rect(std::size_t k, int fw, int fh) const {

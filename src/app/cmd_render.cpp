@@ -127,6 +127,7 @@ int cmd_render(const RenderArgs& a) {
   ro.style.view = bed ? render::View::bed : render::View::world;
   ro.style.grain_opacity = float(a.grain_opacity >= 0 ? a.grain_opacity : run_config.output.grain_opacity);
   ro.style.text_scale = float(a.text_scale > 0 ? a.text_scale : run_config.output.text_scale);
+  ro.style.front_inset = run_config.output.front_inset;
   for (const auto& f : names) ro.fields.push_back(render::parse_field(f));
   if (!a.range.empty()) {
     static const std::regex re(R"(\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*)");

@@ -102,6 +102,7 @@ int run_collapse(const Config& c, const std::string& out, const RunArgs& a, cons
     ro.style.view = c.output.view == View::bed ? render::View::bed : render::View::world;
     ro.style.grain_opacity = float(c.output.grain_opacity);
     ro.style.text_scale = float(c.output.text_scale);
+    ro.style.front_inset = c.output.front_inset;
     ro.png = a.frames;
     ro.video = a.video;
     ro.first_index = frames0;

@@ -133,6 +133,7 @@ void display_section(GuiState& g, const std::vector<LaneInfo>& lanes) {
   ImGui::Checkbox("overlays", &g.opt.overlays);
   ImGui::SliderFloat("grain opacity", &g.opt.grain_opacity, 0.0f, 1.0f, "%.2f");
   ImGui::SliderFloat("text size", &g.opt.text_scale, 0.5f, 4.0f, "%.2f");
+  ImGui::Checkbox("the front magnified while it lifts off", &g.opt.front_inset);
   bool world = g.opt.view == render::View::world;
   if (ImGui::Checkbox("world view (bed tilted)", &world)) g.opt.view = world ? render::View::world : render::View::bed;
   bool by_speed = g.opt.grain_colour == render::GrainColour::speed;

@@ -170,6 +170,7 @@ struct OutputConfig {
   View view = View::world;  // frames and the window: gravity down and the bed tilted, or the bed level
   double grain_opacity = 1.0;  // of the grains in frames and the window (below 1 the field shows through)
   double text_scale = 1.0;     // text in frames and the window over its size for the frame (1/36 of its height)
+  bool front_inset = true;     // the front magnified in a corner while it lifts off or hydroplanes (submerged)
   int width = 1920;                                         // frame width, px
   int height = 1080;                                        // frame height, px
   bool h5 = true;                   // run.h5 (series, snapshots every frame_every) and run.xdmf
@@ -442,6 +443,10 @@ void describe(Config& c, V& v) {
   v("output.grain_opacity", c.output.grain_opacity,
     range("", "the grains' opacity in frames and the window (below 1 the field shows through them: the pore "
           "pressure inside the granular mass; 1: opaque)", 0.0, 1.0, false, false));
+  v("output.front_inset", c.output.front_inset,
+    KeySpec{"", "the front magnified at the domain's top right while its head is off the bed or Fr_d is above "
+                "analysis.froude_threshold: the water under it, its basal gap and what happens, said (submerged runs)",
+            std::nullopt, std::nullopt, false, false, {}});
   v("output.text_scale", c.output.text_scale,
     range("", "the size of the frames' text over its default (1/36 of the frame height: 30 px at 1080), and of the "
           "bands kept for it", 0.5, 4.0, false, false));

@@ -76,6 +76,36 @@ GaugeSpan gauge_span(float left, float right, float row_x0, int width, float fon
 
 double view_turn_deg(const snapshot::Snapshot& s, View view) { return view == View::world ? s.slope_deg : 0.0; }
 
+FrontInset front_inset(const snapshot::Snapshot& s, const Layout& l) {
+  FrontInset in;
+  const bool planing = std::isfinite(s.froude) && s.froude > s.froude_threshold;
+  if (!s.submerged || !(s.lift_off || planing) || !(s.head_x1 > s.head_x0)) return in;
+  // the head's stretch of bed, half as much again each side, twice as long as high
+  const double len = s.head_x1 - s.head_x0, x0 = s.head_x0 - 0.5 * len, x1 = s.head_x1 + 0.5 * len;
+  in.region = {s.domain.x0 + std::max(0.0, x0), s.domain.y0, s.domain.x0 + std::min(s.domain.width(), x1),
+               s.domain.y0 + std::min(s.domain.height(), 0.5 * (x1 - x0))};
+  // the rectangle: at the domain's top right, 0.34 of its width, at most 0.6 of its height
+  const float pw = l.plot_x1 - l.plot_x0, ph = l.plot_y1 - l.plot_y0;
+  const float ih = std::min(0.6f * ph, 0.17f * pw), iw = 2.0f * ih, m = 0.02f * pw;
+  if (iw < 120.0f || ih < 60.0f) return in;  // (too small to show anything)
+  in.x1 = l.plot_x1 - m;
+  in.x0 = in.x1 - iw;
+  in.y0 = l.plot_y0 + m;
+  in.y1 = in.y0 + ih;
+  const double turn = std::atan2(l.sn, l.c) * 180.0 / std::numbers::pi;
+  Layout li = make_layout(in.region, int(iw), int(ih), false, turn);
+  li.ox += in.x0;
+  li.oy += in.y0;
+  li.plot_x0 = in.x0;
+  li.plot_y0 = in.y0;
+  li.plot_x1 = in.x1;
+  li.plot_y1 = in.y1;
+  in.layout = li;
+  in.zoom = li.s / l.s;
+  if (in.zoom < 1.5) in.zoom = 0.0;  // (no magnification: the domain shows it as it is)
+  return in;
+}
+
 double fit_px_per_m(const snapshot::Snapshot& s, const RenderOptions& opt, int width, int height) {
   return make_layout(s.domain, width, height, opt.overlays, view_turn_deg(s, opt.view),
                      std::clamp(opt.text_scale, 0.5f, 4.0f))
@@ -333,16 +363,17 @@ struct Renderer::Impl {
   }
 
   // fluid velocity arrows on a coarse grid, longest where the speed reaches its 99th percentile
-  void add_arrows(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l) {
+  // the fluid's velocity as arrows on a grid of `cols` columns over `region` (the domain)
+  void add_arrows(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l) { add_arrows(dl, s, l, s.domain, 48); }
+  void add_arrows(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, const snapshot::Extent& region, int cols) {
     const auto& f = s.field;
     if (f.ux.empty() || f.uy.empty() || f.nodes() == 0) return;
-    const int cols = 48;
-    const double step = s.domain.width() / cols;
+    const double step = region.width() / cols;
     const float uref = abs_quantile(f.speed.empty() ? std::span<const float>(f.ux) : std::span<const float>(f.speed), 0.99);
     if (!(uref > 0.0f)) return;
     const double len_px = 0.9 * step * l.s;
-    for (double y = s.domain.y0 + 0.5 * step; y < s.domain.y1; y += step)
-      for (double x = s.domain.x0 + 0.5 * step; x < s.domain.x1; x += step) {
+    for (double y = region.y0 + 0.5 * step; y < region.y1; y += step)
+      for (double x = region.x0 + 0.5 * step; x < region.x1; x += step) {
         const int i = int(std::lround((x - f.x0) / f.dx)), j = int(std::lround((y - f.y0) / f.dy));
         if (i < 0 || j < 0 || i >= f.nx || j >= f.ny) continue;
         const std::size_t k = std::size_t(i) + std::size_t(f.nx) * std::size_t(j);
@@ -373,6 +404,62 @@ struct Renderer::Impl {
     const float o = std::max(1.0f, std::round(size / 15.0f));
     dl.AddText(font, size, ImVec2(pos.x + o, pos.y + o), rgba(0, 0, 0, 200), t.c_str());
     dl.AddText(font, size, pos, col, t.c_str());
+  }
+
+  // the front inset's frame, the region it magnifies outlined on the domain, the water's
+  // velocity under and around the head, the basal gap, and a caption saying what happens
+  void add_inset(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, const FrontInset& in) {
+    const float fs = font_px;
+    const ImU32 cyan = rgba(80, 230, 255);
+    const Layout& li = in.layout;
+    // the region on the domain, and the frame around the inset
+    std::array<ImVec2, 4> box;
+    int k = 0;
+    for (const auto& p : {l.to_px(in.region.x0, in.region.y0), l.to_px(in.region.x1, in.region.y0),
+                          l.to_px(in.region.x1, in.region.y1), l.to_px(in.region.x0, in.region.y1)})
+      box[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
+    dl.AddPolyline(box.data(), 4, cyan, ImDrawFlags_Closed, std::max(1.5f, fs / 14.0f));
+    dl.PushClipRect(ImVec2(in.x0, in.y0), ImVec2(in.x1, in.y1), true);
+    add_arrows(dl, s, li, in.region, 16);
+    if (s.lift_off && std::isfinite(s.head_gap)) {
+      const double gap = std::max(s.head_gap, 2.0 / li.s);
+      std::array<ImVec2, 4> band;
+      k = 0;
+      for (const auto& p : {li.to_px(s.domain.x0 + s.head_x0, s.domain.y0), li.to_px(s.domain.x0 + s.head_x1, s.domain.y0),
+                            li.to_px(s.domain.x0 + s.head_x1, s.domain.y0 + gap), li.to_px(s.domain.x0 + s.head_x0, s.domain.y0 + gap)})
+        band[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
+      dl.AddConvexPolyFilled(band.data(), 4, rgba(80, 230, 255, 140));
+    }
+    dl.PopClipRect();
+    dl.AddRect(ImVec2(in.x0 - 1, in.y0 - 1), ImVec2(in.x1 + 1, in.y1 + 1), cyan, 0.0f, 0, std::max(2.0f, fs / 10.0f));
+    // what happens, under the inset
+    double d = 0.0;
+    for (std::size_t i = 0; i < s.grains.size(); ++i) d += 2.0 * s.grains.r[i];
+    d = s.grains.size() ? d / double(s.grains.size()) : 0.0;
+    char b[160];
+    std::snprintf(b, sizeof b, "the front, x%.0f", in.zoom);
+    text(dl, fs, ImVec2(in.x0 + 0.3f * fs, in.y0 + 0.2f * fs), cyan, b);
+    std::string what;
+    const bool planing = std::isfinite(s.froude) && s.froude > s.froude_threshold;
+    if (s.lift_off && std::isfinite(s.head_gap) && d > 0.0) {
+      std::snprintf(b, sizeof b, "water under the head: a gap of %.2g grain diameters", s.head_gap / d);
+      what = b;
+    }
+    if (planing) {
+      std::snprintf(b, sizeof b, "Fr_d %.2f > %.1f: the front rides on water (hydroplaning)", s.froude, s.froude_threshold);
+      what += (what.empty() ? "" : "; ") + std::string(b);
+    }
+    if (!what.empty()) {
+      // on one line when it fits the inset's width, else at most two
+      const float room = in.x1 - in.x0;
+      const std::size_t cut = what.find("; ");
+      if (text_width(fs, what) <= room || cut == std::string::npos) {
+        text(dl, fs, ImVec2(in.x1, in.y1 + 0.3f * fs), cyan, what, 1.0f);
+      } else {
+        text(dl, fs, ImVec2(in.x1, in.y1 + 0.3f * fs), cyan, what.substr(0, cut), 1.0f);
+        text(dl, fs, ImVec2(in.x1, in.y1 + 1.5f * fs), cyan, what.substr(cut + 2), 1.0f);
+      }
+    }
   }
 
   void add_overlays(ImDrawList& dl, const snapshot::Snapshot& s, const RenderOptions& opt, const Layout& l, ValueRange range) {
@@ -641,6 +728,15 @@ struct Renderer::Impl {
     }
     if (opt.field != Field::none) draw_field(s, opt, l, range);
     if (opt.grains) draw_grains(s, opt, l);
+    // the front magnified, over the domain's top right
+    const FrontInset inset = opt.overlays && opt.front_inset ? front_inset(s, l) : FrontInset{};
+    if (inset.zoom > 0.0) {
+      scissor_plot(inset.layout);
+      gl.ClearColor(60 / 255.0f, 60 / 255.0f, 66 / 255.0f, 1.0f);
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+      if (opt.field != Field::none) draw_field(s, opt, inset.layout, range);
+      if (opt.grains) draw_grains(s, opt, inset.layout);
+    }
     gl.Disable(GL_SCISSOR_TEST);
     if (opt.arrows || opt.overlays) {
       ImDrawList dl(&shared);
@@ -653,6 +749,7 @@ struct Renderer::Impl {
         dl.PopClipRect();
       }
       if (opt.overlays) add_overlays(dl, s, opt, l, range);
+      if (inset.zoom > 0.0) add_inset(dl, s, l, inset);
       lists->draw(dl, w, h, float(w), float(h));
     }
     gl.BindVertexArray(0);

@@ -43,6 +43,7 @@ struct RenderOptions {
   float min_grain_px = 0.75f;               // smallest drawn grain radius, px (tiny grains stay visible)
   float text_scale = 1.0f;                  // text and the overlays' bands over their size for the frame, 0.5-4
   double px_per_m = 0.0;                    // the domain's scale, at most the largest that fits (0: that one)
+  bool front_inset = true;                  // with overlays: the front magnified while it lifts off or hydroplanes
 };
 
 // Where the domain lands in a frame. A point (x, y) of the snapshot's frame (x along the
@@ -66,6 +67,17 @@ struct Layout {
 // twice), centred in what remains
 Layout make_layout(const snapshot::Extent& domain, int width, int height, bool overlays, double turn_deg = 0.0,
                    double text_scale = 1.0, double px_per_m = 0.0);
+// The front magnified (RenderOptions::front_inset): the stretch of bed under the head and
+// around it (`region`, m, the snapshot's frame), drawn in `rect` (px) at the top right of
+// the domain, `zoom` times the domain's scale. None (zoom 0) unless the run is submerged and
+// its head is off the bed or Fr_d is above the threshold.
+struct FrontInset {
+  snapshot::Extent region;
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  double zoom = 0.0;
+  Layout layout;
+};
+FrontInset front_inset(const snapshot::Snapshot& s, const Layout& l);
 // Where the Froude gauge goes in the band below the domain: between the scale bar (its right
 // end with its label, `left`, px) and the colorbar (its left end with its label, `right`),
 // centred in the gap with `font_px` of air each side, at most 0.26 of the frame's width but

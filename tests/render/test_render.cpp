@@ -202,6 +202,46 @@ TEST(Render, AHydroplaningFrontIsMarked) {
   EXPECT_LT(int(nogap[2]), 200) << rgb_str(nogap);
 }
 
+// Hydroplaning you can see: while the head is off the bed the front is drawn again, magnified,
+// at the domain's top right, framed in cyan, with the water's gap under it; not while the head
+// is down and Fr_d under the threshold, and not with front_inset off.
+TEST(Render, ALiftedFrontIsShownMagnified) {
+  auto s = scene();
+  s.froude = 0.62;
+  s.lift_off = true;
+  s.head_gap = 0.002;
+  s.head_x0 = 0.28;  // the grain at (0.30, 0.03), r 0.02, is the head
+  s.head_x1 = 0.32;
+  render::RenderOptions o;
+  o.field = Field::none;
+  const auto l = render::make_layout(s.domain, W, H, true);
+  const render::FrontInset in = render::front_inset(s, l);
+  ASSERT_GT(in.zoom, 1.5);
+  EXPECT_GT(in.x0, 0.5f * (l.plot_x0 + l.plot_x1));  // at the right
+  EXPECT_LT(in.y0, l.plot_y0 + 0.1f * (l.plot_y1 - l.plot_y0));  // at the top
+  const auto cyan_on_frame = [&](const Image& im) {
+    int n = 0;
+    for (int x = int(in.x0) + 4; x < int(in.x1) - 4; ++x)
+      n += max_channel_diff(im.pixel(x, int(std::lround(in.y0)) - 1), Rgb{80, 230, 255}) <= 30;
+    return n;
+  };
+  const Image with = draw(s, o);
+  EXPECT_GT(cyan_on_frame(with), int(0.8 * (in.x1 - in.x0 - 8)));
+  // the head's grain drawn magnified there: its colour under its centre, the field's beside it
+  const auto p = in.layout.to_px(0.30, 0.018), q = in.layout.to_px(0.335, 0.035);
+  EXPECT_LE(max_channel_diff(with.pixel(int(p[0]), int(p[1])), render::layer_colour(2)), 40)
+      << rgb_str(with.pixel(int(p[0]), int(p[1])));
+  EXPECT_GT(max_channel_diff(with.pixel(int(q[0]), int(q[1])), render::layer_colour(2)), 60)
+      << rgb_str(with.pixel(int(q[0]), int(q[1])));
+  o.front_inset = false;
+  EXPECT_LT(cyan_on_frame(draw(s, o)), 5);
+  o.front_inset = true;
+  s.lift_off = false;
+  s.froude = 0.2;
+  EXPECT_EQ(render::front_inset(s, l).zoom, 0.0);
+  EXPECT_LT(cyan_on_frame(draw(s, o)), 5);
+}
+
 TEST(Render, TheFroudeGaugeKeepsClearOfTheScaleBarAndTheColorbar) {
   // a wide gap: centred in it, 0.26 of the width at most, a font size of air each side
   const render::GaugeSpan wide = render::gauge_span(300, 1200, 50, 1920, 30, 280);
