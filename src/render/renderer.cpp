@@ -406,6 +406,19 @@ struct Renderer::Impl {
     dl.AddText(font, size, pos, col, t.c_str());
   }
 
+  // the head's basal gap: a cyan band from the bed to the gap under the head's stretch of
+  // bed, at least two pixels thick, in layout `l`; returns its corner at the bed's start
+  static ImVec2 gap_band(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, int alpha) {
+    const double gap = std::max(s.head_gap, 2.0 / l.s), x0 = s.domain.x0 + s.head_x0, x1 = s.domain.x0 + s.head_x1;
+    std::array<ImVec2, 4> band;
+    int k = 0;
+    for (const auto& p : {l.to_px(x0, s.domain.y0), l.to_px(x1, s.domain.y0), l.to_px(x1, s.domain.y0 + gap),
+                          l.to_px(x0, s.domain.y0 + gap)})
+      band[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
+    dl.AddConvexPolyFilled(band.data(), 4, rgba(80, 230, 255, alpha));
+    return band[0];
+  }
+
   // the front inset's frame, the region it magnifies outlined on the domain, the water's
   // velocity under and around the head, the basal gap, and a caption saying what happens
   void add_inset(ImDrawList& dl, const snapshot::Snapshot& s, const Layout& l, const FrontInset& in) {
@@ -421,15 +434,7 @@ struct Renderer::Impl {
     dl.AddPolyline(box.data(), 4, cyan, ImDrawFlags_Closed, std::max(1.5f, fs / 14.0f));
     dl.PushClipRect(ImVec2(in.x0, in.y0), ImVec2(in.x1, in.y1), true);
     add_arrows(dl, s, li, in.region, 16);
-    if (s.lift_off && std::isfinite(s.head_gap)) {
-      const double gap = std::max(s.head_gap, 2.0 / li.s);
-      std::array<ImVec2, 4> band;
-      k = 0;
-      for (const auto& p : {li.to_px(s.domain.x0 + s.head_x0, s.domain.y0), li.to_px(s.domain.x0 + s.head_x1, s.domain.y0),
-                            li.to_px(s.domain.x0 + s.head_x1, s.domain.y0 + gap), li.to_px(s.domain.x0 + s.head_x0, s.domain.y0 + gap)})
-        band[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
-      dl.AddConvexPolyFilled(band.data(), 4, rgba(80, 230, 255, 140));
-    }
+    if (s.lift_off && std::isfinite(s.head_gap)) gap_band(dl, s, li, 140);
     dl.PopClipRect();
     dl.AddRect(ImVec2(in.x0 - 1, in.y0 - 1), ImVec2(in.x1 + 1, in.y1 + 1), cyan, 0.0f, 0, std::max(2.0f, fs / 10.0f));
     // what happens, under the inset
@@ -560,14 +565,8 @@ struct Renderer::Impl {
     // the head's basal gap while it is off the bed (submerged runs): a band from the bed to
     // the gap under the head's stretch of bed, at least two pixels thick
     if (s.submerged && s.lift_off && std::isfinite(s.head_gap) && s.head_x1 > s.head_x0) {
-      const double gap = std::max(s.head_gap, 2.0 / l.s);
-      std::array<ImVec2, 4> band;
-      int k = 0;
-      for (const auto& p : {l.to_px(s.domain.x0 + s.head_x0, s.domain.y0), l.to_px(s.domain.x0 + s.head_x1, s.domain.y0),
-                            l.to_px(s.domain.x0 + s.head_x1, s.domain.y0 + gap), l.to_px(s.domain.x0 + s.head_x0, s.domain.y0 + gap)})
-        band[std::size_t(k++)] = ImVec2(float(p[0]), float(p[1]));
-      dl.AddConvexPolyFilled(band.data(), 4, rgba(80, 230, 255, 200));
-      text(dl, fs, ImVec2(band[0].x, band[0].y + 0.2f * fs), rgba(80, 230, 255), "lift-off", 0.0f);
+      const ImVec2 start = gap_band(dl, s, l, 200);
+      text(dl, fs, ImVec2(start.x, start.y + 0.2f * fs), rgba(80, 230, 255), "lift-off", 0.0f);
     }
     // hydroplaning: said at the front while Fr_d is above the threshold
     const bool planing = s.submerged && std::isfinite(s.froude) && s.froude > s.froude_threshold;
