@@ -60,7 +60,7 @@ runout_module(opencl
 runout_module(scenario
   SOURCES scenario/cavity.cpp scenario/drive.cpp scenario/poiseuille.cpp scenario/taylor_green.cpp
           scenario/validation.cpp scenario/cylinder.cpp scenario/permeability.cpp scenario/collapse.cpp scenario/dem_cases.cpp
-          scenario/repose.cpp
+          scenario/repose.cpp scenario/bench_cases.cpp
           scenario/submerged.cpp scenario/tank.cpp scenario/plan.cpp scenario/spec.cpp scenario/frames.cpp scenario/observe.cpp
   DEPS core lbm dem coupling setup analysis snapshot opencl)
 # the only module that sees HDF5; the run directory's files (run.h5, summary.json: the latter

@@ -16,6 +16,7 @@
 #include "scenario/solver_params.hpp"
 #include "core/config.hpp"
 #include "dem/dem.hpp"
+#include "scenario/bench_cases.hpp"
 #include "scenario/collapse.hpp"
 #include "scenario/submerged.hpp"
 #include "lbm/fluid.hpp"
@@ -139,15 +140,10 @@ int bench_lbm(const BenchArgs& a) {
 // a settled column of about N grains of the paper's sizes (a = 0.2, cached deposit),
 // collapsing once the gate is gone; each repetition starts from the same deposit
 int bench_dem(const BenchArgs& a) {
-  Config c = default_config({"fluid.enabled=false"});
-  c.run.threads = a.threads;
-  const double mean_area = setup::mean_grain_area(c);
-  c.column.area = double(a.grains > 0 ? a.grains : 10000) * mean_area / 0.84;
-  c.column.aspect_ratio = 0.2;
-  const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
-  const auto [gx, gy] = dem::gravity(g_si, 0.0);
-  const dem::Model model = dem::make_model(setup::material(c), setup::column_walls(d.length_si, 2 * d.top_si, 12 * d.length_si),
-                                           gx, gy, setup::dem_time_step(c), setup::dem_skin(c), a.threads);
+  const scenario::DemBench bench = scenario::dem_bench(default_config({"fluid.enabled=false"}), a.grains > 0 ? a.grains : 10000,
+                                                       a.threads, [](const std::string& s) { log::info(s); });
+  const setup::Deposit& d = bench.deposit;
+  const dem::Model& model = bench.model;
   const double n = double(d.x.size());
   std::vector<double> rates;
   long rebuilds = 0;
@@ -196,18 +192,9 @@ int bench_coupled(const BenchArgs& a) {
     c.fluid.backend = Backend::opencl;
     c.fluid.device = a.device;
   }
-  const double mean_area = setup::mean_grain_area(c);
-  // a column of aspect ratio 0.5 fits the lattice with room to collapse
-  c.column.area = double(a.grains > 0 ? a.grains : 5000) * mean_area / 0.84;
-  c.column.aspect_ratio = 0.5;
-  const setup::ColumnSize cs = setup::column_size(c);
-  c.fluid.domain_length = nx * c.fluid.dx / cs.length_si;
-  c.fluid.domain_height = ny * c.fluid.dx / cs.height_si;
-  if (c.fluid.domain_length < 1.2 || c.fluid.domain_height < 1.2)
-    throw config_error("bench coupled: --size " + std::to_string(nx) + "x" + std::to_string(ny) + " is too small for " +
-                       std::to_string(a.grains) + " grains (the domain must be 1.2 x the column)");
-  const scenario::CollapseSpec spec = scenario::compile(c);  // (checks it)
-  const setup::Deposit d = setup::deposit_column(c, [](const std::string& s) { log::info(s); });
+  const long grains = a.grains > 0 ? a.grains : 5000;
+  const scenario::CollapseSpec spec = scenario::coupled_bench(c, grains, nx, ny);
+  const setup::Deposit d = setup::deposit_column(spec.config, [](const std::string& s) { log::info(s); });
   scenario::SubmergedSystem sys(spec, d);
   dem::set_wall_active(sys.model, sys.grains, "gate", false);
   sys.coupled->step(20);  // warm up
