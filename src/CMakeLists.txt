@@ -86,7 +86,7 @@ add_custom_command(
   VERBATIM)
 runout_module(render
   SOURCES render/gl.cpp render/context_osmesa.cpp render/style.cpp
-          render/renderer.cpp render/draw_lists.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
+          render/renderer.cpp render/overlays.cpp render/draw_lists.cpp render/frames.cpp render/recorder.cpp "${RUNOUT_EMBEDDED_CPP}"
   DEPS core snapshot
   LIBS PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::STB Threads::Threads)
 
