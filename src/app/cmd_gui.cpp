@@ -241,11 +241,11 @@ class Window {
       int fw = 0, fh = 0;
       ctx_.framebuffer_size(fw, fh);
       draw_sidebar(g_, infos, kSidebarW, float(fh));
-      scripted(frames);
+      if (const char* script = std::getenv("RUNOUT_GUI_SCRIPT")) apply_gui_script(g_, frames, script);
       apply_controls();
       if (!replays_.empty()) update_replay(wall_dt);
       infos = lane_infos();  // a restart may have replaced the runs
-      if (!same(before, g_.opt))
+      if (before != g_.opt)
         for (auto& p : panels_) p.dirty = true;
 
       // panels: stacked in the area right of the sidebar, redrawn only when needed
@@ -302,52 +302,16 @@ class Window {
     int x, y, w, h;  // window pixels, y down
   };
 
-  static bool same(const render::RenderOptions& a, const render::RenderOptions& b) {
-    const auto rng = [](const std::optional<render::ValueRange>& r) {
-      return r ? std::pair(r->lo, r->hi) : std::pair(0.0f, -1.0f);
-    };
-    return a.field == b.field && rng(a.range) == rng(b.range) && a.grain_colour == b.grain_colour &&
-           a.grains == b.grains && a.arrows == b.arrows && a.overlays == b.overlays && a.view == b.view &&
-           a.grain_opacity == b.grain_opacity && a.text_scale == b.text_scale &&
-           a.front_inset == b.front_inset;
-  }
-
   Rect panel_rect(std::size_t k, int fw, int fh) const {
     const int x0 = int(kSidebarW), n = int(std::max<std::size_t>(1, panels_.size()));
     const int h = fh / n;
     return {x0, int(k) * h, std::max(16, fw - x0), std::max(16, h)};
   }
 
-  // the replay's time: on by the speed while playing, to the next frame on a step, paused at
-  // the end; every lane shows its frame at that time (new frames of runs still going looked
-  // for every few seconds)
+  // the replay's clock moved on (gui_replay.hpp); side by side, the dry panel shows the
+  // submerged run's domain (same scale, same L_i)
   void update_replay(double wall_dt) {
-    double end = 0.0;
-    for (ReplayLane* r : replays_) {
-      if (r->follow()) busy_frames_ = 3;
-      end = std::max(end, r->times().back());
-    }
-    g_.replay_end = float(end);
-    double t = g_.replay_t;
-    if (g_.step_requested) {
-      g_.step_requested = false;
-      double next = end;
-      for (ReplayLane* r : replays_) {
-        const auto it = std::upper_bound(r->times().begin(), r->times().end(), t + 1e-9);
-        if (it != r->times().end()) next = std::min(next, *it);
-      }
-      t = next;
-    } else if (!g_.paused) {
-      t += wall_dt * double(g_.speed);
-      busy_frames_ = std::max(busy_frames_, 1);
-    }
-    if (t >= end) {
-      t = end;
-      if (!g_.paused && wall_dt > 0) g_.paused = true;
-    }
-    g_.replay_t = float(t);
-    for (ReplayLane* r : replays_) r->set_time(t);
-    // side by side, the dry panel shows the submerged run's domain (same scale, same L_i)
+    busy_frames_ = std::max(busy_frames_, advance_replay(g_, replays_, wall_dt));
     if (!common_ && replays_.size() > 1)
       for (ReplayLane* r : replays_)
         if (r->config().fluid.enabled) {
@@ -406,39 +370,6 @@ class Window {
       out.push_back(std::move(i));
     }
     return out;
-  }
-
-  // test hook: RUNOUT_GUI_SCRIPT="FRAME:ACTION;..." presses the sidebar's buttons at given
-  // window frames (ACTION: pause, play, step, screenshot, record, restart, slope=DEG,
-  // area=CM2, view=both|dry|submerged), so ctest can drive the window without a mouse
-  void scripted(long frame) {
-    const char* env = std::getenv("RUNOUT_GUI_SCRIPT");
-    if (!env) return;
-    std::string all = env;
-    std::size_t at = 0;
-    while (at < all.size()) {
-      std::size_t end = all.find(';', at);
-      if (end == std::string::npos) end = all.size();
-      const std::string item = all.substr(at, end - at);
-      at = end + 1;
-      const std::size_t colon = item.find(':');
-      if (colon == std::string::npos || std::atol(item.c_str()) != frame) continue;
-      const std::string act = item.substr(colon + 1);
-      const auto value = [&](const char* key) { return act.rfind(key, 0) == 0 ? act.substr(std::strlen(key)) : std::string(); };
-      if (act == "pause") g_.paused = true;
-      else if (act == "play") g_.paused = false;
-      else if (act == "step") g_.step_requested = true;
-      else if (act == "screenshot") g_.screenshot_requested = true;
-      else if (act == "record") g_.recording_toggled = true;
-      else if (act == "restart") g_.restart_requested = true;
-      else if (auto v = value("slope="); !v.empty()) g_.edit.slope_deg = std::stof(v);
-      else if (auto v2 = value("area="); !v2.empty()) g_.edit.area_cm2 = std::stof(v2);
-      else if (act == "view=dry") g_.edit.view = View::dry;
-      else if (act == "view=submerged") g_.edit.view = View::submerged;
-      else if (act == "view=both") g_.edit.view = View::both;
-      else log::warn("RUNOUT_GUI_SCRIPT: unknown action '" + act + "'");
-      log::info("gui: frame " + std::to_string(frame) + ": " + act);
-    }
   }
 
   void apply_controls() {

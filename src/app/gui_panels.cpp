@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <optional>
 
 #include "analysis/metrics.hpp"
 #include "core/error.hpp"
+#include "core/log.hpp"
 #include "render/style.hpp"
 
 namespace runout::app {
@@ -250,6 +252,33 @@ void draw_sidebar(GuiState& g, const std::vector<LaneInfo>& lanes, float width, 
   if (!g.message.empty()) ImGui::TextWrapped("%s", g.message.c_str());
   ImGui::PopItemWidth();
   ImGui::End();
+}
+
+void apply_gui_script(GuiState& g, long frame, const std::string& all) {
+  std::size_t at = 0;
+  while (at < all.size()) {
+    std::size_t end = all.find(';', at);
+    if (end == std::string::npos) end = all.size();
+    const std::string item = all.substr(at, end - at);
+    at = end + 1;
+    const std::size_t colon = item.find(':');
+    if (colon == std::string::npos || std::atol(item.c_str()) != frame) continue;
+    const std::string act = item.substr(colon + 1);
+    const auto value = [&](const char* key) { return act.rfind(key, 0) == 0 ? act.substr(std::strlen(key)) : std::string(); };
+    if (act == "pause") g.paused = true;
+    else if (act == "play") g.paused = false;
+    else if (act == "step") g.step_requested = true;
+    else if (act == "screenshot") g.screenshot_requested = true;
+    else if (act == "record") g.recording_toggled = true;
+    else if (act == "restart") g.restart_requested = true;
+    else if (auto v = value("slope="); !v.empty()) g.edit.slope_deg = std::stof(v);
+    else if (auto v2 = value("area="); !v2.empty()) g.edit.area_cm2 = std::stof(v2);
+    else if (act == "view=dry") g.edit.view = View::dry;
+    else if (act == "view=submerged") g.edit.view = View::submerged;
+    else if (act == "view=both") g.edit.view = View::both;
+    else log::warn("RUNOUT_GUI_SCRIPT: unknown action '" + act + "'");
+    log::info("gui: frame " + std::to_string(frame) + ": " + act);
+  }
 }
 
 }  // namespace runout::app

@@ -64,4 +64,10 @@ struct GuiState {
 // The sidebar at the window's left, `width` px wide, full height.
 void draw_sidebar(GuiState& g, const std::vector<LaneInfo>& lanes, float width, float height);
 
+// The test hook RUNOUT_GUI_SCRIPT="FRAME:ACTION;...": presses the sidebar's buttons at given
+// window frames (ACTION: pause, play, step, screenshot, record, restart, slope=DEG,
+// area=CM2, view=both|dry|submerged), so ctest can drive the window without a mouse; the
+// actions of window frame `frame` in `script` applied to `g` (an unknown one is a warning)
+void apply_gui_script(GuiState& g, long frame, const std::string& script);
+
 }  // namespace runout::app

@@ -148,4 +148,34 @@ std::vector<std::unique_ptr<ReplayLane>> open_replays(const std::vector<std::str
   return out;
 }
 
+int advance_replay(GuiState& g, const std::vector<ReplayLane*>& lanes, double wall_dt) {
+  int busy = 0;
+  double end = 0.0;
+  for (ReplayLane* r : lanes) {
+    if (r->follow()) busy = 3;
+    end = std::max(end, r->times().back());
+  }
+  g.replay_end = float(end);
+  double t = g.replay_t;
+  if (g.step_requested) {
+    g.step_requested = false;
+    double next = end;
+    for (ReplayLane* r : lanes) {
+      const auto it = std::upper_bound(r->times().begin(), r->times().end(), t + 1e-9);
+      if (it != r->times().end()) next = std::min(next, *it);
+    }
+    t = next;
+  } else if (!g.paused) {
+    t += wall_dt * double(g.speed);
+    busy = std::max(busy, 1);
+  }
+  if (t >= end) {
+    t = end;
+    if (!g.paused && wall_dt > 0) g.paused = true;
+  }
+  g.replay_t = float(t);
+  for (ReplayLane* r : lanes) r->set_time(t);
+  return busy;
+}
+
 }  // namespace runout::app

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/gui_lane.hpp"
+#include "app/gui_panels.hpp"
 
 namespace runout::app {
 
@@ -61,5 +62,11 @@ class ReplayLane final : public Lane {
 
 // every run a replay is asked for, checked before any window opens (Error(io), exit 4)
 std::vector<std::unique_ptr<ReplayLane>> open_replays(const std::vector<std::string>& paths);
+
+// The replay's clock, once a window frame: on by g.speed (t/tau_c a wall second) while
+// playing, to the next frame of any lane on a step, paused at the end; every lane set to
+// that time (g.replay_t; g.replay_end the last frame of any). Returns how many window frames
+// to keep drawing: 3 when a run still being written has new frames, 1 while playing, else 0.
+int advance_replay(GuiState& g, const std::vector<ReplayLane*>& lanes, double wall_dt);
 
 }  // namespace runout::app

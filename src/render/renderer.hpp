@@ -44,6 +44,8 @@ struct RenderOptions {
   float text_scale = 1.0f;                  // text and the overlays' bands over their size for the frame, 0.5-4
   double px_per_m = 0.0;                    // the domain's scale, at most the largest that fits (0: that one)
   bool front_inset = true;                  // with overlays: the front magnified while it lifts off or hydroplanes
+
+  bool operator==(const RenderOptions&) const = default;  // (the window redraws when they change)
 };
 
 // Where the domain lands in a frame. A point (x, y) of the snapshot's frame (x along the

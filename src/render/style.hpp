@@ -50,6 +50,7 @@ FieldStyle field_style(Field f);
 struct ValueRange {
   float lo = 0.0f;
   float hi = 1.0f;
+  bool operator==(const ValueRange&) const = default;
 };
 
 // the field's values in a snapshot (empty when the snapshot does not carry it)
