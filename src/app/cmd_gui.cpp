@@ -110,6 +110,114 @@ struct Panel {
   std::string preview_title;
 };
 
+// The panels right of the sidebar, one a run, stacked: each shows its run's latest snapshot
+// (in lockstep, the frame asked for) drawn by its own renderer, redrawn only when the
+// snapshot, the panel's size or the options changed; before a run's first frame, its
+// deposit falling and what the run is doing. Side by side, the dry panel is drawn on the
+// submerged run's domain (common()), so both share a scale and L_i.
+class PanelStack {
+ public:
+  void add() { panels_.emplace_back(); }
+  void clear() {
+    panels_.clear();
+    common_.reset();
+  }
+  std::size_t size() const { return panels_.size(); }
+  const std::optional<snapshot::Extent>& common() const { return common_; }
+  void set_common(const snapshot::Extent& e) { common_ = e; }
+  void mark_dirty() {
+    for (auto& p : panels_) p.dirty = true;
+  }
+  // what panel k shows (null before its run's first frame)
+  const snapshot::SnapshotPtr& shown(std::size_t k) const { return panels_[k].shown; }
+
+  // take the lanes' new snapshots (in_step: every panel the slowest running lane's frame)
+  // and draw what changed with `opt`; infos[k].latest follows. True when any panel drew.
+  bool draw(render::GlfwContext& ctx, const std::vector<std::unique_ptr<Lane>>& lanes, bool in_step,
+            const render::RenderOptions& opt, std::vector<LaneInfo>& infos, int fw, int fh) {
+    bool drew = false;
+    std::uint64_t slowest = std::numeric_limits<std::uint64_t>::max();
+    if (in_step)
+      for (const auto& l : lanes)
+        if (!l->ended()) slowest = std::min(slowest, l->frames());
+    for (std::size_t k = 0; k < panels_.size(); ++k) {
+      Panel& p = panels_[k];
+      std::optional<snapshot::SnapshotPtr> s;
+      if (in_step) {
+        const std::uint64_t want = std::min(slowest, lanes[k]->frames());
+        if (want > 0 && want != p.seen && (s = lanes[k]->frame(want))) p.seen = want;
+      } else {
+        s = lanes[k]->take_newer(p.seen);
+      }
+      if (s) {
+        p.shown = *s;
+        // side by side, the dry panel shows the submerged run's domain (same scale, same L_i)
+        if (common_ && !p.shown->submerged) {
+          auto c = std::make_shared<snapshot::Snapshot>(*p.shown);  // grains only: a small copy
+          c->domain = *common_;
+          p.shown = std::move(c);
+        }
+        p.dirty = true;
+        infos[k].latest = p.shown;
+      }
+      const Rect r = rect(k, fw, fh);
+      if (!p.renderer || p.renderer->width() != r.w || p.renderer->height() != r.h) {
+        p.renderer = std::make_unique<render::Renderer>(ctx, r.w, r.h);
+        p.dirty = true;
+      }
+      if (p.dirty && p.shown) {
+        p.renderer->draw(*p.shown, opt);
+        p.dirty = false;
+        p.previewing = false;
+        drew = true;
+      }
+      // before its first frame a run shows its deposit falling (when it is made, not read
+      // from the cache) and says what it is doing
+      if (!p.shown) {
+        if (auto v = lanes[k]->preview(p.preview_seen)) {
+          render::RenderOptions o = opt;
+          o.overlays = false;
+          o.field = render::Field::none;
+          p.renderer->draw(**v, o);
+          p.previewing = true;
+          p.preview_title = (*v)->title;
+          drew = true;
+        }
+        ImDrawList* dl = ImGui::GetBackgroundDrawList();
+        std::string line = infos[k].name + ": " + infos[k].phase + " - " + infos[k].status;
+        if (p.previewing) line = infos[k].name + ": making the deposit (" + p.preview_title + ")";
+        const ImVec2 at(float(r.x) + 20.0f, float(r.y) + 20.0f);
+        const ImVec2 size = ImGui::CalcTextSize(line.c_str());
+        dl->AddRectFilled(ImVec2(at.x - 6, at.y - 4), ImVec2(at.x + size.x + 6, at.y + size.y + 4), IM_COL32(20, 20, 24, 220));
+        dl->AddText(at, IM_COL32(230, 230, 230, 255), line.c_str());
+      }
+    }
+    return drew;
+  }
+
+  // the panels' frames into the window's back buffer (fw x fh)
+  void present(int fw, int fh) const {
+    for (std::size_t k = 0; k < panels_.size(); ++k) {
+      const Rect r = rect(k, fw, fh);
+      if (panels_[k].renderer && (panels_[k].shown || panels_[k].previewing))
+        panels_[k].renderer->present_rect(r.x, fh - r.y - r.h, r.w, r.h);
+    }
+  }
+
+ private:
+  struct Rect {
+    int x, y, w, h;  // window pixels, y down
+  };
+  Rect rect(std::size_t k, int fw, int fh) const {
+    const int x0 = int(kSidebarW), n = int(std::max<std::size_t>(1, panels_.size()));
+    const int h = fh / n;
+    return {x0, int(k) * h, std::max(16, fw - x0), std::max(16, h)};
+  }
+
+  std::vector<Panel> panels_;
+  std::optional<snapshot::Extent> common_;
+};
+
 // Recording the window: one PNG of the whole window per new frame of the runs, into a folder
 // made with its first PNG; the first is the window as it is (paused or not), so a recording is
 // never an empty folder. start() and stop() return the line the sidebar shows.
@@ -178,7 +286,7 @@ class Window {
     for (auto& r : replays) {
       replays_.push_back(r.get());
       lanes_.push_back(std::move(r));
-      panels_.emplace_back();
+      panels_.add();
     }
     g_.replay_t = float(std::max(0.0, a.seek));
     g_.paused = a.seek >= 0;  // a time asked for: shown, not played past
@@ -246,7 +354,7 @@ class Window {
       if (!replays_.empty()) update_replay(wall_dt);
       infos = lane_infos();  // a restart may have replaced the runs
       if (before != g_.opt)
-        for (auto& p : panels_) p.dirty = true;
+        panels_.mark_dirty();
 
       // panels: stacked in the area right of the sidebar, redrawn only when needed
       const bool drew = draw_panels(infos, fw, fh);
@@ -259,11 +367,7 @@ class Window {
       gl_.Disable(GL_SCISSOR_TEST);
       gl_.ClearColor(0.08f, 0.08f, 0.09f, 1.0f);
       gl_.Clear(GL_COLOR_BUFFER_BIT);
-      for (std::size_t k = 0; k < panels_.size(); ++k) {
-        const Rect r = panel_rect(k, fw, fh);
-        if (panels_[k].renderer && (panels_[k].shown || panels_[k].previewing))
-          panels_[k].renderer->present_rect(r.x, fh - r.y - r.h, r.w, r.h);
-      }
+      panels_.present(fw, fh);
       ui_->render(ImGui::GetDrawData(), fw, fh);
 
       // captures read the finished back buffer
@@ -291,32 +395,22 @@ class Window {
     }
     // what the panels showed last (in lockstep, the same t/tau_c)
     for (std::size_t k = 0; k < panels_.size() && k < lanes_.size(); ++k)
-      if (panels_[k].shown)
-        std::printf("; %s shown at t = %.3f tau_c", lanes_[k]->name().c_str(), panels_[k].shown->t_tau);
+      if (const snapshot::SnapshotPtr& shown = panels_.shown(k))
+        std::printf("; %s shown at t = %.3f tau_c", lanes_[k]->name().c_str(), shown->t_tau);
     std::printf("\n");
     return 0;
   }
 
  private:
-  struct Rect {
-    int x, y, w, h;  // window pixels, y down
-  };
-
-  Rect panel_rect(std::size_t k, int fw, int fh) const {
-    const int x0 = int(kSidebarW), n = int(std::max<std::size_t>(1, panels_.size()));
-    const int h = fh / n;
-    return {x0, int(k) * h, std::max(16, fw - x0), std::max(16, h)};
-  }
-
   // the replay's clock moved on (gui_replay.hpp); side by side, the dry panel shows the
   // submerged run's domain (same scale, same L_i)
   void update_replay(double wall_dt) {
     busy_frames_ = std::max(busy_frames_, advance_replay(g_, replays_, wall_dt));
-    if (!common_ && replays_.size() > 1)
+    if (!panels_.common() && replays_.size() > 1)
       for (ReplayLane* r : replays_)
         if (r->config().fluid.enabled) {
           std::uint64_t seen = 0;  // (a look at the newest, which the panel still takes)
-          if (const auto s = r->take_newer(seen)) common_ = (*s)->domain;
+          if (const auto s = r->take_newer(seen)) panels_.set_common((*s)->domain);
           break;
         }
   }
@@ -342,15 +436,14 @@ class Window {
     controls_->wake = [] { glfwPostEmptyEvent(); };  // a new frame wakes the window
     controls_->paused = g_.paused;
     controls_->speed = g_.limit_speed ? double(g_.speed) : 0.0;
-    common_.reset();
     if (cfgs.size() > 1) {
       const Config& w = cfgs.back().second;
       const scenario::Tank t = scenario::compile(w).tank;  // (the submerged run's lattice spans it)
-      common_ = snapshot::Extent{0.0, 0.0, t.length_si, t.height_si};
+      panels_.set_common(snapshot::Extent{0.0, 0.0, t.length_si, t.height_si});
     }
     for (auto& [name, cfg] : cfgs) {
       lanes_.push_back(std::make_unique<SolverLane>(cfg, name, controls_));
-      panels_.emplace_back();
+      panels_.add();
     }
     g_.active = s;
   }
@@ -365,7 +458,7 @@ class Window {
       i.status = l.status();
       l.series(i.t_tau, i.runout);
       i.rate = l.rate();
-      i.latest = panels_[k].shown;
+      i.latest = panels_.shown(k);
       i.metrics = scenario::metrics_params(l.config());
       out.push_back(std::move(i));
     }
@@ -396,73 +489,16 @@ class Window {
     }
   }
 
-  // take new snapshots; redraw a panel's frame when its snapshot, size or options changed
+  // take new snapshots; redraw a panel's frame when its snapshot, size or options changed.
+  // Live lanes in lockstep are shown at the same frame: the slowest running lane's (a lane
+  // that has ended shows its last), so both panels give the same t/tau_c
   bool draw_panels(std::vector<LaneInfo>& infos, int fw, int fh) {
-    bool drew = false;
-    // live lanes in lockstep are shown at the same frame: the slowest running lane's (a lane
-    // that has ended shows its last), so both panels give the same t/tau_c
     bool in_step = false;
-    std::uint64_t slowest = std::numeric_limits<std::uint64_t>::max();
     if (replays_.empty() && lanes_.size() > 1) {
       std::lock_guard lock(controls_->m);
       in_step = controls_->lockstep;
     }
-    if (in_step)
-      for (const auto& l : lanes_)
-        if (!l->ended()) slowest = std::min(slowest, l->frames());
-    for (std::size_t k = 0; k < panels_.size(); ++k) {
-      Panel& p = panels_[k];
-      std::optional<snapshot::SnapshotPtr> s;
-      if (in_step) {
-        const std::uint64_t want = std::min(slowest, lanes_[k]->frames());
-        if (want > 0 && want != p.seen && (s = lanes_[k]->frame(want))) p.seen = want;
-      } else {
-        s = lanes_[k]->take_newer(p.seen);
-      }
-      if (s) {
-        p.shown = *s;
-        // side by side, the dry panel shows the submerged run's domain (same scale, same L_i)
-        if (common_ && !p.shown->submerged) {
-          auto c = std::make_shared<snapshot::Snapshot>(*p.shown);  // grains only: a small copy
-          c->domain = *common_;
-          p.shown = std::move(c);
-        }
-        p.dirty = true;
-        infos[k].latest = p.shown;
-      }
-      const Rect r = panel_rect(k, fw, fh);
-      if (!p.renderer || p.renderer->width() != r.w || p.renderer->height() != r.h) {
-        p.renderer = std::make_unique<render::Renderer>(ctx_, r.w, r.h);
-        p.dirty = true;
-      }
-      if (p.dirty && p.shown) {
-        p.renderer->draw(*p.shown, g_.opt);
-        p.dirty = false;
-        p.previewing = false;
-        drew = true;
-      }
-      // before its first frame a run shows its deposit falling (when it is made, not read
-      // from the cache) and says what it is doing
-      if (!p.shown) {
-        if (auto v = lanes_[k]->preview(p.preview_seen)) {
-          render::RenderOptions o = g_.opt;
-          o.overlays = false;
-          o.field = render::Field::none;
-          p.renderer->draw(**v, o);
-          p.previewing = true;
-          p.preview_title = (*v)->title;
-          drew = true;
-        }
-        ImDrawList* dl = ImGui::GetBackgroundDrawList();
-        std::string line = infos[k].name + ": " + infos[k].phase + " - " + infos[k].status;
-        if (p.previewing) line = infos[k].name + ": making the deposit (" + p.preview_title + ")";
-        const ImVec2 at(float(r.x) + 20.0f, float(r.y) + 20.0f);
-        const ImVec2 size = ImGui::CalcTextSize(line.c_str());
-        dl->AddRectFilled(ImVec2(at.x - 6, at.y - 4), ImVec2(at.x + size.x + 6, at.y + size.y + 4), IM_COL32(20, 20, 24, 220));
-        dl->AddText(at, IM_COL32(230, 230, 230, 255), line.c_str());
-      }
-    }
-    return drew;
+    return panels_.draw(ctx_, lanes_, in_step, g_.opt, infos, fw, fh);
   }
 
   // the back buffer, top row first
@@ -507,8 +543,7 @@ class Window {
   std::vector<std::unique_ptr<Lane>> lanes_;
   std::vector<std::unique_ptr<Lane>> retiring_;  // cancelled, not yet ended
   std::vector<ReplayLane*> replays_;             // the lanes, in a replay
-  std::vector<Panel> panels_;
-  std::optional<snapshot::Extent> common_;  // both runs: the submerged domain, for both panels
+  PanelStack panels_;
   WindowRecording recording_;
   int busy_frames_ = 3;  // frames to draw before waiting for events again
 };
