@@ -52,6 +52,12 @@ target_compile_definitions(io_tests PRIVATE RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_
 runout_include_view(io_tests test_io core io snapshot scenario lbm dem coupling setup analysis)
 gtest_discover_tests(io_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 
+# a collapse compiled from its config, and the configs the commands derive from one
+add_executable(scenario_tests scenario/test_spec.cpp)
+target_link_libraries(scenario_tests PRIVATE runout_scenario GTest::gtest_main)
+runout_include_view(scenario_tests test_scenario core lbm dem coupling setup analysis snapshot opencl scenario)
+gtest_discover_tests(scenario_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
 # snapshot and exchange channels (threaded; also the target the tsan preset checks)
 add_executable(snapshot_tests snapshot/test_channels.cpp)
 target_link_libraries(snapshot_tests PRIVATE runout_snapshot GTest::gtest_main)

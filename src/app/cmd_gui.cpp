@@ -54,17 +54,9 @@ constexpr float kSidebarW = 400.0f;
 // the runs of a setup: the config with the edited slope and area (aspect ratio kept), as a
 // dry and/or a submerged run; two lanes share the 2 cores, one thread each
 std::vector<std::pair<std::string, Config>> lane_configs(const Config& base, const RunSetup& s) {
-  Config c = base;
-  const setup::ColumnSize cs = scenario::compile(base).column;
   // values the sidebar left alone stay exactly the config's (same deposit cache key)
-  if (s.area_cm2 != float(cs.length_si * cs.height_si * 1e4)) {
-    const double a = cs.height_si / cs.length_si;
-    const double area = double(s.area_cm2) * 1e-4;
-    c.column.area = 0.0;
-    c.column.aspect_ratio = 0.0;
-    c.column.length = std::sqrt(area / a);
-    c.column.height = a * c.column.length;
-  }
+  const double area_m2 = scenario::compile(base).area_m2;
+  Config c = s.area_cm2 != float(area_m2 * 1e4) ? scenario::with_column_area(base, double(s.area_cm2) * 1e-4) : base;
   if (s.slope_deg != float(base.bed.slope_deg)) c.bed.slope_deg = s.slope_deg;
   std::vector<std::pair<std::string, Config>> out;
   if (s.view != View::submerged) {

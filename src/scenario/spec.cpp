@@ -38,4 +38,15 @@ CollapseSpec compile(const Config& c) {
   return s;
 }
 
+Config with_column_area(const Config& c, double area_m2) {
+  const setup::ColumnSize cs = setup::column_size(c);
+  const double a = cs.height_si / cs.length_si;
+  Config out = c;
+  out.column.area = 0.0;
+  out.column.aspect_ratio = 0.0;
+  out.column.length = std::sqrt(area_m2 / a);
+  out.column.height = a * out.column.length;
+  return out;
+}
+
 }  // namespace runout::scenario

@@ -31,4 +31,8 @@ struct CollapseSpec {
 // grains too small for the lattice, Mach number too high, a device that is not there, ...).
 CollapseSpec compile(const Config& c);
 
+// The config with its column resized to an area of `area_m2` (L_i H_i), its aspect ratio
+// kept: column.length and column.height set, column.area and aspect_ratio cleared.
+Config with_column_area(const Config& c, double area_m2);
+
 }  // namespace runout::scenario
