@@ -1,7 +1,7 @@
-// A collapse compiled once from its config: what the run, its plan, the window and the
-// sweep each derived from the raw Config before (the column, the tank and its lattice, the
-// grains' material and step, the deposit's cache key, the plan), derived in one place. The
-// config says what the user wrote; the spec is what runs.
+// A collapse compiled once from its config: what the run, its plan, the window, the bench and
+// the sweep need of it (the column, the tank and its lattice, the grains' material and step,
+// the deposit's cache key, the plan), derived in one place. The config says what the user
+// wrote; the spec is what runs.
 #pragma once
 #include <cstdint>
 #include <optional>
