@@ -249,16 +249,28 @@ __kernel __attribute__((reqd_work_group_size(LINK_GROUP, 1, 1))) void disc_links
 }
 
 // ---- between steps ----
-// the fluid's mass column by column (rho of each fluid node, in double, summed up the
-// column) and the fluid nodes counted; the host adds the columns in order
-__kernel void fluid_mass(__global const REAL* f, __global const uchar* types, __global const int* owner,
-                         __global double* mass, __global int* count, const int nx, const int ny) {
-  const int x = get_global_id(0);
-  if (x >= nx) return;
+// The reductions over the lattice (the fluid's mass, the flow check) go by tiles of
+// TILE_X x TILE_Y nodes, one work group of TILE_X x (TILE_Y / TILE_STRIP) items a tile: each
+// item takes TILE_STRIP rows of its column (TILE_Y / TILE_STRIP apart), then the group folds
+// its items' parts in local memory in a fixed order and writes one value a tile (the tile
+// gx + ngx gy). The host takes the tiles in order: the same result every time on a device.
+#define TILE_X 32
+#define TILE_STRIP 4
+#define TILE_ROWS 8
+#define TILE_ITEMS (TILE_X * TILE_ROWS)
+
+// the fluid's mass (rho of each fluid node, in double) and the fluid nodes counted, a tile
+__kernel __attribute__((reqd_work_group_size(TILE_X, TILE_ROWS, 1)))
+void fluid_mass(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                __global double* mass, __global int* count, const int nx, const int ny) {
+  const int x = get_global_id(0), l = get_local_id(0) + TILE_X * get_local_id(1);
+  const int y0 = get_group_id(1) * (TILE_ROWS * TILE_STRIP) + get_local_id(1);
   const long N = (long)nx * ny;
   double m = 0;
   int c = 0;
-  for (int y = 0; y < ny; ++y) {
+  for (int s = 0; s < TILE_STRIP && x < nx; ++s) {
+    const int y = y0 + s * TILE_ROWS;
+    if (y >= ny) break;
     if (!fluid_at(x, y, nx, ny, types, owner)) continue;
     const long i = x + (long)nx * y;
     double g[9];
@@ -266,8 +278,23 @@ __kernel void fluid_mass(__global const REAL* f, __global const uchar* types, __
     m += 1.0 + ((g[0] + g[1]) + (g[2] + g[3])) + ((g[4] + g[5]) + (g[6] + g[7])) + g[8];
     ++c;
   }
-  mass[x] = m;
-  count[x] = c;
+  __local double lm[TILE_ITEMS];
+  __local int lc[TILE_ITEMS];
+  lm[l] = m;
+  lc[l] = c;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (int h = TILE_ITEMS / 2; h > 0; h >>= 1) {
+    if (l < h) {
+      lm[l] += lm[l + h];
+      lc[l] += lc[l + h];
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+  }
+  if (l == 0) {
+    const int t = get_group_id(0) + get_num_groups(0) * get_group_id(1);
+    mass[t] = lm[0];
+    count[t] = lc[0];
+  }
 }
 
 // the moments of every node (lbm::Fluid::moments): at a fluid node the density and the
@@ -328,20 +355,23 @@ __kernel void density_average(__global const REAL* f, __global const uchar* type
   avg[i] = isnan(a) ? (float)d : (float)((double)a + weight * (d - (double)a));
 }
 
-// What the run checks after each series row (lbm::Fluid::flow_check), column by column: the
-// stored populations of the column's fluid nodes all finite (bit 0 of flags), their density
-// and force-corrected velocity all finite (bit 1), the largest u^2 and its row, the first row
-// whose moments are not finite (-1: none); fx, fy the body force in double, as the CPU's
-// moments take it. The host takes the columns in order.
-__kernel void flow_check(__global const REAL* f, __global const uchar* types, __global const int* owner,
-                         __global double* fastest, __global int* row, __global int* flags, __constant const REAL* P,
-                         const double fx, const double fy, const int nx, const int ny) {
-  const int x = get_global_id(0);
-  if (x >= nx) return;
+// What the run checks after each series row (lbm::Fluid::flow_check), a tile: the stored
+// populations of its fluid nodes all finite (stored, 1), the largest u^2 (fastest) and its
+// node (key x ny + y: the lowest x, then y, of equal ones; INT_MAX: none above 0), the first
+// node whose moments are not finite (bad: y nx + x, the lowest row, then x; INT_MAX: none);
+// fx, fy the body force in double, as the CPU's moments take it.
+__kernel __attribute__((reqd_work_group_size(TILE_X, TILE_ROWS, 1)))
+void flow_check(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                __global double* fastest, __global int* key, __global int* bad, __global int* stored_out,
+                __constant const REAL* P, const double fx, const double fy, const int nx, const int ny) {
+  const int x = get_global_id(0), l = get_local_id(0) + TILE_X * get_local_id(1);
+  const int y0 = get_group_id(1) * (TILE_ROWS * TILE_STRIP) + get_local_id(1);
   const long N = (long)nx * ny;
   double best = 0;
-  int best_y = 0, bad_y = -1, stored = 1;
-  for (int y = 0; y < ny; ++y) {
+  int best_key = INT_MAX, bad_key = INT_MAX, stored = 1;
+  for (int s = 0; s < TILE_STRIP && x < nx; ++s) {  // (rows ascending: strict > keeps the lowest)
+    const int y = y0 + s * TILE_ROWS;
+    if (y >= ny) break;
     if (!fluid_at(x, y, nx, ny, types, owner)) continue;
     const long i = x + (long)nx * y;
     double r = 1, jx = 0, jy = 0;
@@ -355,15 +385,38 @@ __kernel void flow_check(__global const REAL* f, __global const uchar* types, __
     }
     const double ux = (jx + 0.5 * fx) / r, uy = (jy + 0.5 * fy) / r, u2 = ux * ux + uy * uy;
     if (!isfinite(u2) || !isfinite(r)) {
-      if (bad_y < 0) bad_y = y;
+      bad_key = min(bad_key, y * nx + x);
       continue;
     }
     if (u2 > best) {
       best = u2;
-      best_y = y;
+      best_key = x * ny + y;
     }
   }
-  fastest[x] = best;
-  row[x] = bad_y >= 0 ? bad_y : best_y;
-  flags[x] = stored | (bad_y < 0 ? 2 : 0);
+  __local double lb[TILE_ITEMS];
+  __local int lk[TILE_ITEMS], lbad[TILE_ITEMS], ls[TILE_ITEMS];
+  lb[l] = best;
+  lk[l] = best_key;
+  lbad[l] = bad_key;
+  ls[l] = stored;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (int h = TILE_ITEMS / 2; h > 0; h >>= 1) {
+    if (l < h) {
+      const int o = l + h;
+      if (lb[o] > lb[l] || (lb[o] == lb[l] && lk[o] < lk[l])) {
+        lb[l] = lb[o];
+        lk[l] = lk[o];
+      }
+      lbad[l] = min(lbad[l], lbad[o]);
+      ls[l] = min(ls[l], ls[o]);
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+  }
+  if (l == 0) {
+    const int t = get_group_id(0) + get_num_groups(0) * get_group_id(1);
+    fastest[t] = lb[0];
+    key[t] = lk[0];
+    bad[t] = lbad[0];
+    stored_out[t] = ls[0];
+  }
 }

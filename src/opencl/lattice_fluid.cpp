@@ -32,10 +32,11 @@ struct LatticeFluid::Impl {
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
-  cl_mem forces = nullptr, claims = nullptr, was = nullptr, mass_col = nullptr, count_col = nullptr;
-  cl_mem sigma = nullptr, avg = nullptr, flags_col = nullptr;
+  cl_mem forces = nullptr, claims = nullptr, was = nullptr;
+  cl_mem sigma = nullptr, avg = nullptr;  // sigma: the layer's fractions (a dummy without)
+  cl_mem tile_d = nullptr, tile_i[3] = {nullptr, nullptr, nullptr};  // the reductions' values a tile (discs.cl)
   cl_mem kept_f = nullptr, kept_owner = nullptr, kept_avg = nullptr;  // keep(): the last good state
-  cl_mem mom[3] = {nullptr, nullptr, nullptr};  // rho, ux, uy of every node (moments(), on first use)  // sigma: the layer's fractions (a dummy without)
+  cl_mem mom[3] = {nullptr, nullptr, nullptr};  // rho, ux, uy of every node (moments(), on first use)
   std::size_t disc_capacity = 0;
   int n_discs = 0;
   int nx = 0, ny = 0, periodic = 0;
@@ -51,8 +52,8 @@ struct LatticeFluid::Impl {
     if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
     for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments})
       if (k) c->api->ReleaseKernel(k);
-    for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, mass_col,
-                     count_col, sigma, avg, flags_col, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg})
+    for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, tile_d,
+                     tile_i[0], tile_i[1], tile_i[2], sigma, avg, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -131,10 +132,16 @@ struct LatticeFluid::Impl {
     const size_t local = kLinkGroup, global = size_t(count) * kLinkGroup;
     check(c->api->EnqueueNDRangeKernel(c->queue, k, 1, nullptr, &global, &local, 0, nullptr, nullptr), what);
   }
-  void launch_1d(cl_kernel k, std::size_t items, const char* what) const {
-    if (items == 0) return;
-    const size_t local = 64, global = (items + 63) / 64 * 64;
-    check(c->api->EnqueueNDRangeKernel(c->queue, k, 1, nullptr, &global, &local, 0, nullptr, nullptr), what);
+  // the reductions of discs.cl: one work group of kTileX x kTileRows items a tile of
+  // kTileX x kTileY nodes (TILE_X, TILE_ROWS and TILE_STRIP there)
+  static constexpr int kTileX = 32, kTileRows = 8, kTileY = 32;
+  int tiles_x() const { return (nx + kTileX - 1) / kTileX; }
+  int tiles_y() const { return (ny + kTileY - 1) / kTileY; }
+  std::size_t tiles() const { return std::size_t(tiles_x()) * std::size_t(tiles_y()); }
+  void launch_tiles(cl_kernel k, const char* what) const {
+    const size_t local[2] = {kTileX, kTileRows};
+    const size_t global[2] = {size_t(tiles_x()) * kTileX, size_t(tiles_y()) * kTileRows};
+    check(c->api->EnqueueNDRangeKernel(c->queue, k, 2, nullptr, global, local, 0, nullptr, nullptr), what);
   }
   void write_params() const {
     if (single) {
@@ -176,9 +183,8 @@ struct LatticeFluid::Impl {
     moments = kernel(*disc_program, "moments");
     average = kernel(*disc_program, "density_average");
     flow = kernel(*disc_program, "flow_check");
-    mass_col = buffer(sizeof(double) * std::size_t(nx));
-    count_col = buffer(sizeof(cl_int) * std::size_t(nx));
-    flags_col = buffer(sizeof(cl_int) * std::size_t(nx));
+    tile_d = buffer(sizeof(double) * tiles());
+    for (cl_mem& b : tile_i) b = buffer(sizeof(cl_int) * tiles());
   }
   void ensure_discs(std::size_t n) {
     ensure_aux();
@@ -475,17 +481,17 @@ void LatticeFluid::fill_covered(double value) {
 std::pair<double, std::int64_t> LatticeFluid::mass() const {
   Impl& m = *impl_;
   m.ensure_aux();
-  m.args(m.mass, m.buf[steps_ & 1], m.types, m.owner, m.mass_col, m.count_col, m.nx, m.ny);
-  m.launch_1d(m.mass, std::size_t(m.nx), "clEnqueueNDRangeKernel(fluid_mass)");
-  std::vector<double> col(std::size_t(m.nx));
-  std::vector<cl_int> cnt(std::size_t(m.nx));
-  m.read_later(m.mass_col, col.data(), col.size() * sizeof(double));
-  m.read(m.count_col, cnt.data(), cnt.size() * sizeof(cl_int));  // (one wait for both)
+  m.args(m.mass, m.buf[steps_ & 1], m.types, m.owner, m.tile_d, m.tile_i[0], m.nx, m.ny);
+  m.launch_tiles(m.mass, "clEnqueueNDRangeKernel(fluid_mass)");
+  std::vector<double> part(m.tiles());
+  std::vector<cl_int> cnt(m.tiles());
+  m.read_later(m.tile_d, part.data(), part.size() * sizeof(double));
+  m.read(m.tile_i[0], cnt.data(), cnt.size() * sizeof(cl_int));  // (one wait for both)
   double total = 0;
   std::int64_t count = 0;
-  for (std::size_t x = 0; x < col.size(); ++x) {
-    total += col[x];
-    count += cnt[x];
+  for (std::size_t t = 0; t < part.size(); ++t) {
+    total += part[t];
+    count += cnt[t];
   }
   return {total, count};
 }
@@ -537,33 +543,38 @@ lbm::FlowCheck LatticeFluid::flow_check() const {
   Impl& m = *impl_;
   m.ensure_aux();
   const double fx = m.P[7], fy = m.P[8];
-  m.args(m.flow, m.buf[steps_ & 1], m.types, m.owner, m.mass_col, m.count_col, m.flags_col, m.params, fx, fy, m.nx, m.ny);
-  m.launch_1d(m.flow, std::size_t(m.nx), "clEnqueueNDRangeKernel(flow_check)");
-  std::vector<double> fastest(std::size_t(m.nx));
-  std::vector<cl_int> row(std::size_t(m.nx)), flags(std::size_t(m.nx));
-  m.read_later(m.mass_col, fastest.data(), fastest.size() * sizeof(double));
-  m.read_later(m.count_col, row.data(), row.size() * sizeof(cl_int));
-  m.read(m.flags_col, flags.data(), flags.size() * sizeof(cl_int));  // (one wait for the three)
+  m.args(m.flow, m.buf[steps_ & 1], m.types, m.owner, m.tile_d, m.tile_i[0], m.tile_i[1], m.tile_i[2], m.params, fx, fy,
+         m.nx, m.ny);
+  m.launch_tiles(m.flow, "clEnqueueNDRangeKernel(flow_check)");
+  const std::size_t n = m.tiles();
+  std::vector<double> fastest(n);
+  std::vector<cl_int> key(n), bad(n), stored(n);
+  m.read_later(m.tile_d, fastest.data(), n * sizeof(double));
+  m.read_later(m.tile_i[0], key.data(), n * sizeof(cl_int));
+  m.read_later(m.tile_i[1], bad.data(), n * sizeof(cl_int));
+  m.read(m.tile_i[2], stored.data(), n * sizeof(cl_int));  // (one wait for the four)
+  // the tiles folded as the work groups fold their items: the largest u^2 at the lowest
+  // (x, y) of equal ones, the first non-finite node by row, then x
   lbm::FlowCheck c;
   double best = 0;
-  for (int x = 0; x < m.nx; ++x) {
-    const std::size_t k = std::size_t(x);
-    if (!(flags[k] & 1)) c.finite = false;
-    if (!(flags[k] & 2)) {  // the first such node, lowest row first
-      if (c.moments_finite || row[k] < c.y || (row[k] == c.y && x < c.x)) {
-        c.x = x;
-        c.y = row[k];
-      }
-      c.moments_finite = false;
-      continue;
-    }
-    if (c.moments_finite && fastest[k] > best) {
-      best = fastest[k];
-      c.x = x;
-      c.y = row[k];
+  cl_int best_key = INT_MAX, bad_key = INT_MAX;
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!stored[t]) c.finite = false;
+    bad_key = std::min(bad_key, bad[t]);
+    if (fastest[t] > best || (fastest[t] == best && key[t] < best_key)) {
+      best = fastest[t];
+      best_key = key[t];
     }
   }
-  c.speed = c.moments_finite ? std::sqrt(best) : 0.0;
+  if (bad_key != INT_MAX) {
+    c.moments_finite = false;
+    c.x = bad_key % m.nx;
+    c.y = bad_key / m.nx;
+  } else if (best_key != INT_MAX) {
+    c.x = best_key / m.ny;
+    c.y = best_key % m.ny;
+    c.speed = std::sqrt(best);
+  }
   return c;
 }
 

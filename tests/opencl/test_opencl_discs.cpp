@@ -325,5 +325,14 @@ TEST(OpenClDiscs, TheFlowCheckIsTheCpusWithoutReadingTheLatticeBack) {
     EXPECT_FALSE(c.finite || c.moments_finite || d.finite || d.moments_finite);
     EXPECT_EQ(std::pair(c.x, c.y), std::pair(58, 44));
     EXPECT_EQ(std::pair(d.x, d.y), std::pair(58, 44));
+    // several, in other tiles of the device's reduction (32 x 32 nodes): the lowest row, then x
+    const auto several = [](int x, int y, double& rho, double&, double&) {
+      if ((x == 58 && y == 10) || (x == 2 && y == 10) || (x == 5 && y == 40)) rho = std::numeric_limits<double>::quiet_NaN();
+    };
+    p.cpu->init_equilibrium(several);
+    p.dev->init_equilibrium(several);
+    const auto e = p.cpu->flow_check(), g = p.dev->flow_check();
+    EXPECT_EQ(std::pair(e.x, e.y), std::pair(2, 10));
+    EXPECT_EQ(std::pair(g.x, g.y), std::pair(2, 10));
   }
 }
