@@ -41,7 +41,7 @@ runout_module(coupling
   DEPS core lbm dem)
 # OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
 # that sees OpenCL
-set(RUNOUT_KERNELS kernels/d2q9_step.cl kernels/discs.cl)
+set(RUNOUT_KERNELS kernels/d2q9_step.cl kernels/discs.cl kernels/dem.cl)
 set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
 list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
 add_custom_command(
@@ -53,8 +53,8 @@ add_custom_command(
   VERBATIM)
 runout_module(opencl
   SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp
-          "${RUNOUT_KERNELS_CPP}"
-  DEPS core lbm
+          opencl/device_grains.cpp "${RUNOUT_KERNELS_CPP}"
+  DEPS core lbm dem
   LIBS ${CMAKE_DL_LIBS})
 
 runout_module(scenario

@@ -150,6 +150,12 @@ void add_grain(const Model& model, State& s, double x, double y, double r);
 // A wall whose remove_at_si falls inside the n steps is switched off at the first step that
 // starts at or after that time.
 void step(const Model& model, State& state, long n = 1);
+// The neighbour list, for a backend that steps the grains elsewhere (the OpenCL device):
+// whether it must be built before the next force evaluation (never built, or a grain has
+// moved half the skin since), and building it now, carrying the contact history, as step()
+// does.
+bool contacts_stale(const Model& model, const State& state);
+void rebuild_contacts(const Model& model, State& state);
 // Switch a wall on or off (e.g. remove the gate at t = 0).
 void set_wall_active(const Model& model, State& state, const std::string& name, bool active);
 

@@ -155,3 +155,14 @@ void ensure_list(const Model& model, State& s) {
 }
 
 }  // namespace runout::dem::detail
+
+namespace runout::dem {
+
+bool contacts_stale(const Model& model, const State& state) { return detail::needs_rebuild(model, state); }
+
+void rebuild_contacts(const Model& model, State& state) {
+  if (state.wall_active.size() != model.walls.size()) state.wall_active.assign(model.walls.size(), 1);
+  detail::rebuild(model, state);
+}
+
+}  // namespace runout::dem

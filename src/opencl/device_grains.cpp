@@ -1,0 +1,419 @@
+#include "opencl/device_grains.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "opencl/assets.hpp"
+#include "opencl/queue.hpp"
+
+namespace runout::opencl {
+namespace {
+
+constexpr int kParams = 10;       // kernels/dem.cl: D_KN .. D_LIM
+constexpr double kBandSpeed = 20.0;  // dem::detail::kBandSpeed: the dashpot onset's band, m/s
+
+}  // namespace
+
+struct DeviceGrains::Impl : Queue {
+  const DeviceContext* ctx = nullptr;
+  dem::Model model;
+  dem::State s;            // the host's copy: what the device does not keep, and what state() reads back
+  bool host_current = true;  // s holds the device's positions, velocities, forces and history
+  std::unique_ptr<Program> program;
+  cl_kernel pairs = nullptr, walls_k = nullptr, forces = nullptr, verlet = nullptr, now = nullptr;
+  int n = 0, nwalls = 0;
+  // per grain
+  cl_mem S = nullptr, G = nullptr, H = nullptr, M = nullptr, mass = nullptr, ext = nullptr, X0 = nullptr;
+  cl_mem moved = nullptr, walls = nullptr, active = nullptr, params = nullptr;
+  // the list: pairs, walls, and each grain's share of them
+  cl_mem pi = nullptr, pj = nullptr, cn = nullptr, xi = nullptr, roll = nullptr, F = nullptr;
+  cl_mem wi = nullptr, ww = nullptr, wcn = nullptr, wxi = nullptr, wroll = nullptr, WF = nullptr, kind = nullptr;
+  cl_mem i_start = nullptr, j_start = nullptr, j_pairs = nullptr, w_start = nullptr;
+  std::size_t pair_cap = 0, wall_cap = 0;  // what the list's buffers hold
+
+  ~Impl() {
+    if (!c) return;
+    if (!staged.empty()) c->api->Finish(c->queue);
+    for (cl_kernel k : {pairs, walls_k, forces, verlet, now})
+      if (k) c->api->ReleaseKernel(k);
+    for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, pi, pj, cn, xi, roll, F, wi, ww, wcn, wxi,
+                     wroll, WF, kind, i_start, j_start, j_pairs, w_start})
+      if (b) c->api->ReleaseMemObject(b);
+  }
+
+  void release(cl_mem& b) {
+    if (b) c->api->ReleaseMemObject(b);
+    b = nullptr;
+  }
+  template <class T>
+  void put(cl_mem b, const std::vector<T>& v) const {
+    stage(b, v.data(), v.size() * sizeof(T));
+  }
+
+  // the step's constants (kernels/dem.cl's D_*), as the host's contact kernel and Reducer
+  // compute them
+  void upload_params() {
+    const dem::Material& mat = model.material;
+    const double buoy = model.fluid_density_si > 0 ? 1.0 - model.fluid_density_si / mat.density_si : 1.0;
+    const double D[kParams] = {mat.kn_si,
+                               model.kt_si,
+                               mat.mu,
+                               mat.mu_roll,
+                               1.5 * mat.density_si * std::numbers::pi,
+                               mat.rolling_damping,
+                               0.5 * kBandSpeed * model.dt_si,
+                               model.gx_si * buoy,
+                               model.gy_si * buoy,
+                               0.25 * model.skin_si * model.skin_si};
+    write(params, D, sizeof D);
+  }
+
+  // the grains' state from s onto the device (all of it: dynamic, constant, the list)
+  void upload_all() {
+    std::vector<double> st(6 * std::size_t(n)), g(3 * std::size_t(n)), m2(2 * std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = std::size_t(i), N = std::size_t(n);
+      st[k] = s.x[k];
+      st[N + k] = s.y[k];
+      st[2 * N + k] = s.vx[k];
+      st[3 * N + k] = s.vy[k];
+      st[4 * N + k] = s.omega[k];
+      st[5 * N + k] = s.angle[k];
+      g[3 * k] = s.fx[k];
+      g[3 * k + 1] = s.fy[k];
+      g[3 * k + 2] = s.torque[k];
+      m2[k] = s.inv_mass[k];
+      m2[N + k] = s.inv_inertia[k];
+    }
+    if (s.vpred.size() != 8 * std::size_t(n)) s.vpred.assign(8 * std::size_t(n), 0.0);
+    for (int i = 0; i < n; ++i) s.vpred[8 * std::size_t(i) + 5] = s.radius[std::size_t(i)];
+    write(S, st.data(), st.size() * sizeof(double));
+    write(G, g.data(), g.size() * sizeof(double));
+    write(M, m2.data(), m2.size() * sizeof(double));
+    write(mass, s.mass.data(), s.mass.size() * sizeof(double));
+    write(H, s.vpred.data(), s.vpred.size() * sizeof(double));
+    upload_external();
+    std::vector<double> w(4 * std::size_t(std::max(1, nwalls)), 0.0);
+    for (int k = 0; k < nwalls; ++k) {
+      const dem::Wall& wl = model.walls[std::size_t(k)];
+      w[4 * std::size_t(k)] = wl.ax_si;
+      w[4 * std::size_t(k) + 1] = wl.ay_si;
+      w[4 * std::size_t(k) + 2] = wl.bx_si;
+      w[4 * std::size_t(k) + 3] = wl.by_si;
+    }
+    write(walls, w.data(), w.size() * sizeof(double));
+    upload_active();
+    if (s.contacts.valid) upload_list();
+  }
+  void upload_external() {
+    std::vector<double> e(3 * std::size_t(n), 0.0);
+    if (s.external)
+      for (std::size_t k = 0; k < std::size_t(n); ++k) {
+        e[3 * k] = s.fx_ext[k];
+        e[3 * k + 1] = s.fy_ext[k];
+        e[3 * k + 2] = s.torque_ext[k];
+      }
+    put(ext, e);
+  }
+  void upload_active() {
+    std::vector<unsigned char> a(std::size_t(std::max(1, nwalls)), 0);
+    for (int k = 0; k < nwalls; ++k) a[std::size_t(k)] = s.wall_active[std::size_t(k)] ? 1 : 0;
+    put(active, a);
+  }
+
+  // the list of s.contacts onto the device, with each grain's share: its own pairs (a range,
+  // the list is sorted by i), the pairs where it is j (in pair order), its walls (a range)
+  void upload_list() {
+    const dem::ContactTable& t = s.contacts;
+    const std::size_t np = t.pi.size(), nw = t.wi.size();
+    if (np > pair_cap || !pi) {
+      pair_cap = std::max<std::size_t>(np, 2 * pair_cap);
+      for (cl_mem* b : {&pi, &pj, &j_pairs}) {
+        release(*b);
+        *b = buffer(pair_cap * sizeof(cl_int));
+      }
+      for (cl_mem* b : {&cn, &xi, &roll}) {
+        release(*b);
+        *b = buffer(pair_cap * sizeof(double));
+      }
+      release(F);
+      F = buffer(4 * pair_cap * sizeof(double));
+    }
+    if (nw > wall_cap || !wi) {
+      wall_cap = std::max<std::size_t>(nw, 2 * wall_cap);
+      for (cl_mem* b : {&wi, &ww}) {
+        release(*b);
+        *b = buffer(wall_cap * sizeof(cl_int));
+      }
+      for (cl_mem* b : {&wcn, &wxi, &wroll}) {
+        release(*b);
+        *b = buffer(wall_cap * sizeof(double));
+      }
+      release(WF);
+      WF = buffer(3 * wall_cap * sizeof(double));
+      release(kind);
+      kind = buffer(wall_cap);
+    }
+    const std::size_t N = std::size_t(n);
+    std::vector<cl_int> is(N + 1, 0), js(N + 1, 0), jp(np), ws(N + 1, 0);
+    for (std::size_t p = 0; p < np; ++p) {
+      ++is[std::size_t(t.pi[p]) + 1];
+      ++js[std::size_t(t.pj[p]) + 1];
+    }
+    for (std::size_t q = 0; q < nw; ++q) ++ws[std::size_t(t.wi[q]) + 1];
+    for (std::size_t k = 0; k < N; ++k) {
+      is[k + 1] += is[k];
+      js[k + 1] += js[k];
+      ws[k + 1] += ws[k];
+    }
+    {
+      std::vector<cl_int> fill(js.begin(), js.end() - 1);
+      for (std::size_t p = 0; p < np; ++p) jp[std::size_t(fill[std::size_t(t.pj[p])]++)] = cl_int(p);
+    }
+    put(pi, t.pi);
+    put(pj, t.pj);
+    put(cn, t.cn);
+    put(xi, t.xi);
+    put(roll, t.roll);
+    put(wi, t.wi);
+    put(ww, t.ww);
+    put(wcn, t.wcn);
+    put(wxi, t.wxi);
+    put(wroll, t.wroll);
+    put(i_start, is);
+    put(j_start, js);
+    put(j_pairs, jp);
+    put(w_start, ws);
+    std::vector<double> x0(2 * N);
+    std::copy(t.x0.begin(), t.x0.end(), x0.begin());
+    std::copy(t.y0.begin(), t.y0.end(), x0.begin() + std::ptrdiff_t(N));
+    put(X0, x0);
+  }
+
+  // the positions and the contact history back into s (what a rebuild reads)
+  void read_positions_and_history() {
+    const std::size_t N = std::size_t(n);
+    std::vector<double> xy(2 * N);
+    read_later(S, xy.data(), xy.size() * sizeof(double));
+    dem::ContactTable& t = s.contacts;
+    read_later(xi, t.xi.data(), t.xi.size() * sizeof(double));
+    read_later(roll, t.roll.data(), t.roll.size() * sizeof(double));
+    read_later(wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
+    read_later(wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
+    finish();
+    std::copy(xy.begin(), xy.begin() + std::ptrdiff_t(N), s.x.begin());
+    std::copy(xy.begin() + std::ptrdiff_t(N), xy.end(), s.y.begin());
+  }
+
+  // everything that changes while stepping back into s
+  void download() {
+    if (host_current) return;
+    const std::size_t N = std::size_t(n);
+    std::vector<double> st(6 * N), g(3 * N);
+    read_later(S, st.data(), st.size() * sizeof(double));
+    read_later(G, g.data(), g.size() * sizeof(double));
+    read_later(H, s.vpred.data(), s.vpred.size() * sizeof(double));
+    dem::ContactTable& t = s.contacts;
+    if (t.valid) {
+      read_later(xi, t.xi.data(), t.xi.size() * sizeof(double));
+      read_later(roll, t.roll.data(), t.roll.size() * sizeof(double));
+      read_later(wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
+      read_later(wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
+    }
+    finish();
+    for (std::size_t k = 0; k < N; ++k) {
+      s.x[k] = st[k];
+      s.y[k] = st[N + k];
+      s.vx[k] = st[2 * N + k];
+      s.vy[k] = st[3 * N + k];
+      s.omega[k] = st[4 * N + k];
+      s.angle[k] = st[5 * N + k];
+      s.fx[k] = g[3 * k];
+      s.fy[k] = g[3 * k + 1];
+      s.torque[k] = g[3 * k + 2];
+    }
+    host_current = true;
+  }
+
+  // the contact forces of H into F and WF; dt: the time the springs advance by
+  void contacts(double dt) {
+    const cl_int np = cl_int(s.contacts.pi.size()), nw = cl_int(s.contacts.wi.size());
+    if (np > 0) {
+      args(pairs, H, pi, pj, cn, xi, roll, params, dt, np, F);
+      launch_1d(pairs, std::size_t(np), "clEnqueueNDRangeKernel(dem_pairs)");
+    }
+    if (nw > 0) {
+      args(walls_k, H, wi, ww, wcn, wxi, wroll, walls, active, params, dt, nw, WF, kind);
+      launch_1d(walls_k, std::size_t(nw), "clEnqueueNDRangeKernel(dem_walls)");
+    }
+  }
+
+  void pass(double dt, bool kick2, bool drift, bool use_ext) {
+    const cl_int k2 = kick2, dr = drift, ue = use_ext, nn = n;
+    args(verlet, i_start, j_start, j_pairs, w_start, F, WF, kind, mass, M, ext, S, G, H, X0, moved, params, dt, k2, dr,
+         ue, nn);
+    launch_1d(verlet, std::size_t(n), "clEnqueueNDRangeKernel(dem_verlet)");
+  }
+
+  // dem::step's step_plain on one thread: the forces of the state as it is when they are
+  // not current, then nsteps Verlet steps with a rebuild wherever a grain left half the skin
+  void step_plain(long nsteps) {
+    if (nsteps <= 0 || n == 0) {
+      if (n == 0) {
+        for (long k = 0; k < nsteps; ++k) {
+          s.t_si += model.dt_si;
+          ++s.step;
+        }
+      }
+      return;
+    }
+    host_current = false;
+    const double dt = model.dt_si;
+    const bool use_ext = s.external;
+    const cl_int nn = n;
+    if (!s.forces_current) {
+      // (the positions the list was built from, and whether it is stale, are the device's)
+      read_positions_and_history();
+      if (dem::contacts_stale(model, s)) {
+        dem::rebuild_contacts(model, s);
+        upload_list();
+      }
+      args(now, S, H, nn);
+      launch_1d(now, std::size_t(n), "clEnqueueNDRangeKernel(dem_now)");
+      contacts(0.0);
+      const cl_int ue = use_ext;
+      args(forces, i_start, j_start, j_pairs, w_start, F, WF, kind, mass, ext, ue, params, nn, G);
+      launch_1d(forces, std::size_t(n), "clEnqueueNDRangeKernel(dem_forces)");
+    }
+    bool finite = true;
+    long done = 0;
+    for (long k = 0; k <= nsteps; ++k) {
+      pass(dt, k > 0, k < nsteps, use_ext && k > 0);
+      if (k == nsteps) break;
+      cl_int flag = 0;
+      read(moved, &flag, sizeof flag);
+      if (flag) {
+        const cl_int zero = 0;
+        write(moved, &zero, sizeof zero);
+        read_positions_and_history();
+        for (int i = 0; i < n && finite; ++i) finite = std::isfinite(s.x[std::size_t(i)]) && std::isfinite(s.y[std::size_t(i)]);
+        if (!finite) break;
+        dem::rebuild_contacts(model, s);
+        upload_list();
+      }
+      contacts(dt);
+      ++done;
+    }
+    for (long k = 0; k < done; ++k) {
+      s.t_si += dt;
+      ++s.step;
+    }
+    s.forces_current = finite;
+    if (!finite) {
+      download();
+      throw unstable_error("dem: a grain position became non-finite at t = " + fmt(s.t_si) +
+                           " s; the time step is too large for the contact stiffness (raise grains.steps_per_contact)");
+    }
+  }
+};
+
+DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, const dem::State& state)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.ctx = &ctx;
+  m.c = &ctx.impl();
+  if (!ctx.device().doubles)
+    throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the grains need; allowed: a device with "
+                       "cl_khr_fp64, or the grains on the host");
+  m.model = model;
+  m.s = state;
+  m.n = int(dem::size(state));
+  m.nwalls = int(model.walls.size());
+  if (m.s.wall_active.size() != model.walls.size()) m.s.wall_active.assign(model.walls.size(), 1);
+  std::string options;
+  if (model.material.mu_roll > 0) options += "-DROLL";
+  m.program = std::make_unique<Program>(ctx, std::string(asset("kernels/dem.cl")), options, "kernels/dem.cl");
+  m.pairs = m.kernel(*m.program, "dem_pairs");
+  m.walls_k = m.kernel(*m.program, "dem_walls");
+  m.forces = m.kernel(*m.program, "dem_forces");
+  m.verlet = m.kernel(*m.program, "dem_verlet");
+  m.now = m.kernel(*m.program, "dem_now");
+  const std::size_t N = std::size_t(std::max(1, m.n));
+  m.S = m.buffer(6 * N * sizeof(double));
+  m.G = m.buffer(3 * N * sizeof(double));
+  m.H = m.buffer(8 * N * sizeof(double));
+  m.M = m.buffer(2 * N * sizeof(double));
+  m.mass = m.buffer(N * sizeof(double));
+  m.ext = m.buffer(3 * N * sizeof(double));
+  m.X0 = m.buffer(2 * N * sizeof(double));
+  m.i_start = m.buffer((N + 1) * sizeof(cl_int));
+  m.j_start = m.buffer((N + 1) * sizeof(cl_int));
+  m.w_start = m.buffer((N + 1) * sizeof(cl_int));
+  const cl_int zero = 0;
+  m.moved = m.buffer(sizeof(cl_int), &zero);
+  m.walls = m.buffer(4 * std::size_t(std::max(1, m.nwalls)) * sizeof(double));
+  m.active = m.buffer(std::size_t(std::max(1, m.nwalls)));
+  m.params = m.buffer(kParams * sizeof(double));
+  m.upload_params();
+  m.upload_all();
+  m.finish();
+}
+
+DeviceGrains::~DeviceGrains() = default;
+
+void DeviceGrains::step(long nsteps) {
+  Impl& m = *impl_;
+  dem::State& s = m.s;
+  // dem::step: the steps up to each timed wall removal, then the wall switched off
+  while (nsteps > 0) {
+    long chunk = nsteps;
+    for (std::size_t w = 0; w < m.model.walls.size(); ++w) {
+      if (!s.wall_active[w] || !std::isfinite(m.model.walls[w].remove_at_si)) continue;
+      const double wait = m.model.walls[w].remove_at_si - s.t_si;
+      const long k = wait <= 0 ? 0 : long(std::ceil(wait / m.model.dt_si - 1e-9));
+      chunk = std::min(chunk, k);
+    }
+    if (chunk == 0) {
+      for (std::size_t w = 0; w < m.model.walls.size(); ++w)
+        if (s.wall_active[w] && m.model.walls[w].remove_at_si <= s.t_si + 1e-9 * m.model.dt_si) {
+          s.wall_active[w] = 0;
+          s.contacts.valid = false;
+          s.forces_current = false;
+        }
+      m.upload_active();
+      continue;
+    }
+    m.step_plain(chunk);
+    nsteps -= chunk;
+  }
+}
+
+void DeviceGrains::set_wall_active(const std::string& name, bool active) {
+  Impl& m = *impl_;
+  dem::set_wall_active(m.model, m.s, name, active);
+  m.upload_active();
+}
+
+void DeviceGrains::set_external(const std::vector<double>& fx, const std::vector<double>& fy,
+                                const std::vector<double>& torque) {
+  Impl& m = *impl_;
+  const std::size_t N = std::size_t(m.n);
+  if (fx.size() != N || fy.size() != N || torque.size() != N)
+    throw config_error("OpenCL grains: set_external() needs a force and a torque for every grain");
+  m.s.fx_ext = fx;
+  m.s.fy_ext = fy;
+  m.s.torque_ext = torque;
+  m.s.external = true;
+  m.upload_external();
+}
+
+const dem::State& DeviceGrains::state() {
+  impl_->download();
+  return impl_->s;
+}
+
+long DeviceGrains::host_syncs() const { return impl_->syncs; }
+
+}  // namespace runout::opencl

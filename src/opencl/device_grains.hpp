@@ -1,0 +1,45 @@
+// The grains on an OpenCL device (kernels/dem.cl): the contact law of dem::step (pairs and
+// walls, tangential history, rolling resistance) and its velocity Verlet run as kernels, the
+// grains' state kept on the device. The neighbour list is built on the host, by
+// dem::rebuild_contacts, when a grain has moved half the skin (its positions and contact
+// history read back, the new list sent): every few hundred steps. A step is dem::step's with
+// model.threads = 1, to the bit (tests/opencl/test_opencl_grains.cpp).
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/dem.hpp"
+#include "opencl/device.hpp"
+
+namespace runout::opencl {
+
+class DeviceGrains {
+ public:
+  // the grains of `state` on the device of `ctx`, stepped with `model` (its threads are the
+  // host's and not read); doubles on the device are needed
+  DeviceGrains(const DeviceContext& ctx, const dem::Model& model, const dem::State& state);
+  ~DeviceGrains();
+  DeviceGrains(const DeviceGrains&) = delete;
+  DeviceGrains& operator=(const DeviceGrains&) = delete;
+
+  // as dem::step(model, state, n): timed wall removals, Error(Exit::unstable) when a grain's
+  // position goes non-finite
+  void step(long n = 1);
+  // as dem::set_wall_active
+  void set_wall_active(const std::string& name, bool active);
+  // the external force and torque of every grain (n each), held through the next steps
+  void set_external(const std::vector<double>& fx, const std::vector<double>& fy, const std::vector<double>& torque);
+  // the state now, read back from the device when it has stepped since the last call
+  // (positions, velocities, forces, the contact history): what dem::step would go on from
+  const dem::State& state();
+  // the calls so far that waited for the device: a step reads one flag (did a grain move
+  // half the skin), and a rebuild of the list reads the positions and the history
+  long host_syncs() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace runout::opencl
