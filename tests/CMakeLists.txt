@@ -218,6 +218,10 @@ add_test(NAME opencl_collapse_tiny
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_tiny.sh $<TARGET_FILE:runout>
                  ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/opencl_collapse_tiny ${RUNOUT_PYTHON})
 set_tests_properties(opencl_collapse_tiny PROPERTIES LABELS validation TIMEOUT 300)
+add_test(NAME opencl_grains_tiny
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/opencl/check_grains.sh $<TARGET_FILE:runout>
+                 ${PROJECT_SOURCE_DIR}/configs/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/opencl_grains_tiny ${RUNOUT_PYTHON})
+set_tests_properties(opencl_grains_tiny PROPERTIES LABELS validation TIMEOUT 300)
 
 # every run's breakdown of its wall time (summary.json timing, the printed table) and the
 # plan's range beside it

@@ -206,11 +206,12 @@ int bench_coupled(const BenchArgs& a) {
   auto alone = shear_wave(sys.domain.nx, sys.domain.ny, sys.fluid->params().collision, a.single, a.threads,
                           device ? a.device : "", &dev);
   std::vector<double> mlups, alone_mlups, ratio;
-  long syncs = 0;  // the host's waits for the device in the coupled steps
+  long syncs = 0, grain_syncs = 0;  // the host's waits for the device in the coupled steps (fluid, grains)
   for (int k = 0; k < a.repeat; ++k) {
-    const long s0 = sys.fluid->host_syncs();
+    const long s0 = sys.fluid->host_syncs(), g0 = sys.stepper->host_syncs();
     mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { sys.coupled->step(n); }));
     syncs += sys.fluid->host_syncs() - s0;
+    grain_syncs += sys.stepper->host_syncs() - g0;
     alone_mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { alone->step(n); }));
     ratio.push_back(mlups.back() / alone_mlups.back());
   }
@@ -223,7 +224,9 @@ int bench_coupled(const BenchArgs& a) {
                         {"steps", a.steps}, {"repeat", a.repeat}, {"threads", a.threads},
                         {"precision", name(c.fluid.precision)}, {"substeps", sys.coupled->substeps()}, {"mlups", m}, {"mlups_runs", mlups},
                         {"fluid_alone_mlups", m_alone}, {"fluid_alone_mlups_runs", alone_mlups}, {"ratio_to_fluid_alone", m_ratio},
-                        {"host_syncs_per_step", double(syncs) / double(a.repeat * a.steps)}};
+                        {"host_syncs_per_step", double(syncs) / double(a.repeat * a.steps)},
+                        {"grain_host_syncs_per_step", double(grain_syncs) / double(a.repeat * a.steps)},
+                        {"grains_on_device", scenario::grains_on_device(c)}};
     if (device) j["device_name"] = dev.name;
     std::printf("%s\n", j.dump().c_str());
   } else {
@@ -235,7 +238,10 @@ int bench_coupled(const BenchArgs& a) {
     std::printf(")\n  the fluid alone on a lattice of that size, after each: median %.1f MLUPS (runs:", m_alone);
     for (double v : alone_mlups) std::printf(" %.1f", v);
     std::printf("); coupled / fluid alone: median %.3f\n", m_ratio);
-    if (device) std::printf("  the host waited for the device %.2f times a coupled step\n", double(syncs) / double(a.repeat * a.steps));
+    if (device)
+      std::printf("  the host waited for the device %.2f times a coupled step for the fluid, %.2f for the grains (%s)\n",
+                  double(syncs) / double(a.repeat * a.steps), double(grain_syncs) / double(a.repeat * a.steps),
+                  scenario::grains_on_device(c) ? "on the device" : "on the host");
   }
   return 0;
 }

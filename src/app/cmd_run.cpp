@@ -550,17 +550,19 @@ int cmd_run(const RunArgs& a) {
                          "instability has one); continue it with --resume alone");
     const std::string ck = out + "/" + run_dir::checkpoint;
     if (fs::exists(ck)) {
-      // the same config, or the continuation would not be the same run; the backend and the
+      // the same config, or the continuation would not be the same run; the backends and the
       // device may change (either backend resumes the other's checkpoint: the same physics,
       // the same results to round-off)
       Config same_device = load_config(out + "/" + run_dir::config);
       same_device.fluid.backend = c.fluid.backend;
       same_device.fluid.device = c.fluid.device;
+      same_device.grains.backend = c.grains.backend;
       const std::string saved = to_toml(same_device);
       const std::string now = to_toml(c);
       if (saved != io::read_text(out + "/" + run_dir::config))
         log::info("--resume: continuing on fluid.backend = \"" + std::string(name(c.fluid.backend)) +
-                  "\" (the run's config.toml keeps the backend it started on)");
+                  "\", grains.backend = \"" + std::string(name(c.grains.backend)) +
+                  "\" (the run's config.toml keeps the backends it started on)");
       if (saved != now)
         throw config_error("--resume: the config differs from the one the run in '" + out + "' started with (" +
                            first_difference(now, saved) + "); resume with the same config and --set values, or "

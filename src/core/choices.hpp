@@ -12,6 +12,7 @@ enum class CheckpointClock { wall, sim };           // "wall", "sim"
 enum class FroudeDensity { bulk, grain };           // "bulk", "grain"
 enum class Scenario { collapse, cavity, poiseuille, taylor_green, cylinder };
 enum class Backend { cpu, opencl };                 // "cpu", "opencl"
+enum class GrainsBackend { fluid, cpu, opencl };   // "fluid" (where the fluid is), "cpu", "opencl"
 enum class View { world, bed };                     // "world", "bed"
 
 }  // namespace runout

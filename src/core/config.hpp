@@ -47,6 +47,10 @@ struct Names<Backend> {
   static constexpr std::array<const char*, 2> words{"cpu", "opencl"};
 };
 template <>
+struct Names<GrainsBackend> {
+  static constexpr std::array<const char*, 3> words{"fluid", "cpu", "opencl"};
+};
+template <>
 struct Names<View> {
   static constexpr std::array<const char*, 2> words{"world", "bed"};
 };
@@ -97,6 +101,8 @@ struct GrainsConfig {
                                   // long its force lasts, 2.34 / w0 at e = 0.26; 28 keeps the
                                   // step of 40 per 3.42 / w0 before the force was clipped)
   double skin = 0.2;              // Verlet-list skin, fraction of r_max
+  GrainsBackend backend = GrainsBackend::fluid;  // where the grains step: with the fluid (fluid.backend), the
+                                                 // host's threads, or the OpenCL device fluid.device names
 };
 
 // Ballistic deposition of the column and its cache.
@@ -356,6 +362,9 @@ void describe(Config& c, V& v) {
   v("grains.steps_per_contact", c.grains.steps_per_contact,
     range("", "DEM time step = t_c / this, t_c of the lightest pair", 10.0, 10000.0, false, false));
   v("grains.skin", c.grains.skin, range("", "Verlet-list skin as a fraction of r_max", 0.0, 2.0, true, false));
+  v("grains.backend", c.grains.backend,
+    one_of("where the grains step in a collapse: where the fluid is (fluid.backend), the host, or the OpenCL device "
+           "fluid.device names (the host's arithmetic on one thread, to the bit; docs/opencl.md)", c.grains.backend));
 
   v("setup.seed", c.setup.seed, range("", "random seed of the deposit (radii, release positions)", 0.0, 9.0e15, false, false));
   v("setup.overfill", c.setup.overfill,
@@ -387,10 +396,10 @@ void describe(Config& c, V& v) {
           0.0, 1.0, false, false));
   v("fluid.precision", c.fluid.precision, one_of("storage of the distributions", c.fluid.precision));
   v("fluid.backend", c.fluid.backend,
-    one_of("where the fluid runs: the CPU solver, or an OpenCL device (the grains stay on the host; "
-           "everything but fluid.coupling = \"psm\"; docs/opencl.md)", c.fluid.backend));
+    one_of("where the fluid runs: the CPU solver, or an OpenCL device (the grains go with it unless grains.backend "
+           "says otherwise; everything but fluid.coupling = \"psm\"; docs/opencl.md)", c.fluid.backend));
   v("fluid.device", c.fluid.device,
-    KeySpec{"", "with fluid.backend = \"opencl\": a device index or part of its name (runout devices)", std::nullopt,
+    KeySpec{"", "with fluid.backend or grains.backend = \"opencl\": a device index or part of its name (runout devices)", std::nullopt,
             std::nullopt, false, false, {}});
   v("fluid.max_mach", c.fluid.max_mach,
     range("", "largest expected lattice Mach number u/c_s accepted", 0.0, 1.0, true, false));

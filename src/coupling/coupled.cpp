@@ -12,8 +12,9 @@ int substeps(double dt_lbm_si, double dt_dem_max_si) {
   return std::max(1, int(std::ceil(dt_lbm_si / dt_dem_max_si * (1.0 - 1e-12))));
 }
 
-Coupled::Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params)
-    : fluid_(fluid), model_(model), state_(state), p_(params) {
+Coupled::Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params,
+                 dem::Stepper* stepper)
+    : fluid_(fluid), model_(model), state_(state), stepper_(stepper ? stepper : &host_stepper_), p_(params) {
   const double ratio = p_.units.dt / model.dt_si;
   substeps_ = int(std::lround(ratio));
   if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9 * ratio)
@@ -41,7 +42,7 @@ void Coupled::step(long n) {
     const std::vector<double>&x0 = x0_, &y0 = y0_;
     {
       Timed d(dem_seconds_);
-      dem::step(model_, state_, substeps_);
+      stepper_->step(model_, state_, substeps_);
     }
     double move2 = 0;
     for (std::size_t i = 0; i < x0.size(); ++i) {

@@ -65,7 +65,9 @@ struct Instability {
 class Coupled {
  public:
   // The DEM model's dt must be dt_lbm / substeps; the grains are put into the fluid at once.
-  Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params);
+  // `stepper` steps the grains (null: dem::step on the host); it must outlive this.
+  Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, const Params& params,
+          dem::Stepper* stepper = nullptr);
 
   // n coupled steps (each one LBM step and its DEM substeps)
   void step(long n = 1);
@@ -98,6 +100,8 @@ class Coupled {
   lbm::Fluid& fluid_;
   const dem::Model& model_;
   dem::State& state_;
+  dem::Stepper host_stepper_;
+  dem::Stepper* stepper_;
   Params p_;
   int substeps_;
   long steps_ = 0;

@@ -136,6 +136,8 @@ void add_grain(const Model& model, State& s, double x, double y, double r) {
   s.forces_current = false;
 }
 
+void Stepper::step(const Model& model, State& state, long n) { dem::step(model, state, n); }
+
 void set_wall_active(const Model& model, State& s, const std::string& name, bool active) {
   bool found = false;
   for (std::size_t w = 0; w < model.walls.size(); ++w)

@@ -156,6 +156,16 @@ void step(const Model& model, State& state, long n = 1);
 // does.
 bool contacts_stale(const Model& model, const State& state);
 void rebuild_contacts(const Model& model, State& state);
+// What steps the grains of a run: dem::step on the host's threads, or a device's
+// (opencl::make_device_stepper); the runs call it where they would call dem::step.
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  // as dem::step(model, state, n); `state` holds the result when it returns
+  virtual void step(const Model& model, State& state, long n);
+  // the calls so far that waited for a device (0 on the host)
+  virtual long host_syncs() const { return 0; }
+};
 // Switch a wall on or off (e.g. remove the gate at t = 0).
 void set_wall_active(const Model& model, State& state, const std::string& name, bool active);
 

@@ -409,11 +409,53 @@ void DeviceGrains::set_external(const std::vector<double>& fx, const std::vector
   m.upload_external();
 }
 
+void DeviceGrains::set_state(const dem::State& state) {
+  Impl& m = *impl_;
+  if (int(dem::size(state)) != m.n) throw config_error("OpenCL grains: set_state() needs the same grains");
+  m.s = state;
+  if (m.s.wall_active.size() != m.model.walls.size()) m.s.wall_active.assign(m.model.walls.size(), 1);
+  m.upload_all();
+  m.host_current = true;
+}
+
 const dem::State& DeviceGrains::state() {
   impl_->download();
   return impl_->s;
 }
 
 long DeviceGrains::host_syncs() const { return impl_->syncs; }
+
+namespace {
+
+class DeviceStepper final : public dem::Stepper {
+ public:
+  explicit DeviceStepper(const std::string& which) : ctx_(which) {}
+  void step(const dem::Model& model, dem::State& state, long n) override {
+    if (!grains_) {
+      grains_ = std::make_unique<DeviceGrains>(ctx_, model, state);
+    } else if (state.step != step_ || state.t_si != t_ || state.wall_active != active_ || !state.forces_current) {
+      grains_->set_state(state);
+    } else if (state.external) {
+      grains_->set_external(state.fx_ext, state.fy_ext, state.torque_ext);
+    }
+    grains_->step(n);
+    state = grains_->state();
+    step_ = state.step;
+    t_ = state.t_si;
+    active_ = state.wall_active;
+  }
+  long host_syncs() const override { return grains_ ? grains_->host_syncs() : 0; }
+
+ private:
+  DeviceContext ctx_;
+  std::unique_ptr<DeviceGrains> grains_;
+  long step_ = -1;  // the state the device has: its step, time and walls
+  double t_ = 0;
+  std::vector<char> active_;
+};
+
+}  // namespace
+
+std::unique_ptr<dem::Stepper> make_device_stepper(const std::string& which) { return std::make_unique<DeviceStepper>(which); }
 
 }  // namespace runout::opencl

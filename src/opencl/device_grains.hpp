@@ -28,6 +28,9 @@ class DeviceGrains {
   void step(long n = 1);
   // as dem::set_wall_active
   void set_wall_active(const std::string& name, bool active);
+  // start again from `state` (the same grains, another state of them: a checkpoint, a state
+  // changed on the host)
+  void set_state(const dem::State& state);
   // the external force and torque of every grain (n each), held through the next steps
   void set_external(const std::vector<double>& fx, const std::vector<double>& fy, const std::vector<double>& torque);
   // the state now, read back from the device when it has stepped since the last call
@@ -41,5 +44,11 @@ class DeviceGrains {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// A run's grains on the device `which` names (a device index or part of its name): each call
+// steps them there from `state` and leaves the result in it. The device keeps the grains
+// between calls and takes `state` again only when it has changed on the host (another step
+// or time, a wall switched, its forces not current); the external forces go every call.
+std::unique_ptr<dem::Stepper> make_device_stepper(const std::string& which);
 
 }  // namespace runout::opencl

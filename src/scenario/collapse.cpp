@@ -9,6 +9,7 @@
 #include "scenario/drive.hpp"
 #include "scenario/observe.hpp"
 #include "scenario/plan.hpp"
+#include "scenario/solver_params.hpp"
 #include "scenario/spec.hpp"
 #include "scenario/submerged.hpp"
 #include "scenario/tank.hpp"
@@ -28,7 +29,7 @@ class DryCollapse final : public CollapseSystem {
       : model_(make_model(spec, dep)), s_(dem::make_state(model_, dep.x, dep.y, dep.r)),
         t_end_(spec.config.run.t_end * res.tau_c),
         per_row_(std::max(1L, long(std::llround(spec.config.run.series_every * res.tau_c / model_.dt_si)))),
-        tank_(spec.tank) {
+        tank_(spec.tank), stepper_(make_grain_stepper(spec.config)) {
     dem::set_wall_active(model_, s_, "gate", false);
   }
   const dem::Model& model() const override { return model_; }
@@ -42,7 +43,7 @@ class DryCollapse final : public CollapseSystem {
   void advance(long n, CollapseResult& res) override {
     {
       Timed t(dem_seconds_);
-      dem::step(model_, s_, n);
+      stepper_->step(model_, s_, n);
     }
     res.steps += n;
     steps_ = res.steps;
@@ -72,6 +73,7 @@ class DryCollapse final : public CollapseSystem {
   double t_end_;
   long per_row_;
   Tank tank_;
+  std::unique_ptr<dem::Stepper> stepper_;  // where the grains step (grains.backend)
   long steps_ = 0;
   double dem_seconds_ = 0;
 };

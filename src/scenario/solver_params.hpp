@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "coupling/coupled.hpp"
 #include "lbm/fluid.hpp"
+#include "opencl/device_grains.hpp"
 #include "opencl/fluid_backend.hpp"
 
 namespace runout::scenario {
@@ -43,5 +44,16 @@ inline std::unique_ptr<lbm::Fluid> make_fluid(const Config& c, lbm::Geometry geo
 // Bound on the relative drift of the total fluid mass in a closed or periodic domain:
 // round-off of the storage precision over the run.
 inline double mass_tolerance(const Config& c) { return c.fluid.precision == Precision::f32 ? 1e-6 : 1e-12; }
+
+// Where the grains of a collapse step (grains.backend; "fluid": where fluid.backend puts the
+// fluid): the host's dem::step, or the OpenCL device fluid.device names.
+inline bool grains_on_device(const Config& c) {
+  return c.grains.backend == GrainsBackend::opencl ||
+         (c.grains.backend == GrainsBackend::fluid && c.fluid.backend == Backend::opencl);
+}
+inline std::unique_ptr<dem::Stepper> make_grain_stepper(const Config& c) {
+  if (grains_on_device(c)) return opencl::make_device_stepper(c.fluid.device);
+  return std::make_unique<dem::Stepper>();
+}
 
 }  // namespace runout::scenario

@@ -23,6 +23,13 @@ CollapseSpec compile(const Config& c) {
                          "allowed: \"ibb\", or fluid.backend = \"cpu\"");
     opencl::find_device(c.fluid.device);  // before anything is written
   }
+  if (c.grains.backend == GrainsBackend::opencl) {
+    const opencl::Device d = opencl::find_device(c.fluid.device);  // before anything is written
+    if (!d.doubles)
+      throw config_error("config key grains.backend = \"opencl\": device " + d.name + " (fluid.device = \"" + c.fluid.device +
+                         "\") has no doubles, which the grains need; allowed: a device with cl_khr_fp64 (runout devices), "
+                         "or grains.backend = \"cpu\"");
+  }
   if (c.fluid.enabled) s.fluid = fluid_domain(c, L, H);
   if (c.fluid.enabled && c.output.pore_pressure_window == 0 &&
       std::find(c.output.fields.begin(), c.output.fields.end(), "pore_pressure") != c.output.fields.end())

@@ -69,7 +69,8 @@ SubmergedSystem::SubmergedSystem(const CollapseSpec& spec, const setup::Deposit&
       return s0 * depth * depth;
     });
   }
-  coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, coupling_params(c, fd.units, sponge));
+  stepper = make_grain_stepper(c);
+  coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, coupling_params(c, fd.units, sponge), stepper.get());
   mass0 = fluid->total_mass();
 }
 

@@ -21,6 +21,7 @@ struct SubmergedSystem {
   FluidDomain domain;
   dem::Model model;
   dem::State grains;
+  std::unique_ptr<dem::Stepper> stepper;  // where the grains step (grains.backend)
   std::unique_ptr<lbm::Fluid> fluid;
   std::unique_ptr<coupling::Coupled> coupled;
   double mass0 = 0;  // fluid mass with the grains in place
