@@ -35,6 +35,32 @@ inline double onset_share(double delta, double vn, double dt) {
   return sclamp(0.5 + delta / avn, 0.0, 1.0);
 }
 
+// what a pair's law reads of its two grains (H), and how far apart they are
+typedef struct {
+  double vxi, vyi, wi, ri, vxj, vyj, wj, rj;
+  double dx, dy, d2, rs;  // j's centre from i's, its square, the contact distance
+  int touch, near;        // in contact; within the dashpot's band
+} Pair;
+inline Pair pair_at(__global const double* H, int i, int j, double band) {
+  Pair q;
+  q.vxi = H[8 * i + 2];
+  q.vyi = H[8 * i + 3];
+  q.wi = H[8 * i + 4];
+  q.ri = H[8 * i + 5];
+  q.vxj = H[8 * j + 2];
+  q.vyj = H[8 * j + 3];
+  q.wj = H[8 * j + 4];
+  q.rj = H[8 * j + 5];
+  q.dx = H[8 * j + 0] - H[8 * i + 0];
+  q.dy = H[8 * j + 1] - H[8 * i + 1];
+  q.d2 = q.dx * q.dx + q.dy * q.dy;
+  q.rs = q.ri + q.rj;
+  q.touch = q.d2 < q.rs * q.rs;
+  const double rb = q.rs + band;
+  q.near = q.d2 < rb * rb;
+  return q;
+}
+
 // A pair's law as pair_block (contacts.cpp) has it, with rolling resistance when `roll_on`:
 // the forces into F[4 p ..] (on i along x and y, the torques on i and j), the springs advanced
 void pair_block(__global const double* H, int i, int j, long p, __global const double* cn, __global double* xi,
@@ -42,16 +68,10 @@ void pair_block(__global const double* H, int i, int j, long p, __global const d
   const double kn = D[D_KN], kt = D[D_KT], mu = D[D_MU], mu_r = D[D_MU_R], ir0 = D[D_IR0], eta_r = D[D_ETA_R],
                band = D[D_BAND];
   const double kr0 = 2.25 * kn * mu_r * mu_r;
-  const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
-               ri = H[8 * i + 5];
-  const double xj = H[8 * j + 0], yj = H[8 * j + 1], vxj = H[8 * j + 2], vyj = H[8 * j + 3], wj = H[8 * j + 4],
-               rj = H[8 * j + 5];
-  const double dx = xj - xi_, dy = yj - yi;
-  const double d2 = dx * dx + dy * dy;
-  const double rs = ri + rj;
-  const int touch = d2 < rs * rs;
-  const double rb = rs + band;
-  const int near = d2 < rb * rb;
+  const Pair q = pair_at(H, i, j, band);
+  const double vxi = q.vxi, vyi = q.vyi, wi = q.wi, ri = q.ri, vxj = q.vxj, vyj = q.vyj, wj = q.wj, rj = q.rj;
+  const double dx = q.dx, dy = q.dy, d2 = q.d2, rs = q.rs;
+  const int touch = q.touch, near = q.near;
   const double sq = sqrt(d2);
   const double inv = 1.0 / sq;
   const double d = touch ? d2 * inv : sq;
@@ -115,16 +135,10 @@ __kernel void dem_pairs(__global const double* H, __global const int* pi, __glob
   pair_block(H, i, j, p, cn, xi, roll, D, dt, 1, F);
 #else
   const double kn = D[D_KN], kt = D[D_KT], mu = D[D_MU], band = D[D_BAND];
-  const double xi_ = H[8 * i + 0], yi = H[8 * i + 1], vxi = H[8 * i + 2], vyi = H[8 * i + 3], wi = H[8 * i + 4],
-               ri = H[8 * i + 5];
-  const double xj = H[8 * j + 0], yj = H[8 * j + 1], vxj = H[8 * j + 2], vyj = H[8 * j + 3], wj = H[8 * j + 4],
-               rj = H[8 * j + 5];
-  const double dx = xj - xi_, dy = yj - yi;
-  const double d2 = dx * dx + dy * dy;
-  const double rs = ri + rj;
-  const int touch = d2 < rs * rs;
-  const double rb = rs + band;
-  const int near = d2 < rb * rb;
+  const Pair q = pair_at(H, i, j, band);
+  const double vxi = q.vxi, vyi = q.vyi, wi = q.wi, ri = q.ri, vxj = q.vxj, vyj = q.vyj, wj = q.wj, rj = q.rj;
+  const double dx = q.dx, dy = q.dy, d2 = q.d2, rs = q.rs;
+  const int touch = q.touch, near = q.near;
   const double sq = sqrt(d2);
   const double inv = 1.0 / sq;
   const double d = d2 * inv;

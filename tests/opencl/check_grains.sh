@@ -7,6 +7,7 @@
 set -euo pipefail
 runout="$1" config="$2" work="$3" py="${4:-python3}"
 export OMP_WAIT_POLICY=PASSIVE
+. "$(dirname "$0")/stop_part_way.sh"
 rm -rf "$work"
 mkdir -p "$work"
 
@@ -30,17 +31,7 @@ same wet_cpu wet_device "submerged"
 same dry_cpu dry_device "dry"
 
 # stopped on the device, resumed on the host
-"$runout" -q run "$config" --out "$work/switched" "${wet[@]}" --set grains.backend=opencl >&2 &
-pid=$!
-for _ in $(seq 1 300); do
-  [ -f "$work/switched/series.csv" ] && [ "$(wc -l < "$work/switched/series.csv")" -ge 8 ] && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.1
-done
-kill -TERM $pid 2>/dev/null || true
-rc=0
-wait $pid || rc=$?
-[ "$rc" = 143 ] && [ -f "$work/switched/checkpoint.h5" ] || { echo "the device's run did not stop with a checkpoint (exit $rc)"; exit 1; }
+stop_part_way "$work/switched" "$runout" -q run "$config" "${wet[@]}" --set grains.backend=opencl
 "$runout" -q run "$config" --out "$work/switched" "${wet[@]}" --set grains.backend=cpu --resume
 [ "$(hash_of "$work/switched")" = "$(hash_of "$work/wet_cpu")" ] || { echo "resumed on the host: the final state differs"; exit 1; }
 echo "stopped on the device, resumed on the host: the same final state"

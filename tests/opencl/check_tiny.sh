@@ -5,6 +5,7 @@
 set -euo pipefail
 runout="$1" config="$2" work="$3" py="${4:-python3}"
 export OMP_WAIT_POLICY=PASSIVE
+. "$(dirname "$0")/stop_part_way.sh"
 sets=(--set run.t_end=0.5 --set run.checkpoint_every=0 --threads 2)
 rm -rf "$work"
 mkdir -p "$work"
@@ -16,17 +17,7 @@ fi
 "$runout" -q run "$config" --out "$work/device" "${sets[@]}" --set fluid.backend=opencl
 
 # the device's run stopped part-way, resumed on the CPU
-"$runout" -q run "$config" --out "$work/switched" "${sets[@]}" --set fluid.backend=opencl >&2 &
-pid=$!
-for _ in $(seq 1 300); do
-  [ -f "$work/switched/series.csv" ] && [ "$(wc -l < "$work/switched/series.csv")" -ge 8 ] && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.1
-done
-kill -TERM $pid 2>/dev/null || true
-rc=0
-wait $pid || rc=$?
-[ "$rc" = 143 ] && [ -f "$work/switched/checkpoint.h5" ] || { echo "the device's run did not stop with a checkpoint (exit $rc)"; exit 1; }
+stop_part_way "$work/switched" "$runout" -q run "$config" "${sets[@]}" --set fluid.backend=opencl
 msg=$("$runout" run "$config" --out "$work/switched" "${sets[@]}" --resume 2>&1)
 echo "$msg" | grep -q 'continuing on fluid.backend = "cpu"' || { echo "resume on the CPU: $msg"; exit 1; }
 
