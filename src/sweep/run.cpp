@@ -336,6 +336,13 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
       queue.erase(it);
       const SweepCase& c = sw.cases[i];
       const fs::path dir = out / c.name;
+      // another sweep (a second process, an array task) may have finished it since this one
+      // started: its result is taken, the case not run again
+      if (!limits.results.empty()) import_results(sw, {i}, out, limits.results);
+      if (decide(dir) == Action::skip) {
+        log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished meanwhile, skipped");
+        continue;
+      }
       io::make_dir(dir.string());
       const Action a = decide(dir);
       write_record(dir, c, "running", -1, 0.0, ranks);

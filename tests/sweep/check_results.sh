@@ -2,7 +2,8 @@
 # A study that survives being stopped: the 4-case tiny sweep with a results folder copies each
 # finished case's compact result there; a second sweep folder with the same results folder
 # runs nothing and tabulates all four; a budget too short for a case does not start it and
-# says so; --until past the end of a day is refused; --check names the cases found in the results.
+# says so; a case finished meanwhile by another sweep is not run again; --until past the end
+# of a day is refused; --check names the cases found in the results.
 # usage: check_results.sh RUNOUT SOURCE_DIR OUT_DIR
 set -euo pipefail
 runout=$1 src=$2 out=$3
@@ -44,6 +45,21 @@ done
 ! grep -q ": running" "$out/b.log" || fail "second start ran a case"
 [ "$(grep -c "finished in $res" "$out/b.log")" -eq 4 ] || { cat "$out/b.log"; fail "second start did not take 4 cases from the results"; }
 [ "$(tail -n +2 "$out/b/sweep.csv" | cut -d, -f6 | sort -u)" = done ] || fail "second sweep.csv: $(cut -d, -f6 "$out/b/sweep.csv")"
+
+# a case another sweep finishes while this one runs is taken from the results, not run again:
+# the four results appear once this sweep's first case is running
+r2="$out/results2"
+"$runout" sweep "$sweep" --out "$out/d" --results "$r2" --jobs 1 > "$out/d.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  grep -q ": running" "$out/d.log" 2>/dev/null && break
+  sleep 0.1
+done
+mkdir -p "$r2"
+for d in "$res"/*/; do cp -r "$d" "$r2/"; done
+wait $pid || { cat "$out/d.log"; fail "the sweep beside another exited $?"; }
+[ "$(grep -c ": running" "$out/d.log")" -eq 1 ] || { cat "$out/d.log"; fail "cases finished meanwhile were run again"; }
+[ "$(grep -c "finished meanwhile, skipped" "$out/d.log")" -eq 3 ] || { cat "$out/d.log"; fail "no word on the cases finished meanwhile"; }
 
 # the figures from the results folder alone
 python=python3
