@@ -1,6 +1,7 @@
 #include "opencl/device_grains.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -40,6 +41,8 @@ struct DeviceGrains::Impl : Queue {
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, pi, pj, cn, xi, roll, F, wi, ww, wcn, wxi,
                      wroll, WF, kind, i_start, j_start, j_pairs, w_start})
+      if (b) c->api->ReleaseMemObject(b);
+    for (cl_mem b : keep)
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -208,12 +211,17 @@ struct DeviceGrains::Impl : Queue {
   }
 
   // everything that changes while stepping back into s
-  void download() {
-    if (host_current) return;
+  // everything that changes while stepping back into s: the reads queued (into the
+  // buffers of `got`, the history and H straight into s), then taken once they are done
+  struct Got {
+    std::vector<double> st, g;
+  };
+  void queue_download(Got& got) {
     const std::size_t N = std::size_t(n);
-    std::vector<double> st(6 * N), g(3 * N);
-    read_later(S, st.data(), st.size() * sizeof(double));
-    read_later(G, g.data(), g.size() * sizeof(double));
+    got.st.resize(6 * N);
+    got.g.resize(3 * N);
+    read_later(S, got.st.data(), got.st.size() * sizeof(double));
+    read_later(G, got.g.data(), got.g.size() * sizeof(double));
     read_later(H, s.vpred.data(), s.vpred.size() * sizeof(double));
     dem::ContactTable& t = s.contacts;
     if (t.valid) {
@@ -222,19 +230,28 @@ struct DeviceGrains::Impl : Queue {
       read_later(wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
       read_later(wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
     }
-    finish();
+  }
+  void take_download(const Got& got) {
+    const std::size_t N = std::size_t(n);
     for (std::size_t k = 0; k < N; ++k) {
-      s.x[k] = st[k];
-      s.y[k] = st[N + k];
-      s.vx[k] = st[2 * N + k];
-      s.vy[k] = st[3 * N + k];
-      s.omega[k] = st[4 * N + k];
-      s.angle[k] = st[5 * N + k];
-      s.fx[k] = g[3 * k];
-      s.fy[k] = g[3 * k + 1];
-      s.torque[k] = g[3 * k + 2];
+      s.x[k] = got.st[k];
+      s.y[k] = got.st[N + k];
+      s.vx[k] = got.st[2 * N + k];
+      s.vy[k] = got.st[3 * N + k];
+      s.omega[k] = got.st[4 * N + k];
+      s.angle[k] = got.st[5 * N + k];
+      s.fx[k] = got.g[3 * k];
+      s.fy[k] = got.g[3 * k + 1];
+      s.torque[k] = got.g[3 * k + 2];
     }
     host_current = true;
+  }
+  void download() {
+    if (host_current) return;
+    Got got;
+    queue_download(got);
+    finish();
+    take_download(got);
   }
 
   // the contact forces of H into F and WF; dt: the time the springs advance by
@@ -255,6 +272,54 @@ struct DeviceGrains::Impl : Queue {
     args(verlet, i_start, j_start, j_pairs, w_start, F, WF, kind, mass, M, ext, S, G, H, X0, moved, params, dt, k2, dr,
          ue, nn);
     launch_1d(verlet, std::size_t(n), "clEnqueueNDRangeKernel(dem_verlet)");
+  }
+
+  // the steps a call takes ahead of the flag at most (speculate)
+  static constexpr long kAhead = 32;
+  cl_mem keep[7] = {};  // the copy speculate() starts from: S, G, H, xi, roll, wxi, wroll
+  std::size_t keep_bytes[7] = {};
+  std::array<cl_mem*, 7> kept_of() { return {&S, &G, &H, &xi, &roll, &wxi, &wroll}; }
+  std::size_t bytes_of(int k) const {
+    const std::size_t N = std::size_t(n), np = s.contacts.pi.size(), nw = s.contacts.wi.size();
+    const std::size_t count[7] = {6 * N, 3 * N, 8 * N, np, np, nw, nw};
+    return count[k] * sizeof(double);
+  }
+  // copy (to_keep) or restore what the steps change
+  void keep_state(bool to_keep) {
+    const auto live = kept_of();
+    for (int k = 0; k < 7; ++k) {
+      const std::size_t b = bytes_of(k);
+      if (to_keep && b > keep_bytes[k]) {
+        release(keep[k]);
+        keep_bytes[k] = std::max(b, 2 * keep_bytes[k]);
+        keep[k] = buffer(keep_bytes[k]);
+      }
+      if (to_keep) copy(*live[std::size_t(k)], keep[k], b);
+      else copy(keep[k], *live[std::size_t(k)], b);
+    }
+  }
+  // nsteps steps without a rebuild, then one read of the flag: true when none was needed (the
+  // steps stand), false when one was (the state is put back as it was)
+  bool speculate(long nsteps, double dt, bool use_ext) {
+    keep_state(true);
+    for (long k = 0; k <= nsteps; ++k) {
+      pass(dt, k > 0, k < nsteps, use_ext && k > 0);
+      if (k < nsteps) contacts(dt);
+    }
+    // the flag and the state in one wait: what the caller reads next comes with it
+    cl_int flag = 0;
+    Got got;
+    read_later(moved, &flag, sizeof flag);
+    queue_download(got);
+    finish();
+    if (!flag) {
+      take_download(got);
+      return true;
+    }
+    const cl_int zero = 0;
+    stage(moved, &zero, sizeof zero);
+    keep_state(false);
+    return false;
   }
 
   // dem::step's step_plain on one thread: the forces of the state as it is when they are
@@ -289,7 +354,13 @@ struct DeviceGrains::Impl : Queue {
     }
     bool finite = true;
     long done = 0;
-    for (long k = 0; k <= nsteps; ++k) {
+    // A few steps (a fluid step's substeps) go ahead without looking at the flag, from a copy
+    // of what they change; the flag is read once at the end. Raised (a grain left half the
+    // skin: the list had to be rebuilt on the way), the copy is put back and the steps go
+    // again one by one: the same arithmetic either way, one wait instead of one a step.
+    const bool ahead = nsteps <= kAhead && speculate(nsteps, dt, use_ext);  // (s current when it went)
+    if (ahead) done = nsteps;
+    for (long k = 0; k <= nsteps && !ahead; ++k) {
       pass(dt, k > 0, k < nsteps, use_ext && k > 0);
       if (k == nsteps) break;
       cl_int flag = 0;

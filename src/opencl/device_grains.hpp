@@ -2,8 +2,10 @@
 // walls, tangential history, rolling resistance) and its velocity Verlet run as kernels, the
 // grains' state kept on the device. The neighbour list is built on the host, by
 // dem::rebuild_contacts, when a grain has moved half the skin (its positions and contact
-// history read back, the new list sent): every few hundred steps. A step is dem::step's with
-// model.threads = 1, to the bit (tests/opencl/test_opencl_grains.cpp).
+// history read back, the new list sent): every few hundred steps. A call of a few steps (a
+// fluid step's substeps) goes ahead of the rebuild flag and, when a rebuild was due on the
+// way, again step by step from a copy. A step is dem::step's with model.threads = 1, to the
+// bit (tests/opencl/test_opencl_grains.cpp).
 #pragma once
 #include <memory>
 #include <string>
@@ -36,8 +38,9 @@ class DeviceGrains {
   // the state now, read back from the device when it has stepped since the last call
   // (positions, velocities, forces, the contact history): what dem::step would go on from
   const dem::State& state();
-  // the calls so far that waited for the device: a step reads one flag (did a grain move
-  // half the skin), and a rebuild of the list reads the positions and the history
+  // the calls so far that waited for the device: a call of up to 32 steps reads the flag (did
+  // a grain move half the skin on the way) with the state once; a longer one reads it every
+  // step; a rebuild of the list reads the positions and the history
   long host_syncs() const;
 
  private:

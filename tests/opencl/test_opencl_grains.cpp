@@ -96,6 +96,27 @@ TEST(OpenClGrains, AStepIsTheHostsOnOneThreadToTheBit) {
   }
 }
 
+// A coupled run steps the grains a fluid step's substeps at a time: the device takes them
+// ahead of its rebuild flag, reads it once, and goes again step by step when a rebuild was due
+TEST(OpenClGrains, ASubstepsCallWaitsOnceAndIsTheHostsToTheBit) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  opencl::DeviceContext ctx("0");
+  Grains host = dropped(200, 0.3, 7.5, 4e-3, 4);
+  const Grains start = host;
+  opencl::DeviceGrains dev(ctx, start.model, start.state);
+  const long calls = 600, substeps = 7;
+  for (long k = 0; k < calls; ++k) {
+    dem::step(host.model, host.state, substeps);
+    dev.step(substeps);
+  }
+  const long syncs = dev.host_syncs();
+  const dem::State& d = dev.state();
+  expect_same(host.state, d, "600 calls of 7 steps");
+  EXPECT_GT(d.contacts.rebuilds, 10) << "some calls had to go again";
+  // one wait a call; a call that needed a rebuild waits once more a step and for the rebuild
+  EXPECT_LE(syncs, calls + (substeps + 4) * d.contacts.rebuilds + 8);
+}
+
 TEST(OpenClGrains, InPiecesAndBackOnTheHostItGoesOnAsOneRun) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
