@@ -137,10 +137,12 @@ json speed(lbm::Fluid& f, long steps, const char* precision) {
           {"bandwidth_gbs", runs[1] * 1e6 * bytes / 1e9}};
 }
 
-// a collapse config with its fluid on the device, in float, on every host thread
-Config device_config(const std::string& path, const std::string& device) {
+// a collapse config with its fluid on the device, in float, on every host thread; its grains
+// on the device too, or on the host's threads
+Config device_config(const std::string& path, const std::string& device, bool grains_on_device = true) {
   Config c = load_config(path, {"fluid.enabled=true"});
   c.fluid.backend = Backend::opencl;
+  c.grains.backend = grains_on_device ? GrainsBackend::opencl : GrainsBackend::cpu;
   c.fluid.device = device;
   c.fluid.precision = Precision::f32;
   c.run.threads = omp_get_max_threads();
@@ -149,8 +151,8 @@ Config device_config(const std::string& path, const std::string& device) {
 
 // The collapse of `path` from its deposit (cached in cache/ where carried, else made here),
 // gate open, for `tau_c` tau_c or `steps` coupled steps: the coupled rate
-json coupled(const std::string& path, const std::string& device, double tau_c, long steps) {
-  const Config c = device_config(path, device);
+json coupled(const std::string& path, const std::string& device, double tau_c, long steps, bool grains_on_device = true) {
+  const Config c = device_config(path, device, grains_on_device);
   const scenario::CollapseSpec spec = scenario::compile(c);  // (checks it)
   const auto t0 = std::chrono::steady_clock::now();
   const setup::Deposit d = setup::deposit_column(c);
@@ -161,14 +163,19 @@ json coupled(const std::string& path, const std::string& device, double tau_c, l
   if (tau_c > 0) steps = std::max(1L, long(std::ceil(tau_c * plan.tau_c_si / sys.domain.units.dt)));
   const double cells = double(sys.domain.nx) * sys.domain.ny;
   sys.coupled->step(4);  // warm up
+  const long f0 = sys.fluid->host_syncs(), g0 = sys.stepper->host_syncs();
   const auto t1 = std::chrono::steady_clock::now();
   sys.coupled->step(steps);
   const double wall = seconds_since(t1);
+  const double fluid_syncs = double(sys.fluid->host_syncs() - f0) / double(steps),
+               grain_syncs = double(sys.stepper->host_syncs() - g0) / double(steps);
   return {{"config", path}, {"lattice", std::to_string(sys.domain.nx) + "x" + std::to_string(sys.domain.ny)},
           {"grains", sys.grains.x.size()}, {"substeps", sys.coupled->substeps()}, {"steps", steps},
           {"tau_c", double(steps) * sys.domain.units.dt / plan.tau_c_si}, {"seconds", wall},
           {"mlups", cells * double(steps) / wall / 1e6}, {"deposit_seconds", deposit_s},
-          {"host_threads", c.run.threads}, {"finite", sys.fluid->finite()}};
+          {"host_threads", c.run.threads}, {"finite", sys.fluid->finite()},
+          {"grains_on", grains_on_device ? "device" : "host"}, {"host_syncs_per_step", fluid_syncs},
+          {"grain_host_syncs_per_step", grain_syncs}};
 }
 
 // the study's submerged cases (configs/paper/submerged_*.toml) at the coupled rate `mlups`:
@@ -330,6 +337,10 @@ int main(int argc, char** argv) {
         out["coupled_largest"] = coupled(a.largest, which, 0, a.largest_steps);
         if (!a.study_dir.empty()) out["study"] = study(a.study_dir, out["coupled_largest"]["mlups"].get<double>());
       });
+    // the same with the grains on the host's threads: what the device's grains gain
+    if (!a.largest.empty())
+      part("coupled_largest_host_grains", 120,
+           [&] { out["coupled_largest_host_grains"] = coupled(a.largest, which, 0, a.largest_steps, false); });
   } catch (const Error& e) {
     out["error"] = e.what();
     rc = 2;
