@@ -7,8 +7,11 @@
 //    the CPU on a narrow one (the wave does not vary along x, so every row must match);
 //  - speed: the fluid alone (--size, and the largest paper lattice with --paper-lattice),
 //    the CPU solver beside it;
-//  - coupled: a collapse config on the device for --case-tau-c tau_c (--case), a few steps of
-//    another (--largest), and from that rate the study's submerged cases estimated (--study).
+//  - coupled: a collapse config on the device for --case-tau-c tau_c (--case): its coupled
+//    steps alone, then the real run of it (series, rest test, metrics, snapshots of the fluid's
+//    fields, the last good state, checkpoints); a few steps of another (--largest), with its
+//    grains on the device and on the host; from that rate the study's submerged cases
+//    estimated (--study).
 // usage: gpu_check [--device D] [--size NX NY] [--steps N] [--paper-lattice NX NY] [--big NX NY]
 //                  [--case CONFIG] [--case-tau-c T] [--largest CONFIG] [--largest-steps N]
 //                  [--deposits-only: make the deposits of --case and --largest in the cache, nothing else]
@@ -35,6 +38,7 @@
 #include "opencl/fluid_backend.hpp"
 #include "opencl/device.hpp"
 #include "opencl/runtime.hpp"
+#include "scenario/collapse.hpp"
 #include "scenario/plan.hpp"
 #include "scenario/submerged.hpp"
 #include "setup/column.hpp"
@@ -176,6 +180,41 @@ json coupled(const std::string& path, const std::string& device, double tau_c, l
           {"host_threads", c.run.threads}, {"finite", sys.fluid->finite()},
           {"grains_on", grains_on_device ? "device" : "host"}, {"host_syncs_per_step", fluid_syncs},
           {"grain_host_syncs_per_step", grain_syncs}};
+}
+
+// The real run of `path` on the device for `tau_c` tau_c after the gate: what `runout run`
+// does each step and each series row (the runout and the rest test, the study's metrics, a
+// snapshot with the fluid's fields every output.frame_every, the last good state every
+// run.keep_good_every, a checkpoint every 0.25 tau_c), its snapshots and checkpoints made and
+// dropped (their PNG and HDF5 files are written by other threads in a run); its coupled rate
+// beside coupled()'s of the same case says what the outputs cost on the device
+json real_run(const std::string& path, const std::string& device, double tau_c) {
+  Config c = device_config(path, device);
+  c.run.t_end = tau_c;
+  const scenario::CollapseSpec spec = scenario::compile(c);  // (checks it)
+  setup::deposit_column(c);                                   // (in the cache: the run loads it)
+  long frames = 0, checkpoints = 0;
+  double next_checkpoint = 0.25;
+  std::chrono::steady_clock::time_point gate;  // the first snapshot: the gate goes (after setup and settling)
+  scenario::RunHooks hooks;
+  hooks.frames = [&](snapshot::SnapshotPtr) {
+    if (frames++ == 0) gate = std::chrono::steady_clock::now();
+    return true;
+  };
+  hooks.checkpoint_due = [&](double t) {
+    if (t < next_checkpoint) return false;
+    next_checkpoint += 0.25;
+    return true;
+  };
+  hooks.checkpoint = [&](const Archive&, const scenario::Table&) { ++checkpoints; };
+  const auto t0 = std::chrono::steady_clock::now();
+  const scenario::CollapseResult r = scenario::run_collapse(c, nullptr, hooks);
+  const double wall = seconds_since(t0), run = frames > 0 ? seconds_since(gate) : wall;
+  const double cells = double(spec.fluid->nx) * spec.fluid->ny;
+  return {{"config", path}, {"lattice", std::to_string(spec.fluid->nx) + "x" + std::to_string(spec.fluid->ny)},
+          {"tau_c", tau_c}, {"steps", r.fluid_steps}, {"seconds", wall}, {"collapse_seconds", run},
+          {"mlups", cells * double(r.fluid_steps) / run / 1e6}, {"snapshots", frames}, {"checkpoints", checkpoints},
+          {"frame_every_tau_c", c.output.frame_every}, {"grains_on", "device"}};
 }
 
 // the study's submerged cases (configs/paper/submerged_*.toml) at the coupled rate `mlups`:
@@ -332,6 +371,13 @@ int main(int argc, char** argv) {
       out["cpu_float"] = speed(*cpu, std::max(1L, a.steps / 10), "float");
     });
     if (!a.case_config.empty()) part("coupled_case", 180, [&] { out["coupled_case"] = coupled(a.case_config, which, a.case_tau_c, 0); });
+    if (!a.case_config.empty())
+      part("real_run", 200, [&] {
+        out["real_run"] = real_run(a.case_config, which, a.case_tau_c);
+        if (out.contains("coupled_case"))
+          out["real_run"]["ratio_to_coupled_case"] =
+              out["real_run"]["mlups"].get<double>() / out["coupled_case"]["mlups"].get<double>();
+      });
     if (!a.largest.empty())
       part("coupled_largest", 120, [&] {
         out["coupled_largest"] = coupled(a.largest, which, 0, a.largest_steps);
