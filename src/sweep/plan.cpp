@@ -266,11 +266,11 @@ Sweep load_sweep(const std::string& path) {
     for (const auto& e : *arr) {
       if (!e.is_integer())
         throw config_error(at(path, *fs_node) + "sweep key 'further_seeds': " + toml_text(e) + " is not a whole number");
-      const VaryValue v{toml_text(e), label_text(e)};
-      if (std::any_of(seed_key->values.begin(), seed_key->values.end(), [&](const VaryValue& o) { return o.toml == v.toml; }))
-        throw config_error(at(path, *fs_node) + "sweep key 'further_seeds': " + v.toml + " is already in [vary] setup.seed");
-      seed_key->values.push_back(v);
-      sw.further_seeds.push_back(v.toml);
+      const VaryValue seed{toml_text(e), label_text(e)};
+      if (std::any_of(seed_key->values.begin(), seed_key->values.end(), [&](const VaryValue& o) { return o.toml == seed.toml; }))
+        throw config_error(at(path, *fs_node) + "sweep key 'further_seeds': " + seed.toml + " is already in [vary] setup.seed");
+      seed_key->values.push_back(seed);
+      sw.further_seeds.push_back(seed.toml);
     }
   }
 
