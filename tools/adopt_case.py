@@ -26,6 +26,9 @@ import tomllib
 # sections read only by `runout validate`, never by a collapse: a build that added one
 # (or a key in one) runs the same collapse
 VALIDATION_ONLY = {"cavity", "poiseuille", "taylor_green", "cylinder", "permeability", "repose"}
+# keys a later build added, with the value that runs what the builds before it ran: a config
+# without one reads as having that value
+ADDED_KEYS = {"grains.backend": "fluid"}
 
 
 def fail(msg):
@@ -118,6 +121,8 @@ def main():
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
     row = flatten(load_toml(os.path.join(run_dir, "config.toml")))
+    for k, v in ADDED_KEYS.items():
+        row.setdefault(k, v)
 
     # the case's config: a finished case's, with this case's varied values
     template = None
@@ -131,6 +136,8 @@ def main():
     if template is None:
         fail(f"no case of '{sweep_path}' run by the sweep is in '{results}' to take its config from")
     want = flatten(load_toml(template))
+    for k, v in ADDED_KEYS.items():
+        want.setdefault(k, v)
     want.update(values)
 
     for key in sorted(set(want) | set(row)):

@@ -51,6 +51,8 @@ bad = [
     (row("moving", at_rest=False), "did not come to rest"),
     (row("longer", t_end=30.0), "run.t_end = 30.0"),
     (row("seed3", seed=3), "config key 'setup.seed' = 3"),
+    (row("grains_cpu", edit=lambda t: t.replace("[grains]\n", '[grains]\nbackend = "cpu"\n')),
+     "config key 'grains.backend' = 'cpu'"),
 ]
 for d, says in bad:
     rc, msg = adopt(d, case)
@@ -65,10 +67,18 @@ assert "at rest at 5.80 tau_c" in rec["note"], rec
 rc, msg = adopt(os.path.join(out, "same"), case)
 assert rc != 0 and "already in" in msg, msg
 
+# a run of a build that added keys (grains.backend, a [repose] section) is the case of a build
+# without them when they hold what that build ran
+newer = row("newer", seed=3, edit=lambda t: t.replace("[grains]\n", '[grains]\nbackend = "fluid"\n') +
+            "\n[repose]\ngrains = 700\n")
+rc, msg = adopt(newer, "area-0.01_slope_deg-0_enabled-false_seed-3")
+assert rc == 0, msg
+
 # the sweep counts it as finished
 p = subprocess.run([runout, "sweep", sweep, "--check", "--results", results, "--out", os.path.join(out, "sweep")],
                    capture_output=True, text=True)
 assert p.returncode == 0, p.stdout + p.stderr
 line = [l for l in p.stdout.splitlines() if l.strip().startswith("1 " + case)]
 assert line and "(finished" in line[0], p.stdout[:2000]
-print("adopt_case: the same run adopted, four different ones refused; the sweep skips it")
+print("adopt_case: the same run adopted (also one from a build with more keys), five different ones refused; "
+      "the sweep skips it")
