@@ -6,6 +6,7 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "opencl/device.hpp"
+#include "scenario/solver_params.hpp"
 
 namespace runout::scenario {
 
@@ -23,12 +24,12 @@ CollapseSpec compile(const Config& c) {
                          "allowed: \"ibb\", or fluid.backend = \"cpu\"");
     opencl::find_device(c.fluid.device);  // before anything is written
   }
-  if (c.grains.backend == GrainsBackend::opencl) {
+  if (grains_on_device(c)) {
     const opencl::Device d = opencl::find_device(c.fluid.device);  // before anything is written
     if (!d.doubles)
-      throw config_error("config key grains.backend = \"opencl\": device " + d.name + " (fluid.device = \"" + c.fluid.device +
-                         "\") has no doubles, which the grains need; allowed: a device with cl_khr_fp64 (runout devices), "
-                         "or grains.backend = \"cpu\"");
+      throw config_error("config key grains.backend = \"" + std::string(name(c.grains.backend)) + "\" puts the grains on device " +
+                         d.name + " (fluid.device = \"" + c.fluid.device + "\"), which has no doubles; allowed: a device with "
+                         "cl_khr_fp64 (runout devices), or grains.backend = \"cpu\"");
   }
   if (c.fluid.enabled) s.fluid = fluid_domain(c, L, H);
   if (c.fluid.enabled && c.output.pore_pressure_window == 0 &&

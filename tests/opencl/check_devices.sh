@@ -2,7 +2,7 @@
 # runout devices: the OpenCL loader is opened at run time, never linked; PoCL (installed by
 # scripts/deps) lists a CPU device with doubles; a missing loader and a machine with no
 # platform are states, not errors (exit 0, saying why); bench lbm and bench coupled run on
-# the device.
+# the device; grains on a device that is not there are refused before a run writes anything.
 # usage: check_devices.sh RUNOUT PYTHON OUT_DIR
 set -euo pipefail
 runout=$1 python=$2 out=$3
@@ -75,3 +75,20 @@ set -e
 [ $rc -eq 2 ] || fail "bench dem --backend opencl: exit $rc, expected 2"
 grep -q -- '--backend' "$out/dem.err" || fail "bench dem --backend opencl: $(cat "$out/dem.err")"
 echo "devices: bench coupled on the device; bench dem refused"
+
+# grains on a device that is not there: exit 2 before anything is written, dry (the grains
+# with fluid.backend) or submerged (grains.backend)
+config="$(dirname "$0")/../../configs/tiny.toml"
+for sets in "fluid.enabled=false fluid.backend=opencl" "grains.backend=opencl"; do
+  args=()
+  for s in $sets; do args+=(--set "$s"); done
+  rm -rf "$out/grains_nodev"
+  set +e
+  "$runout" -q run "$config" --out "$out/grains_nodev" "${args[@]}" --set fluid.device=no-such-device 2> "$out/grains_nodev.err"
+  rc=$?
+  set -e
+  [ $rc -eq 2 ] || fail "grains on an unknown device ($sets): exit $rc, expected 2"
+  grep -q "no-such-device" "$out/grains_nodev.err" || fail "grains on an unknown device: $(cat "$out/grains_nodev.err")"
+  [ ! -e "$out/grains_nodev" ] || fail "grains on an unknown device ($sets): the run directory was written"
+done
+echo "devices: grains on an unknown device refused before anything is written"
