@@ -18,7 +18,6 @@ constexpr double kBandSpeed = 20.0;  // dem::detail::kBandSpeed: the dashpot ons
 }  // namespace
 
 struct DeviceGrains::Impl : Queue {
-  const DeviceContext* ctx = nullptr;
   dem::Model model;
   dem::State s;            // the host's copy: what the device does not keep, and what state() reads back
   bool host_current = true;  // s holds the device's positions, velocities, forces and history
@@ -393,7 +392,6 @@ struct DeviceGrains::Impl : Queue {
 DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, const dem::State& state)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.ctx = &ctx;
   m.c = &ctx.impl();
   if (!ctx.device().doubles)
     throw config_error("OpenCL device " + ctx.device().name + " has no doubles, which the grains need; allowed: a device with "
