@@ -3,7 +3,7 @@
 // double (no contraction), each grain summing its contacts in the order the host's single
 // thread adds them: the pairs where it is the second grain in pair order, then the sum of its
 // own pairs (from +0, in order), then its walls. So a step is dem::step's on one thread to
-// the bit. The neighbour list is built on the host (it changes every few hundred steps).
+// the bit. The neighbour list is built here too (nb_*, at the end), the same as the host's.
 //
 // H: the grains as the contacts read them, 8 doubles a grain: x, y, the velocity predicted at
 // the step's end (vx, vy, omega), r, 2 spare. ROLL: rolling resistance (mu_r > 0).
@@ -21,6 +21,8 @@
 #define D_GX 7     // gravity on a grain of unit mass (buoyant when submerged), m/s^2
 #define D_GY 8
 #define D_LIM 9    // (half the skin)^2: a grain further than this from the list's build: rebuild
+#define D_ZETA 10  // the normal damping ratio (a pair's dashpot: 2 zeta sqrt(m* k_n))
+#define D_SKIN 11  // the Verlet skin, m
 
 // std::min, std::max, std::clamp as the host has them (the first argument on ties)
 inline double smin(double a, double b) { return b < a ? b : a; }
@@ -392,4 +394,214 @@ __kernel void dem_now(__global const double* S, __global double* H, const int n)
   H[8 * i + 2] = S[2 * n + i];
   H[8 * i + 3] = S[3 * n + i];
   H[8 * i + 4] = S[4 * n + i];
+}
+
+// ---- The neighbour list, built on the device (dem::detail::rebuild, neighbours.cpp) ----
+// The same list as the host's to the entry: every pair i < j with |x_j - x_i| < r_i + r_j +
+// skin, sorted by (i, j); every grain-wall candidate of an active wall within r_i + skin,
+// sorted by (grain, wall); the dashpots computed as the host does; the tangential and
+// rolling history of a pair or wall contact in both the old and the new list carried. The
+// candidates come from a uniform grid fixed at the start (cells at least the largest pair's
+// cutoff, grains outside it in its edge cells): which cell a grain falls in changes how fast
+// its neighbours are found, never which they are.
+
+// what a kernel argument `grid` holds: its origin and cell size, m
+#define G_X0 0
+#define G_Y0 1
+#define G_H 2
+
+__kernel void nb_zero(__global int* a, const int m) {
+  const int k = get_global_id(0);
+  if (k < m) a[k] = 0;
+}
+
+// the cell of a coordinate, clamped into 0 .. cells - 1 (non-finite: cell 0)
+inline int nb_axis(double v, double v0, double h, int cells) {
+  const double f = (v - v0) / h;
+  if (!(f >= 0.0)) return 0;
+  if (f >= (double)(cells - 1)) return cells - 1;
+  return (int)f;
+}
+
+// each grain's cell, and the grains of each cell counted
+__kernel void nb_bin(__global const double* S, __constant const double* grid, const int gnx, const int gny,
+                     const int n, __global int* cell, __global int* count) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const int cx = nb_axis(S[i], grid[G_X0], grid[G_H], gnx), cy = nb_axis(S[n + i], grid[G_Y0], grid[G_H], gny);
+  const int c = cy * gnx + cx;
+  cell[i] = c;
+  atomic_inc(&count[c]);
+}
+
+// out[k] = in[0] + .. + in[k - 1] for k = 0 .. m (one work group of SCAN_WG items)
+#define SCAN_WG 256
+__kernel void nb_scan(__global const int* in, const int m, __global int* out) {
+  __local int part[SCAN_WG];
+  const int t = get_local_id(0);
+  const int lo = (int)((long)m * t / SCAN_WG), hi = (int)((long)m * (t + 1) / SCAN_WG);
+  int s = 0;
+  for (int k = lo; k < hi; ++k) s += in[k];
+  part[t] = s;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (t == 0) {
+    int acc = 0;
+    for (int k = 0; k < SCAN_WG; ++k) {
+      const int v = part[k];
+      part[k] = acc;
+      acc += v;
+    }
+    out[m] = acc;
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  int acc = part[t];
+  for (int k = lo; k < hi; ++k) {
+    const int v = in[k];
+    out[k] = acc;
+    acc += v;
+  }
+}
+
+// each cell's grains (in no particular order) at sorted[start[c] ..]; fill starts at zero
+__kernel void nb_place(__global const int* cell, __global const int* start, const int n, __global int* fill,
+                       __global int* sorted) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const int c = cell[i];
+  sorted[start[c] + atomic_inc(&fill[c])] = i;
+}
+
+// the candidates j > i of grain i, each passed to `use` (a macro body), in cell order
+#define NB_CANDIDATES(use)                                                                        \
+  {                                                                                               \
+    const int c = cell[i], cx = c % gnx, cy = c / gnx;                                            \
+    const double xi_ = S[i], yi_ = S[n + i], ri_ = H[8 * i + 5];                                  \
+    for (int yy = max(0, cy - 1); yy <= min(gny - 1, cy + 1); ++yy)                               \
+      for (int xx = max(0, cx - 1); xx <= min(gnx - 1, cx + 1); ++xx) {                           \
+        const int k = yy * gnx + xx;                                                              \
+        for (int q = start[k]; q < start[k + 1]; ++q) {                                           \
+          const int j = sorted[q];                                                                \
+          if (j <= i) continue;                                                                   \
+          const double dx = S[j] - xi_, dy = S[n + j] - yi_;                                      \
+          const double cut = ri_ + H[8 * j + 5] + skin;                                           \
+          if (dx * dx + dy * dy < cut * cut) use;                                                 \
+        }                                                                                         \
+      }                                                                                           \
+  }
+
+// is wall w a candidate of grain i (active, its closest point within r + skin)
+inline int nb_wall_near(__global const double* walls, __global const uchar* active, int w, double px, double py,
+                        double r, double skin) {
+  if (!active[w]) return 0;
+  const double ax = walls[4 * w], ay = walls[4 * w + 1], bx = walls[4 * w + 2], by = walls[4 * w + 3];
+  const double ex = bx - ax, ey = by - ay;
+  const double l2 = ex * ex + ey * ey;
+  double t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0.0;
+  t = sclamp(t, 0.0, 1.0);
+  const double cx = ax + t * ex, cy = ay + t * ey;
+  const double dx = cx - px, dy = cy - py;
+  const double cut = r + skin;
+  return !(dx * dx + dy * dy >= cut * cut);
+}
+
+// how many pairs and wall candidates each grain has as the first of the pair
+__kernel void nb_count(__global const double* S, __global const double* H, __global const int* cell,
+                       __global const int* start, __global const int* sorted, const int gnx, const int gny,
+                       __global const double* walls, __global const uchar* active, const int nwalls,
+                       __constant const double* D, const int n, __global int* np_of, __global int* nw_of) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const double skin = D[D_SKIN];
+  int count = 0;
+  NB_CANDIDATES(++count)
+  np_of[i] = count;
+  int w_count = 0;
+  for (int w = 0; w < nwalls; ++w) w_count += nb_wall_near(walls, active, w, S[i], S[n + i], H[8 * i + 5], skin);
+  nw_of[i] = w_count;
+}
+
+// grain i's pairs at i_start[i] .. sorted by j, their dashpots, the history of those the old
+// list had (o_*); its wall candidates at w_start[i] .., likewise
+__kernel void nb_fill(__global const double* S, __global const double* H, __global const int* cell,
+                      __global const int* start, __global const int* sorted, const int gnx, const int gny,
+                      __global const double* walls, __global const uchar* active, const int nwalls,
+                      __constant const double* D, __global const double* mass, const int n,
+                      __global const int* i_start, __global const int* w_start, __global const int* o_i_start,
+                      __global const int* o_pj, __global const double* o_xi, __global const double* o_roll,
+                      __global const int* o_w_start, __global const int* o_ww, __global const double* o_wxi,
+                      __global const double* o_wroll, __global int* pi, __global int* pj, __global double* cn,
+                      __global double* xi, __global double* roll, __global int* wi, __global int* ww,
+                      __global double* wcn, __global double* wxi, __global double* wroll) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const double skin = D[D_SKIN], zeta = D[D_ZETA], kn = D[D_KN];
+  const int lo = i_start[i], hi = i_start[i + 1];
+  int at = lo;
+  NB_CANDIDATES(pj[at++] = j)
+  for (int p = lo + 1; p < hi; ++p) {  // insertion sort by j
+    const int v = pj[p];
+    int q = p;
+    for (; q > lo && pj[q - 1] > v; --q) pj[q] = pj[q - 1];
+    pj[q] = v;
+  }
+  const double mi = mass[i];
+  int o = o_i_start[i];
+  const int o_hi = o_i_start[i + 1];
+  for (int p = lo; p < hi; ++p) {
+    const int j = pj[p];
+    const double mj = mass[j];
+    pi[p] = i;
+    cn[p] = 2.0 * zeta * sqrt(mi * mj / (mi + mj) * kn);
+    while (o < o_hi && o_pj[o] < j) ++o;
+    const int kept = o < o_hi && o_pj[o] == j;
+    xi[p] = kept ? o_xi[o] : 0.0;
+    roll[p] = kept ? o_roll[o] : 0.0;
+  }
+  int q = w_start[i];
+  int ow = o_w_start[i];
+  const int ow_hi = o_w_start[i + 1];
+  for (int w = 0; w < nwalls; ++w) {
+    if (!nb_wall_near(walls, active, w, S[i], S[n + i], H[8 * i + 5], skin)) continue;
+    wi[q] = i;
+    ww[q] = w;
+    wcn[q] = 2.0 * zeta * sqrt(mi * kn);
+    while (ow < ow_hi && o_ww[ow] < w) ++ow;
+    const int kept = ow < ow_hi && o_ww[ow] == w;
+    wxi[q] = kept ? o_wxi[ow] : 0.0;
+    wroll[q] = kept ? o_wroll[ow] : 0.0;
+    ++q;
+  }
+}
+
+// the pairs of each grain as the second one: counted, then placed, then put in pair order
+__kernel void nb_count_j(__global const int* pj, const int np, __global int* count) {
+  const int p = get_global_id(0);
+  if (p < np) atomic_inc(&count[pj[p]]);
+}
+__kernel void nb_place_j(__global const int* pj, __global const int* j_start, const int np, __global int* fill,
+                         __global int* j_pairs) {
+  const int p = get_global_id(0);
+  if (p < np) j_pairs[j_start[pj[p]] + atomic_inc(&fill[pj[p]])] = p;
+}
+__kernel void nb_sort_j(__global const int* j_start, const int n, __global int* j_pairs) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const int lo = j_start[i], hi = j_start[i + 1];
+  for (int p = lo + 1; p < hi; ++p) {
+    const int v = j_pairs[p];
+    int q = p;
+    for (; q > lo && j_pairs[q - 1] > v; --q) j_pairs[q] = j_pairs[q - 1];
+    j_pairs[q] = v;
+  }
+}
+
+// flag[0] = 1 when a grain sits further than half the skin from where the list was built
+// (dem::detail::needs_rebuild); flag[1] = 1 when a grain's position is not finite
+__kernel void nb_check(__global const double* S, __global const double* X0, __constant const double* D, const int n,
+                       __global int* flag) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const double dx = S[i] - X0[i], dy = S[n + i] - X0[n + i];
+  if (dx * dx + dy * dy > D[D_LIM]) flag[0] = 1;
+  if (!isfinite(S[i]) || !isfinite(S[n + i])) flag[1] = 1;
 }

@@ -12,7 +12,8 @@
 namespace runout::opencl {
 namespace {
 
-constexpr int kParams = 10;       // kernels/dem.cl: D_KN .. D_LIM
+constexpr int kParams = 12;       // kernels/dem.cl: D_KN .. D_SKIN
+constexpr std::size_t kScanGroup = 256;  // kernels/dem.cl: SCAN_WG
 constexpr double kBandSpeed = 20.0;  // dem::detail::kBandSpeed: the dashpot onset's band, m/s
 
 }  // namespace
@@ -21,26 +22,49 @@ struct DeviceGrains::Impl : Queue {
   dem::Model model;
   dem::State s;            // the host's copy: what the device does not keep, and what state() reads back
   bool host_current = true;  // s holds the device's positions, velocities, forces and history
+  bool list_on_host = true;  // s.contacts holds the device's list (not built there since)
   std::unique_ptr<Program> program;
   cl_kernel pairs = nullptr, walls_k = nullptr, forces = nullptr, verlet = nullptr, now = nullptr;
+  // the list's build (kernels/dem.cl's nb_*)
+  cl_kernel nb_zero = nullptr, nb_bin = nullptr, nb_scan = nullptr, nb_place = nullptr, nb_count = nullptr,
+            nb_fill = nullptr, nb_count_j = nullptr, nb_place_j = nullptr, nb_sort_j = nullptr, nb_check = nullptr;
   int n = 0, nwalls = 0;
   // per grain
   cl_mem S = nullptr, G = nullptr, H = nullptr, M = nullptr, mass = nullptr, ext = nullptr, X0 = nullptr;
   cl_mem moved = nullptr, walls = nullptr, active = nullptr, params = nullptr;
-  // the list: pairs, walls, and each grain's share of them
-  cl_mem pi = nullptr, pj = nullptr, cn = nullptr, xi = nullptr, roll = nullptr, F = nullptr;
-  cl_mem wi = nullptr, ww = nullptr, wcn = nullptr, wxi = nullptr, wroll = nullptr, WF = nullptr, kind = nullptr;
-  cl_mem i_start = nullptr, j_start = nullptr, j_pairs = nullptr, w_start = nullptr;
-  std::size_t pair_cap = 0, wall_cap = 0;  // what the list's buffers hold
+  // A neighbour list: pairs, walls, and each grain's share of them. Two: the one the steps
+  // use, and the one a build fills from it (the history carried), then swapped.
+  struct List {
+    cl_mem pi = nullptr, pj = nullptr, cn = nullptr, xi = nullptr, roll = nullptr, j_pairs = nullptr;
+    cl_mem wi = nullptr, ww = nullptr, wcn = nullptr, wxi = nullptr, wroll = nullptr;
+    cl_mem i_start = nullptr, j_start = nullptr, w_start = nullptr;  // n + 1 each
+    std::size_t pair_cap = 0, wall_cap = 0;  // what the buffers hold
+    std::size_t np = 0, nw = 0;              // what they have
+    std::array<cl_mem*, 14> all() {
+      return {&pi, &pj, &cn, &xi, &roll, &j_pairs, &wi, &ww, &wcn, &wxi, &wroll, &i_start, &j_start, &w_start};
+    }
+  };
+  List L, spare;
+  cl_mem F = nullptr, WF = nullptr, kind = nullptr;  // the contacts' forces (pairs, walls)
+  std::size_t f_cap = 0, wf_cap = 0;
+  // the grid the device builds the list on: origin and cell (grid), cells per side; per grain
+  // its cell and the grains by cell
+  cl_mem grid = nullptr, cell = nullptr, c_count = nullptr, c_start = nullptr, sorted = nullptr;
+  cl_mem np_of = nullptr, nw_of = nullptr, j_count = nullptr, flags = nullptr;
+  int gnx = 1, gny = 1;
 
   ~Impl() {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);
-    for (cl_kernel k : {pairs, walls_k, forces, verlet, now})
+    for (cl_kernel k : {pairs, walls_k, forces, verlet, now, nb_zero, nb_bin, nb_scan, nb_place, nb_count, nb_fill,
+                        nb_count_j, nb_place_j, nb_sort_j, nb_check})
       if (k) c->api->ReleaseKernel(k);
-    for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, pi, pj, cn, xi, roll, F, wi, ww, wcn, wxi,
-                     wroll, WF, kind, i_start, j_start, j_pairs, w_start})
+    for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, F, WF, kind, grid, cell, c_count, c_start,
+                     sorted, np_of, nw_of, j_count, flags})
       if (b) c->api->ReleaseMemObject(b);
+    for (List* l : {&L, &spare})
+      for (cl_mem* b : l->all())
+        if (*b) c->api->ReleaseMemObject(*b);
     for (cl_mem b : keep)
       if (b) c->api->ReleaseMemObject(b);
   }
@@ -68,8 +92,91 @@ struct DeviceGrains::Impl : Queue {
                                0.5 * kBandSpeed * model.dt_si,
                                model.gx_si * buoy,
                                model.gy_si * buoy,
-                               0.25 * model.skin_si * model.skin_si};
+                               0.25 * model.skin_si * model.skin_si,
+                               model.zeta,
+                               model.skin_si};
     write(params, D, sizeof D);
+  }
+
+  // The grid of the list's build, over the grains of s and the walls: cells of the largest
+  // pair's cutoff, grown as the host grows them when a few far grains would make it huge.
+  // A grain that leaves it later counts in its edge cells.
+  void make_grid() {
+    double rmax = 0, xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+    auto take = [&](double x, double y) {
+      if (!std::isfinite(x) || !std::isfinite(y)) return;
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    };
+    for (int i = 0; i < n; ++i) {
+      rmax = std::max(rmax, s.radius[std::size_t(i)]);
+      take(s.x[std::size_t(i)], s.y[std::size_t(i)]);
+    }
+    for (const dem::Wall& w : model.walls) {
+      take(w.ax_si, w.ay_si);
+      take(w.bx_si, w.by_si);
+    }
+    if (xmin > xmax) xmin = xmax = ymin = ymax = 0;
+    double h = 2 * rmax + model.skin_si;
+    long nx = 1, ny = 1;
+    for (;;) {
+      nx = long((xmax - xmin) / h) + 1;
+      ny = long((ymax - ymin) / h) + 1;
+      if (nx * ny <= 4L * n + 1024) break;
+      h *= 1.5;
+    }
+    gnx = int(nx);
+    gny = int(ny);
+    const double g[3] = {xmin, ymin, h};
+    if (!grid) grid = buffer(sizeof g);
+    write(grid, g, sizeof g);
+    const std::size_t cells = std::size_t(gnx) * std::size_t(gny);
+    release(c_count);
+    release(c_start);
+    c_count = buffer((cells + 1) * sizeof(cl_int));
+    c_start = buffer((cells + 1) * sizeof(cl_int));
+  }
+
+  // room in `l` for np pairs and nw wall candidates (what it holds is lost when it grows)
+  void ensure(List& l, std::size_t np, std::size_t nw) {
+    if (np > l.pair_cap || !l.pi) {
+      l.pair_cap = std::max<std::size_t>(np, 2 * l.pair_cap);
+      for (cl_mem* b : {&l.pi, &l.pj, &l.j_pairs}) {
+        release(*b);
+        *b = buffer(l.pair_cap * sizeof(cl_int));
+      }
+      for (cl_mem* b : {&l.cn, &l.xi, &l.roll}) {
+        release(*b);
+        *b = buffer(l.pair_cap * sizeof(double));
+      }
+    }
+    if (nw > l.wall_cap || !l.wi) {
+      l.wall_cap = std::max<std::size_t>(nw, 2 * l.wall_cap);
+      for (cl_mem* b : {&l.wi, &l.ww}) {
+        release(*b);
+        *b = buffer(l.wall_cap * sizeof(cl_int));
+      }
+      for (cl_mem* b : {&l.wcn, &l.wxi, &l.wroll}) {
+        release(*b);
+        *b = buffer(l.wall_cap * sizeof(double));
+      }
+    }
+    if (np > f_cap || !F) {
+      f_cap = std::max<std::size_t>(np, 2 * f_cap);
+      release(F);
+      F = buffer(4 * f_cap * sizeof(double));
+    }
+    if (nw > wf_cap || !WF) {
+      wf_cap = std::max<std::size_t>(nw, 2 * wf_cap);
+      release(WF);
+      release(kind);
+      WF = buffer(3 * wf_cap * sizeof(double));
+      kind = buffer(wf_cap);
+    }
+    l.np = np;
+    l.nw = nw;
   }
 
   // the grains' state from s onto the device (all of it: dynamic, constant, the list)
@@ -107,7 +214,9 @@ struct DeviceGrains::Impl : Queue {
     }
     write(walls, w.data(), w.size() * sizeof(double));
     upload_active();
-    if (s.contacts.valid) upload_list();
+    make_grid();
+    // (a list not valid still carries its history into the next build, as on the host)
+    upload_list();
   }
   void upload_external() {
     std::vector<double> e(3 * std::size_t(n), 0.0);
@@ -130,34 +239,7 @@ struct DeviceGrains::Impl : Queue {
   void upload_list() {
     const dem::ContactTable& t = s.contacts;
     const std::size_t np = t.pi.size(), nw = t.wi.size();
-    if (np > pair_cap || !pi) {
-      pair_cap = std::max<std::size_t>(np, 2 * pair_cap);
-      for (cl_mem* b : {&pi, &pj, &j_pairs}) {
-        release(*b);
-        *b = buffer(pair_cap * sizeof(cl_int));
-      }
-      for (cl_mem* b : {&cn, &xi, &roll}) {
-        release(*b);
-        *b = buffer(pair_cap * sizeof(double));
-      }
-      release(F);
-      F = buffer(4 * pair_cap * sizeof(double));
-    }
-    if (nw > wall_cap || !wi) {
-      wall_cap = std::max<std::size_t>(nw, 2 * wall_cap);
-      for (cl_mem* b : {&wi, &ww}) {
-        release(*b);
-        *b = buffer(wall_cap * sizeof(cl_int));
-      }
-      for (cl_mem* b : {&wcn, &wxi, &wroll}) {
-        release(*b);
-        *b = buffer(wall_cap * sizeof(double));
-      }
-      release(WF);
-      WF = buffer(3 * wall_cap * sizeof(double));
-      release(kind);
-      kind = buffer(wall_cap);
-    }
+    ensure(L, np, nw);
     const std::size_t N = std::size_t(n);
     std::vector<cl_int> is(N + 1, 0), js(N + 1, 0), jp(np), ws(N + 1, 0);
     for (std::size_t p = 0; p < np; ++p) {
@@ -174,46 +256,106 @@ struct DeviceGrains::Impl : Queue {
       std::vector<cl_int> fill(js.begin(), js.end() - 1);
       for (std::size_t p = 0; p < np; ++p) jp[std::size_t(fill[std::size_t(t.pj[p])]++)] = cl_int(p);
     }
-    put(pi, t.pi);
-    put(pj, t.pj);
-    put(cn, t.cn);
-    put(xi, t.xi);
-    put(roll, t.roll);
-    put(wi, t.wi);
-    put(ww, t.ww);
-    put(wcn, t.wcn);
-    put(wxi, t.wxi);
-    put(wroll, t.wroll);
-    put(i_start, is);
-    put(j_start, js);
-    put(j_pairs, jp);
-    put(w_start, ws);
-    std::vector<double> x0(2 * N);
-    std::copy(t.x0.begin(), t.x0.end(), x0.begin());
-    std::copy(t.y0.begin(), t.y0.end(), x0.begin() + std::ptrdiff_t(N));
+    put(L.pi, t.pi);
+    put(L.pj, t.pj);
+    put(L.cn, t.cn);
+    put(L.xi, t.xi);
+    put(L.roll, t.roll);
+    put(L.wi, t.wi);
+    put(L.ww, t.ww);
+    put(L.wcn, t.wcn);
+    put(L.wxi, t.wxi);
+    put(L.wroll, t.wroll);
+    put(L.i_start, is);
+    put(L.j_start, js);
+    put(L.j_pairs, jp);
+    put(L.w_start, ws);
+    std::vector<double> x0(2 * N, 0.0);
+    if (t.x0.size() == N && t.y0.size() == N) {
+      std::copy(t.x0.begin(), t.x0.end(), x0.begin());
+      std::copy(t.y0.begin(), t.y0.end(), x0.begin() + std::ptrdiff_t(N));
+    }
     put(X0, x0);
+    list_on_host = true;
   }
 
-  // the positions and the contact history back into s (what a rebuild reads)
-  void read_positions_and_history() {
-    const std::size_t N = std::size_t(n);
-    std::vector<double> xy(2 * N);
-    read_later(S, xy.data(), xy.size() * sizeof(double));
-    dem::ContactTable& t = s.contacts;
-    read_later(xi, t.xi.data(), t.xi.size() * sizeof(double));
-    read_later(roll, t.roll.data(), t.roll.size() * sizeof(double));
-    read_later(wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
-    read_later(wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
+  // Build the list on the device from the positions now, as dem::rebuild_contacts would on
+  // the host: one wait, for the counts (and whether a position went non-finite: then no
+  // list is built and false comes back).
+  bool rebuild() {
+    const cl_int nn = n, cells = gnx * gny, nw_ = nwalls;
+    const cl_int two = 2;
+    args(nb_zero, flags, two);
+    launch_1d(nb_zero, 2, "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_check, S, X0, params, nn, flags);
+    launch_1d(nb_check, std::size_t(n), "clEnqueueNDRangeKernel(nb_check)");
+    args(nb_zero, c_count, cells);
+    launch_1d(nb_zero, std::size_t(cells), "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_bin, S, grid, gnx, gny, nn, cell, c_count);
+    launch_1d(nb_bin, std::size_t(n), "clEnqueueNDRangeKernel(nb_bin)");
+    scan(c_count, cells, c_start);
+    args(nb_zero, c_count, cells);
+    launch_1d(nb_zero, std::size_t(cells), "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_place, cell, c_start, nn, c_count, sorted);
+    launch_1d(nb_place, std::size_t(n), "clEnqueueNDRangeKernel(nb_place)");
+    args(nb_count, S, H, cell, c_start, sorted, gnx, gny, walls, active, nw_, params, nn, np_of, nw_of);
+    launch_1d(nb_count, std::size_t(n), "clEnqueueNDRangeKernel(nb_count)");
+    scan(np_of, nn, spare.i_start);
+    scan(nw_of, nn, spare.w_start);
+    cl_int counts[2] = {0, 0}, bad[2] = {0, 0};
+    read_later(spare.i_start, &counts[0], sizeof(cl_int), std::size_t(n) * sizeof(cl_int));
+    read_later(spare.w_start, &counts[1], sizeof(cl_int), std::size_t(n) * sizeof(cl_int));
+    read_later(flags, bad, sizeof bad);
     finish();
-    std::copy(xy.begin(), xy.begin() + std::ptrdiff_t(N), s.x.begin());
-    std::copy(xy.begin() + std::ptrdiff_t(N), xy.end(), s.y.begin());
+    if (bad[1]) return false;
+    const std::size_t np = std::size_t(counts[0]), nw = std::size_t(counts[1]);
+    ensure(spare, np, nw);
+    args(nb_fill, S, H, cell, c_start, sorted, gnx, gny, walls, active, nw_, params, mass, nn, spare.i_start,
+         spare.w_start, L.i_start, L.pj, L.xi, L.roll, L.w_start, L.ww, L.wxi, L.wroll, spare.pi, spare.pj, spare.cn,
+         spare.xi, spare.roll, spare.wi, spare.ww, spare.wcn, spare.wxi, spare.wroll);
+    launch_1d(nb_fill, std::size_t(n), "clEnqueueNDRangeKernel(nb_fill)");
+    // the pairs of each grain as the second one, in pair order
+    const cl_int npi = cl_int(np);
+    args(nb_zero, j_count, nn);
+    launch_1d(nb_zero, std::size_t(n), "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_count_j, spare.pj, npi, j_count);
+    launch_1d(nb_count_j, np, "clEnqueueNDRangeKernel(nb_count_j)");
+    scan(j_count, nn, spare.j_start);
+    args(nb_zero, j_count, nn);
+    launch_1d(nb_zero, std::size_t(n), "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_place_j, spare.pj, spare.j_start, npi, j_count, spare.j_pairs);
+    launch_1d(nb_place_j, np, "clEnqueueNDRangeKernel(nb_place_j)");
+    args(nb_sort_j, spare.j_start, nn, spare.j_pairs);
+    launch_1d(nb_sort_j, std::size_t(n), "clEnqueueNDRangeKernel(nb_sort_j)");
+    copy(S, X0, 2 * std::size_t(n) * sizeof(double));
+    std::swap(L, spare);
+    list_on_host = false;
+    s.contacts.valid = true;
+    ++s.contacts.rebuilds;
+    return true;
+  }
+  // has a grain moved half the skin since the list was built (dem::contacts_stale): one wait
+  bool stale() {
+    const cl_int nn = n, two = 2;
+    args(nb_zero, flags, two);
+    launch_1d(nb_zero, 2, "clEnqueueNDRangeKernel(nb_zero)");
+    args(nb_check, S, X0, params, nn, flags);
+    launch_1d(nb_check, std::size_t(n), "clEnqueueNDRangeKernel(nb_check)");
+    cl_int f[2] = {0, 0};
+    read(flags, f, sizeof f);
+    return f[0] != 0;
+  }
+  // out[k] = in[0] + .. + in[k - 1], k = 0 .. m (kernels/dem.cl's nb_scan, one work group)
+  void scan(cl_mem in, cl_int m, cl_mem out) {
+    args(nb_scan, in, m, out);
+    launch_1d(nb_scan, kScanGroup, "clEnqueueNDRangeKernel(nb_scan)", kScanGroup);
   }
 
-  // everything that changes while stepping back into s
   // everything that changes while stepping back into s: the reads queued (into the
-  // buffers of `got`, the history and H straight into s), then taken once they are done
+  // buffers of `got`, the history and H straight into s), then taken once they are done.
+  // A list built on the device since the last read comes too.
   struct Got {
-    std::vector<double> st, g;
+    std::vector<double> st, g, x0;
   };
   void queue_download(Got& got) {
     const std::size_t N = std::size_t(n);
@@ -223,11 +365,25 @@ struct DeviceGrains::Impl : Queue {
     read_later(G, got.g.data(), got.g.size() * sizeof(double));
     read_later(H, s.vpred.data(), s.vpred.size() * sizeof(double));
     dem::ContactTable& t = s.contacts;
+    if (!list_on_host) {
+      for (auto* v : {&t.pi, &t.pj}) v->resize(L.np);
+      for (auto* v : {&t.cn, &t.xi, &t.roll}) v->resize(L.np);
+      for (auto* v : {&t.wi, &t.ww}) v->resize(L.nw);
+      for (auto* v : {&t.wcn, &t.wxi, &t.wroll}) v->resize(L.nw);
+      got.x0.resize(2 * N);
+      read_later(L.pi, t.pi.data(), L.np * sizeof(cl_int));
+      read_later(L.pj, t.pj.data(), L.np * sizeof(cl_int));
+      read_later(L.cn, t.cn.data(), L.np * sizeof(double));
+      read_later(L.wi, t.wi.data(), L.nw * sizeof(cl_int));
+      read_later(L.ww, t.ww.data(), L.nw * sizeof(cl_int));
+      read_later(L.wcn, t.wcn.data(), L.nw * sizeof(double));
+      read_later(X0, got.x0.data(), got.x0.size() * sizeof(double));
+    }
     if (t.valid) {
-      read_later(xi, t.xi.data(), t.xi.size() * sizeof(double));
-      read_later(roll, t.roll.data(), t.roll.size() * sizeof(double));
-      read_later(wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
-      read_later(wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
+      read_later(L.xi, t.xi.data(), t.xi.size() * sizeof(double));
+      read_later(L.roll, t.roll.data(), t.roll.size() * sizeof(double));
+      read_later(L.wxi, t.wxi.data(), t.wxi.size() * sizeof(double));
+      read_later(L.wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
     }
   }
   void take_download(const Got& got) {
@@ -243,6 +399,11 @@ struct DeviceGrains::Impl : Queue {
       s.fy[k] = got.g[3 * k + 1];
       s.torque[k] = got.g[3 * k + 2];
     }
+    if (!got.x0.empty()) {
+      s.contacts.x0.assign(got.x0.begin(), got.x0.begin() + std::ptrdiff_t(N));
+      s.contacts.y0.assign(got.x0.begin() + std::ptrdiff_t(N), got.x0.end());
+      list_on_host = true;
+    }
     host_current = true;
   }
   void download() {
@@ -255,21 +416,21 @@ struct DeviceGrains::Impl : Queue {
 
   // the contact forces of H into F and WF; dt: the time the springs advance by
   void contacts(double dt) {
-    const cl_int np = cl_int(s.contacts.pi.size()), nw = cl_int(s.contacts.wi.size());
+    const cl_int np = cl_int(L.np), nw = cl_int(L.nw);
     if (np > 0) {
-      args(pairs, H, pi, pj, cn, xi, roll, params, dt, np, F);
+      args(pairs, H, L.pi, L.pj, L.cn, L.xi, L.roll, params, dt, np, F);
       launch_1d(pairs, std::size_t(np), "clEnqueueNDRangeKernel(dem_pairs)");
     }
     if (nw > 0) {
-      args(walls_k, H, wi, ww, wcn, wxi, wroll, walls, active, params, dt, nw, WF, kind);
+      args(walls_k, H, L.wi, L.ww, L.wcn, L.wxi, L.wroll, walls, active, params, dt, nw, WF, kind);
       launch_1d(walls_k, std::size_t(nw), "clEnqueueNDRangeKernel(dem_walls)");
     }
   }
 
   void pass(double dt, bool kick2, bool drift, bool use_ext) {
     const cl_int k2 = kick2, dr = drift, ue = use_ext, nn = n;
-    args(verlet, i_start, j_start, j_pairs, w_start, F, WF, kind, mass, M, ext, S, G, H, X0, moved, params, dt, k2, dr,
-         ue, nn);
+    args(verlet, L.i_start, L.j_start, L.j_pairs, L.w_start, F, WF, kind, mass, M, ext, S, G, H, X0, moved, params, dt,
+         k2, dr, ue, nn);
     launch_1d(verlet, std::size_t(n), "clEnqueueNDRangeKernel(dem_verlet)");
   }
 
@@ -277,9 +438,9 @@ struct DeviceGrains::Impl : Queue {
   static constexpr long kAhead = 32;
   cl_mem keep[7] = {};  // the copy speculate() starts from: S, G, H, xi, roll, wxi, wroll
   std::size_t keep_bytes[7] = {};
-  std::array<cl_mem*, 7> kept_of() { return {&S, &G, &H, &xi, &roll, &wxi, &wroll}; }
+  std::array<cl_mem*, 7> kept_of() { return {&S, &G, &H, &L.xi, &L.roll, &L.wxi, &L.wroll}; }
   std::size_t bytes_of(int k) const {
-    const std::size_t N = std::size_t(n), np = s.contacts.pi.size(), nw = s.contacts.wi.size();
+    const std::size_t N = std::size_t(n), np = L.np, nw = L.nw;
     const std::size_t count[7] = {6 * N, 3 * N, 8 * N, np, np, nw, nw};
     return count[k] * sizeof(double);
   }
@@ -339,16 +500,12 @@ struct DeviceGrains::Impl : Queue {
     const cl_int nn = n;
     if (!s.forces_current) {
       // (the positions the list was built from, and whether it is stale, are the device's)
-      read_positions_and_history();
-      if (dem::contacts_stale(model, s)) {
-        dem::rebuild_contacts(model, s);
-        upload_list();
-      }
+      if (!s.contacts.valid || stale()) rebuild();
       args(now, S, H, nn);
       launch_1d(now, std::size_t(n), "clEnqueueNDRangeKernel(dem_now)");
       contacts(0.0);
       const cl_int ue = use_ext;
-      args(forces, i_start, j_start, j_pairs, w_start, F, WF, kind, mass, ext, ue, params, nn, G);
+      args(forces, L.i_start, L.j_start, L.j_pairs, L.w_start, F, WF, kind, mass, ext, ue, params, nn, G);
       launch_1d(forces, std::size_t(n), "clEnqueueNDRangeKernel(dem_forces)");
     }
     bool finite = true;
@@ -366,12 +523,9 @@ struct DeviceGrains::Impl : Queue {
       read(moved, &flag, sizeof flag);
       if (flag) {
         const cl_int zero = 0;
-        write(moved, &zero, sizeof zero);
-        read_positions_and_history();
-        for (int i = 0; i < n && finite; ++i) finite = std::isfinite(s.x[std::size_t(i)]) && std::isfinite(s.y[std::size_t(i)]);
+        stage(moved, &zero, sizeof zero);
+        finite = rebuild();
         if (!finite) break;
-        dem::rebuild_contacts(model, s);
-        upload_list();
       }
       contacts(dt);
       ++done;
@@ -409,6 +563,16 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   m.forces = m.kernel(*m.program, "dem_forces");
   m.verlet = m.kernel(*m.program, "dem_verlet");
   m.now = m.kernel(*m.program, "dem_now");
+  m.nb_zero = m.kernel(*m.program, "nb_zero");
+  m.nb_bin = m.kernel(*m.program, "nb_bin");
+  m.nb_scan = m.kernel(*m.program, "nb_scan");
+  m.nb_place = m.kernel(*m.program, "nb_place");
+  m.nb_count = m.kernel(*m.program, "nb_count");
+  m.nb_fill = m.kernel(*m.program, "nb_fill");
+  m.nb_count_j = m.kernel(*m.program, "nb_count_j");
+  m.nb_place_j = m.kernel(*m.program, "nb_place_j");
+  m.nb_sort_j = m.kernel(*m.program, "nb_sort_j");
+  m.nb_check = m.kernel(*m.program, "nb_check");
   const std::size_t N = std::size_t(std::max(1, m.n));
   m.S = m.buffer(6 * N * sizeof(double));
   m.G = m.buffer(3 * N * sizeof(double));
@@ -417,9 +581,10 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   m.mass = m.buffer(N * sizeof(double));
   m.ext = m.buffer(3 * N * sizeof(double));
   m.X0 = m.buffer(2 * N * sizeof(double));
-  m.i_start = m.buffer((N + 1) * sizeof(cl_int));
-  m.j_start = m.buffer((N + 1) * sizeof(cl_int));
-  m.w_start = m.buffer((N + 1) * sizeof(cl_int));
+  for (Impl::List* l : {&m.L, &m.spare})
+    for (cl_mem* b : {&l->i_start, &l->j_start, &l->w_start}) *b = m.buffer((N + 1) * sizeof(cl_int));
+  for (cl_mem* b : {&m.cell, &m.sorted, &m.np_of, &m.nw_of, &m.j_count}) *b = m.buffer(N * sizeof(cl_int));
+  m.flags = m.buffer(2 * sizeof(cl_int));
   const cl_int zero = 0;
   m.moved = m.buffer(sizeof(cl_int), &zero);
   m.walls = m.buffer(4 * std::size_t(std::max(1, m.nwalls)) * sizeof(double));

@@ -1,11 +1,11 @@
 // The grains on an OpenCL device (kernels/dem.cl): the contact law of dem::step (pairs and
-// walls, tangential history, rolling resistance) and its velocity Verlet run as kernels, the
-// grains' state kept on the device. The neighbour list is built on the host, by
-// dem::rebuild_contacts, when a grain has moved half the skin (its positions and contact
-// history read back, the new list sent): every few hundred steps. A call of a few steps (a
-// fluid step's substeps) goes ahead of the rebuild flag and, when a rebuild was due on the
-// way, again step by step from a copy. A step is dem::step's with model.threads = 1, to the
-// bit (tests/opencl/test_opencl_grains.cpp).
+// walls, tangential history, rolling resistance), its velocity Verlet and its neighbour list
+// (a uniform grid, the pairs sorted, the history carried) run as kernels, the grains' state
+// kept on the device; it crosses to the host when state() asks for it. A call of a few steps
+// (a fluid step's substeps) goes ahead of the rebuild flag and, when a rebuild was due on the
+// way, again step by step from a copy, each rebuild waiting once for the list's size. A step
+// is dem::step's with model.threads = 1, to the bit, the list included
+// (tests/opencl/test_opencl_grains.cpp).
 #pragma once
 #include <memory>
 #include <string>
@@ -40,7 +40,7 @@ class DeviceGrains {
   const dem::State& state();
   // the calls so far that waited for the device: a call of up to 32 steps reads the flag (did
   // a grain move half the skin on the way) with the state once; a longer one reads it every
-  // step; a rebuild of the list reads the positions and the history
+  // step; a rebuild of the list reads its size
   long host_syncs() const;
 
  private:

@@ -44,8 +44,9 @@ struct Queue {
     waited();
   }
   // a read that does not wait: `p` must outlive the next blocking call
-  void read_later(cl_mem b, void* p, std::size_t bytes) const {
-    if (bytes) check(c->api->EnqueueReadBuffer(c->queue, b, CL_FALSE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+  void read_later(cl_mem b, void* p, std::size_t bytes, std::size_t offset = 0) const {
+    if (bytes)
+      check(c->api->EnqueueReadBuffer(c->queue, b, CL_FALSE, offset, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
   }
   // a device-to-device copy of `bytes`, queued (no wait)
   void copy(cl_mem from, cl_mem to, std::size_t bytes) const {

@@ -1,8 +1,9 @@
 // The grains on the OpenCL device (opencl::DeviceGrains) against dem::step on one thread, on
 // PoCL: grains dropped into a box collapse once its gate goes, with and without rolling
 // resistance, on a slope, under an external force. The device runs the host's arithmetic in
-// the host's order, so the states agree to the bit: positions, velocities, angles, the
-// contact history, and the neighbour list rebuilt at the same steps.
+// the host's order and builds the neighbour list as the host does, so the states agree to the
+// bit: positions, velocities, angles, the contact history, and the list, rebuilt at the same
+// steps with the same entries.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,10 +62,17 @@ void expect_same(const dem::State& a, const dem::State& b, const std::string& wh
   EXPECT_EQ(a.fx, b.fx) << what;
   EXPECT_EQ(a.torque, b.torque) << what;
   EXPECT_EQ(a.contacts.pi, b.contacts.pi) << what;
+  EXPECT_EQ(a.contacts.pj, b.contacts.pj) << what;
+  EXPECT_EQ(a.contacts.cn, b.contacts.cn) << what;
   EXPECT_EQ(a.contacts.xi, b.contacts.xi) << what;
   EXPECT_EQ(a.contacts.roll, b.contacts.roll) << what;
+  EXPECT_EQ(a.contacts.wi, b.contacts.wi) << what;
+  EXPECT_EQ(a.contacts.ww, b.contacts.ww) << what;
+  EXPECT_EQ(a.contacts.wcn, b.contacts.wcn) << what;
   EXPECT_EQ(a.contacts.wxi, b.contacts.wxi) << what;
   EXPECT_EQ(a.contacts.wroll, b.contacts.wroll) << what;
+  EXPECT_EQ(a.contacts.x0, b.contacts.x0) << what;
+  EXPECT_EQ(a.contacts.y0, b.contacts.y0) << what;
   EXPECT_EQ(a.contacts.rebuilds, b.contacts.rebuilds) << what;
   EXPECT_EQ(a.step, b.step) << what;
   EXPECT_EQ(a.t_si, b.t_si) << what;
@@ -156,6 +164,38 @@ TEST(OpenClGrains, AnExternalForceAndAWallSwitchedOffAreTheHosts) {
   dem::step(host.model, host.state, 800);
   dev.step(800);
   expect_same(host.state, dev.state(), "an external force, then the gate switched off");
+}
+
+// The list is built on a grid fixed over the grains and walls at the start: grains thrown out
+// of it (a row of them together, far above the box) count in its edge cells and still find
+// each other, as the host's grid over wherever they are finds them
+TEST(OpenClGrains, TheListOfGrainsThatLeaveTheGridIsTheHosts) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  opencl::DeviceContext ctx("0");
+  Grains host = dropped(160, 0.0, 0.0, 1.0, 5);
+  // the top two rows thrown up at 4 m/s: out of the walls' box in ~20 ms
+  const std::size_t n = dem::size(host.state);
+  for (std::size_t k = n - 26; k < n; ++k) {
+    host.state.vx[k] = 0.0;
+    host.state.vy[k] = 4.0;
+    host.state.omega[k] = 0.0;
+  }
+  const Grains start = host;
+  opencl::DeviceGrains dev(ctx, start.model, start.state);
+  const long steps = 9000;
+  for (int k = 0; k < 9; ++k) {
+    dem::step(host.model, host.state, steps / 9);
+    dev.step(steps / 9);
+  }
+  const dem::State& d = dev.state();
+  expect_same(host.state, d, "grains out of the grid");
+  const double top = 4 * 24e-3;
+  int out = 0;
+  for (std::size_t k = 0; k < n; ++k) out += d.y[k] > top;
+  EXPECT_GE(out, 10) << "grains left the grid";
+  int pairs_out = 0;
+  for (std::size_t p = 0; p < d.contacts.pi.size(); ++p) pairs_out += d.y[std::size_t(d.contacts.pi[p])] > top;
+  EXPECT_GE(pairs_out, 5) << "the thrown grains are still each other's neighbours";
 }
 
 }  // namespace
