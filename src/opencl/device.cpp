@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include "core/error.hpp"
@@ -47,6 +49,17 @@ DeviceContext::~DeviceContext() {
   if (!impl_) return;
   if (impl_->queue) impl_->api->ReleaseCommandQueue(impl_->queue);
   if (impl_->context) impl_->api->ReleaseContext(impl_->context);
+}
+
+std::shared_ptr<const DeviceContext> shared_context(const std::string& which) {
+  static std::mutex lock;
+  static std::map<int, std::weak_ptr<const DeviceContext>> open;
+  const Device pick = find_device(which);
+  const std::lock_guard<std::mutex> hold(lock);
+  if (auto there = open[pick.index].lock()) return there;
+  auto made = std::make_shared<const DeviceContext>(std::to_string(pick.index));
+  open[pick.index] = made;
+  return made;
 }
 
 void check(int code, const char* what) {

@@ -35,6 +35,12 @@ class DeviceContext {
   std::unique_ptr<Impl> impl_;
 };
 
+// The context of the device `which` names, shared by everything of the process that runs
+// there while any of it lives (the fluid and the grains of a run): one context and one
+// in-order queue, so their kernels go in one stream, in the order queued, without switching
+// contexts between them, and a buffer of one is the other's to use.
+std::shared_ptr<const DeviceContext> shared_context(const std::string& which);
+
 // A program built from source for the context's device; `options` as clBuildProgram takes
 // them. Throws Error(usage) with the build log when it does not build.
 class Program {

@@ -663,10 +663,10 @@ namespace {
 
 class DeviceStepper final : public dem::Stepper {
  public:
-  explicit DeviceStepper(const std::string& which) : ctx_(which) {}
+  explicit DeviceStepper(const std::string& which) : ctx_(shared_context(which)) {}
   void step(const dem::Model& model, dem::State& state, long n) override {
     if (!grains_) {
-      grains_ = std::make_unique<DeviceGrains>(ctx_, model, state);
+      grains_ = std::make_unique<DeviceGrains>(*ctx_, model, state);
     } else if (state.step != step_ || state.t_si != t_ || state.wall_active != active_ || !state.forces_current) {
       grains_->set_state(state);
     } else if (state.external) {
@@ -681,7 +681,7 @@ class DeviceStepper final : public dem::Stepper {
   long host_syncs() const override { return grains_ ? grains_->host_syncs() : 0; }
 
  private:
-  DeviceContext ctx_;
+  std::shared_ptr<const DeviceContext> ctx_;  // (the fluid's, when it is on the same device)
   std::unique_ptr<DeviceGrains> grains_;
   long step_ = -1;  // the state the device has: its step, time and walls
   double t_ = 0;

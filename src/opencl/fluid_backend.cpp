@@ -66,7 +66,7 @@ class DeviceFluid final : public lbm::Fluid {
   DeviceFluid(lbm::Geometry g, const lbm::FluidParams& p, const std::string& device) : geo_(std::move(g)), p_(p) {
     if (p_.psm) not_yet("partially saturated cells (fluid.coupling = \"psm\")");
     geo_.finalize();
-    ctx_ = std::make_unique<DeviceContext>(device);
+    ctx_ = shared_context(device);
     fluid_ = std::make_unique<LatticeFluid>(*ctx_, spec_of(geo_), p_);
   }
 
@@ -387,7 +387,7 @@ class DeviceFluid final : public lbm::Fluid {
 
   mutable lbm::Geometry geo_;  // its covered nodes follow the device's solid map when asked for
   lbm::FluidParams p_;
-  std::unique_ptr<DeviceContext> ctx_;
+  std::shared_ptr<const DeviceContext> ctx_;  // (the grains of the run share it)
   std::unique_ptr<LatticeFluid> fluid_;
   std::vector<lbm::Disc> discs_;
   std::optional<HostPart> kept_;  // keep(): the host's part of the last good state

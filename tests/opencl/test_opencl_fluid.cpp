@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "core/error.hpp"
@@ -220,6 +222,25 @@ TEST(OpenClFluid, AnUnknownDeviceNamesWhatThereIs) {
     EXPECT_EQ(e.code(), Exit::usage);
     EXPECT_NE(std::string(e.what()).find("runout devices"), std::string::npos) << e.what();
   }
+}
+
+// The fluid and the grains of a run on one device share its context and queue: the device
+// asked for by index or by name is one context while either holds it, a new one after both let go
+TEST(OpenClFluid, OneDeviceIsOneContextWhileItIsHeld) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  const auto inv = opencl::inventory();
+  const std::string name = inv.devices.front().name;
+  auto a = opencl::shared_context("0");
+  auto b = opencl::shared_context(name.substr(0, 8));
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(a->device().name, name);
+  std::weak_ptr<const opencl::DeviceContext> seen = a;
+  a.reset();
+  EXPECT_FALSE(seen.expired()) << "still held by the other";
+  b.reset();
+  EXPECT_TRUE(seen.expired()) << "let go by both";
+  EXPECT_NE(opencl::shared_context("0"), nullptr);
+  EXPECT_THROW(opencl::shared_context("no-such-device"), Error);
 }
 
 TEST(OpenClFluid, TheKernelsAreEmbedded) {
