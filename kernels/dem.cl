@@ -605,3 +605,19 @@ __kernel void nb_check(__global const double* S, __global const double* X0, __co
   if (dx * dx + dy * dy > D[D_LIM]) flag[0] = 1;
   if (!isfinite(S[i]) || !isfinite(S[n + i])) flag[1] = 1;
 }
+
+// The hydrodynamic forces of a fluid on the same device as the grains' external forces
+// (coupling::Coupled::take_forces): ext = 0.5 (f + f_prev) times fs (forces) or ts
+// (torques), then f_prev = f; on the first step f_prev = f. f: the fluid's discs' forces, 3
+// doubles a grain, lattice units.
+__kernel void dem_take_forces(__global const double* f, __global double* prev, const double fs, const double ts,
+                              const int first, const int n, __global double* ext) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  for (int c = 0; c < 3; ++c) {
+    const double a = f[3 * i + c];
+    const double b = first ? a : prev[3 * i + c];
+    ext[3 * i + c] = 0.5 * (a + b) * (c == 2 ? ts : fs);
+    prev[3 * i + c] = a;
+  }
+}

@@ -40,7 +40,7 @@ runout_module(coupling
   SOURCES coupling/coupled.cpp
   DEPS core lbm dem)
 # OpenCL loaded at run time (the loader opened with dlopen, never linked): the only module
-# that sees OpenCL
+# that sees OpenCL; it implements lbm's fluid, dem's stepper and coupling's force link
 set(RUNOUT_KERNELS kernels/d2q9_step.cl kernels/discs.cl kernels/dem.cl)
 set(RUNOUT_KERNELS_CPP "${CMAKE_BINARY_DIR}/generated/opencl_kernels.cpp")
 list(TRANSFORM RUNOUT_KERNELS PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE RUNOUT_KERNELS_ABS)
@@ -54,7 +54,7 @@ add_custom_command(
 runout_module(opencl
   SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp
           opencl/device_grains.cpp "${RUNOUT_KERNELS_CPP}"
-  DEPS core lbm dem
+  DEPS core lbm dem coupling
   LIBS ${CMAKE_DL_LIBS})
 
 runout_module(scenario

@@ -35,7 +35,8 @@ void Coupled::step(long n) {
     Timed t(coupling_seconds_);
     // 2. hydrodynamic force and torque, averaged over this and the previous step, held
     //    constant over the substeps
-    take_forces();
+    if (link_) link_->hand_over(p_.units.force_scale(), p_.units.force_scale() * p_.units.dx);
+    else take_forces();
     // 3. DEM substeps
     x0_ = state_.x;
     y0_ = state_.y;
@@ -162,9 +163,10 @@ void Coupled::place_discs() {
 void Coupled::save(Archive& a, const std::string& pre) const {
   a.put_int(pre + "steps", steps_);
   a.put(pre + "max_move", max_move_);
+  const std::vector<lbm::DiscForce> held = link_ ? link_->previous() : prev_;
   std::vector<double> prev;
-  prev.reserve(3 * prev_.size());
-  for (const auto& f : prev_) prev.insert(prev.end(), {f.fx, f.fy, f.torque});
+  prev.reserve(3 * held.size());
+  for (const auto& f : held) prev.insert(prev.end(), {f.fx, f.fy, f.torque});
   a.put(pre + "previous_forces", prev);
 }
 
@@ -176,6 +178,7 @@ void Coupled::load(const Archive& a, const std::string& pre) {
     throw io_error("checkpoint: entry '" + pre + "previous_forces' does not fit the grains");
   prev_.resize(prev.size() / 3);
   for (std::size_t i = 0; i < prev_.size(); ++i) prev_[i] = {prev[3 * i], prev[3 * i + 1], prev[3 * i + 2]};
+  if (link_) link_->set_previous(prev_);
 }
 
 void Coupled::take_forces() {

@@ -62,6 +62,22 @@ struct Instability {
   std::vector<GrainRecord> history;   // by grain (the failing one first), then by step
 };
 
+// A fluid and grains that live on one device can pass the hydrodynamic forces there, so that
+// nothing crosses to the host for them (opencl::link_forces). Coupled hands them over through
+// this instead of reading the fluid's forces and setting the grains' external ones; the
+// grains' state brings the external forces back with it.
+class ForceLink {
+ public:
+  virtual ~ForceLink() = default;
+  // step 2 of a coupled step, where they live: the forces of the fluid's last step, averaged
+  // with the previous step's (the same on the first), times fs (forces) and ts (torques), as
+  // the grains' external forces for their next substeps
+  virtual void hand_over(double fs, double ts) = 0;
+  // the previous step's forces, lattice units (a checkpoint's; empty before the first step)
+  virtual std::vector<lbm::DiscForce> previous() = 0;
+  virtual void set_previous(const std::vector<lbm::DiscForce>& f) = 0;
+};
+
 class Coupled {
  public:
   // The DEM model's dt must be dt_lbm / substeps; the grains are put into the fluid at once.
@@ -71,6 +87,8 @@ class Coupled {
 
   // n coupled steps (each one LBM step and its DEM substeps)
   void step(long n = 1);
+  // hand the forces over through `link` from now on (null: on the host); it must outlive this
+  void link(ForceLink* link) { link_ = link; }
 
   int substeps() const { return substeps_; }
   // wall seconds so far by phase: the fluid's (lbm::Fluid::timing), the DEM substeps and the
@@ -102,6 +120,7 @@ class Coupled {
   dem::State& state_;
   dem::Stepper host_stepper_;
   dem::Stepper* stepper_;
+  ForceLink* link_ = nullptr;
   Params p_;
   int substeps_;
   long steps_ = 0;

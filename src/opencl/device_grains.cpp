@@ -4,9 +4,12 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "core/error.hpp"
 #include "opencl/assets.hpp"
+#include "opencl/fluid_backend.hpp"
+#include "opencl/lattice_fluid.hpp"
 #include "opencl/queue.hpp"
 
 namespace runout::opencl {
@@ -28,6 +31,10 @@ struct DeviceGrains::Impl : Queue {
   // the list's build (kernels/dem.cl's nb_*)
   cl_kernel nb_zero = nullptr, nb_bin = nullptr, nb_scan = nullptr, nb_place = nullptr, nb_count = nullptr,
             nb_fill = nullptr, nb_count_j = nullptr, nb_place_j = nullptr, nb_sort_j = nullptr, nb_check = nullptr;
+  cl_kernel take_forces = nullptr;  // dem_take_forces
+  cl_mem prev = nullptr;     // the fluid's forces of the previous step (external_from)
+  bool have_prev = false;
+  bool ext_on_device = false;  // the external forces are made here (external_from): read back with the state
   int n = 0, nwalls = 0;
   // per grain
   cl_mem S = nullptr, G = nullptr, H = nullptr, M = nullptr, mass = nullptr, ext = nullptr, X0 = nullptr;
@@ -57,10 +64,10 @@ struct DeviceGrains::Impl : Queue {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);
     for (cl_kernel k : {pairs, walls_k, forces, verlet, now, nb_zero, nb_bin, nb_scan, nb_place, nb_count, nb_fill,
-                        nb_count_j, nb_place_j, nb_sort_j, nb_check})
+                        nb_count_j, nb_place_j, nb_sort_j, nb_check, take_forces})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, F, WF, kind, grid, cell, c_count, c_start,
-                     sorted, np_of, nw_of, j_count, flags})
+                     sorted, np_of, nw_of, j_count, flags, prev})
       if (b) c->api->ReleaseMemObject(b);
     for (List* l : {&L, &spare})
       for (cl_mem* b : l->all())
@@ -355,7 +362,7 @@ struct DeviceGrains::Impl : Queue {
   // buffers of `got`, the history and H straight into s), then taken once they are done.
   // A list built on the device since the last read comes too.
   struct Got {
-    std::vector<double> st, g, x0;
+    std::vector<double> st, g, x0, e;
   };
   void queue_download(Got& got) {
     const std::size_t N = std::size_t(n);
@@ -364,6 +371,10 @@ struct DeviceGrains::Impl : Queue {
     read_later(S, got.st.data(), got.st.size() * sizeof(double));
     read_later(G, got.g.data(), got.g.size() * sizeof(double));
     read_later(H, s.vpred.data(), s.vpred.size() * sizeof(double));
+    if (ext_on_device) {
+      got.e.resize(3 * N);
+      read_later(ext, got.e.data(), got.e.size() * sizeof(double));
+    }
     dem::ContactTable& t = s.contacts;
     if (!list_on_host) {
       for (auto* v : {&t.pi, &t.pj}) v->resize(L.np);
@@ -398,6 +409,17 @@ struct DeviceGrains::Impl : Queue {
       s.fx[k] = got.g[3 * k];
       s.fy[k] = got.g[3 * k + 1];
       s.torque[k] = got.g[3 * k + 2];
+    }
+    if (!got.e.empty()) {
+      s.fx_ext.resize(N);
+      s.fy_ext.resize(N);
+      s.torque_ext.resize(N);
+      for (std::size_t k = 0; k < N; ++k) {
+        s.fx_ext[k] = got.e[3 * k];
+        s.fy_ext[k] = got.e[3 * k + 1];
+        s.torque_ext[k] = got.e[3 * k + 2];
+      }
+      s.external = true;
     }
     if (!got.x0.empty()) {
       s.contacts.x0.assign(got.x0.begin(), got.x0.begin() + std::ptrdiff_t(N));
@@ -573,6 +595,7 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   m.nb_place_j = m.kernel(*m.program, "nb_place_j");
   m.nb_sort_j = m.kernel(*m.program, "nb_sort_j");
   m.nb_check = m.kernel(*m.program, "nb_check");
+  m.take_forces = m.kernel(*m.program, "dem_take_forces");
   const std::size_t N = std::size_t(std::max(1, m.n));
   m.S = m.buffer(6 * N * sizeof(double));
   m.G = m.buffer(3 * N * sizeof(double));
@@ -585,6 +608,7 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
     for (cl_mem* b : {&l->i_start, &l->j_start, &l->w_start}) *b = m.buffer((N + 1) * sizeof(cl_int));
   for (cl_mem* b : {&m.cell, &m.sorted, &m.np_of, &m.nw_of, &m.j_count}) *b = m.buffer(N * sizeof(cl_int));
   m.flags = m.buffer(2 * sizeof(cl_int));
+  m.prev = m.buffer(3 * N * sizeof(double));
   const cl_int zero = 0;
   m.moved = m.buffer(sizeof(cl_int), &zero);
   m.walls = m.buffer(4 * std::size_t(std::max(1, m.nwalls)) * sizeof(double));
@@ -640,7 +664,39 @@ void DeviceGrains::set_external(const std::vector<double>& fx, const std::vector
   m.s.fy_ext = fy;
   m.s.torque_ext = torque;
   m.s.external = true;
+  m.ext_on_device = false;
   m.upload_external();
+}
+
+void DeviceGrains::external_from(void* forces, double fs, double ts) {
+  Impl& m = *impl_;
+  if (m.n == 0) return;
+  const cl_mem f = static_cast<cl_mem>(forces);
+  const cl_int first = m.have_prev ? 0 : 1, nn = m.n;
+  m.args(m.take_forces, f, m.prev, fs, ts, first, nn, m.ext);
+  m.launch_1d(m.take_forces, std::size_t(m.n), "clEnqueueNDRangeKernel(dem_take_forces)");
+  m.have_prev = true;
+  m.ext_on_device = true;
+  m.s.external = true;
+}
+
+std::vector<double> DeviceGrains::previous_forces() {
+  Impl& m = *impl_;
+  if (!m.have_prev) return {};
+  std::vector<double> f(3 * std::size_t(m.n));
+  m.read(m.prev, f.data(), f.size() * sizeof(double));
+  return f;
+}
+
+void DeviceGrains::set_previous_forces(const std::vector<double>& f) {
+  Impl& m = *impl_;
+  if (f.empty()) {
+    m.have_prev = false;
+    return;
+  }
+  if (f.size() != 3 * std::size_t(m.n)) throw config_error("OpenCL grains: set_previous_forces() needs 3 values a grain");
+  m.put(m.prev, f);
+  m.have_prev = true;
 }
 
 void DeviceGrains::set_state(const dem::State& state) {
@@ -667,11 +723,15 @@ class DeviceStepper final : public dem::Stepper {
   void step(const dem::Model& model, dem::State& state, long n) override {
     if (!grains_) {
       grains_ = std::make_unique<DeviceGrains>(*ctx_, model, state);
+      if (prev_) grains_->set_previous_forces(*prev_);
+      prev_.reset();
     } else if (state.step != step_ || state.t_si != t_ || state.wall_active != active_ || !state.forces_current) {
       grains_->set_state(state);
-    } else if (state.external) {
+    } else if (state.external && !handed_) {
       grains_->set_external(state.fx_ext, state.fy_ext, state.torque_ext);
     }
+    if (handed_) grains_->external_from(forces_, fs_, ts_);
+    handed_ = false;
     grains_->step(n);
     state = grains_->state();
     step_ = state.step;
@@ -679,6 +739,22 @@ class DeviceStepper final : public dem::Stepper {
     active_ = state.wall_active;
   }
   long host_syncs() const override { return grains_ ? grains_->host_syncs() : 0; }
+  const DeviceContext& context() const { return *ctx_; }
+  // the next call's external forces from a fluid's on the context (DeviceGrains::external_from)
+  void hand_over(void* forces, double fs, double ts) {
+    handed_ = true;
+    forces_ = forces;
+    fs_ = fs;
+    ts_ = ts;
+  }
+  std::vector<double> previous() {
+    if (grains_) return grains_->previous_forces();
+    return prev_ ? *prev_ : std::vector<double>{};
+  }
+  void set_previous(const std::vector<double>& f) {
+    if (grains_) grains_->set_previous_forces(f);
+    else prev_ = f;
+  }
 
  private:
   std::shared_ptr<const DeviceContext> ctx_;  // (the fluid's, when it is on the same device)
@@ -686,9 +762,44 @@ class DeviceStepper final : public dem::Stepper {
   long step_ = -1;  // the state the device has: its step, time and walls
   double t_ = 0;
   std::vector<char> active_;
+  bool handed_ = false;  // hand_over: the forces of the next call
+  void* forces_ = nullptr;
+  double fs_ = 0, ts_ = 0;
+  std::optional<std::vector<double>> prev_;  // set_previous before the grains are on the device
+};
+
+// The forces of the fluid's step into the grains' external forces on the device
+class DeviceForceLink final : public coupling::ForceLink {
+ public:
+  DeviceForceLink(LatticeFluid& fluid, DeviceStepper& grains) : fluid_(fluid), grains_(grains) {}
+  void hand_over(double fs, double ts) override { grains_.hand_over(fluid_.force_buffer(), fs, ts); }
+  std::vector<lbm::DiscForce> previous() override {
+    const std::vector<double> f = grains_.previous();
+    std::vector<lbm::DiscForce> out(f.size() / 3);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
+    return out;
+  }
+  void set_previous(const std::vector<lbm::DiscForce>& f) override {
+    std::vector<double> v;
+    v.reserve(3 * f.size());
+    for (const auto& d : f) v.insert(v.end(), {d.fx, d.fy, d.torque});
+    grains_.set_previous(v);
+  }
+
+ private:
+  LatticeFluid& fluid_;
+  DeviceStepper& grains_;
 };
 
 }  // namespace
+
+std::unique_ptr<coupling::ForceLink> link_forces(lbm::Fluid& fluid, dem::Stepper& grains) {
+  LatticeFluid* lattice = device_lattice(fluid);
+  auto* dev = dynamic_cast<DeviceStepper*>(&grains);
+  if (!lattice || !dev || &lattice->context() != &dev->context()) return nullptr;
+  lattice->keep_forces(true);
+  return std::make_unique<DeviceForceLink>(*lattice, *dev);
+}
 
 std::unique_ptr<dem::Stepper> make_device_stepper(const std::string& which) { return std::make_unique<DeviceStepper>(which); }
 

@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "coupling/coupled.hpp"
 #include "dem/dem.hpp"
+#include "lbm/fluid.hpp"
 #include "opencl/device.hpp"
 
 namespace runout::opencl {
@@ -35,6 +37,14 @@ class DeviceGrains {
   void set_state(const dem::State& state);
   // the external force and torque of every grain (n each), held through the next steps
   void set_external(const std::vector<double>& fx, const std::vector<double>& fy, const std::vector<double>& torque);
+  // The external forces from a fluid's on the same context (`forces`: a cl_mem of 3 doubles a
+  // grain, fx, fy, torque in lattice units), as coupling::Coupled::take_forces makes them:
+  // 0.5 (f + f_prev) times fs (forces) and ts (torques), then f_prev = f (f_prev = f on the
+  // first). Nothing crosses; from now on the state read back brings the external forces.
+  void external_from(void* forces, double fs, double ts);
+  // f_prev (3 n doubles; empty before the first external_from), and setting it (a checkpoint's)
+  std::vector<double> previous_forces();
+  void set_previous_forces(const std::vector<double>& f);
   // the state now, read back from the device when it has stepped since the last call
   // (positions, velocities, forces, the contact history): what dem::step would go on from
   const dem::State& state();
@@ -53,5 +63,10 @@ class DeviceGrains {
 // between calls and takes `state` again only when it has changed on the host (another step
 // or time, a wall switched, its forces not current); the external forces go every call.
 std::unique_ptr<dem::Stepper> make_device_stepper(const std::string& which);
+
+// Where `fluid` (make_device_fluid) and `grains` (make_device_stepper) are on one device: the
+// link that hands the fluid's forces to the grains there (coupling::Coupled::link), the
+// fluid's forces left on the device from now on. Null otherwise (then the host hands them).
+std::unique_ptr<coupling::ForceLink> link_forces(lbm::Fluid& fluid, dem::Stepper& grains);
 
 }  // namespace runout::opencl

@@ -104,6 +104,7 @@ class DeviceFluid final : public lbm::Fluid {
   std::vector<float> density_average() const override { return fluid_->density_average(); }
   long steps() const override { return fluid_->steps(); }
   const Device& device() const { return ctx_->device(); }
+  LatticeFluid& lattice() { return *fluid_; }
   const lbm::Geometry& geometry() const override {
     if (covered_stale_) {
       const auto owner = fluid_->owners();
@@ -410,6 +411,11 @@ std::unique_ptr<lbm::Fluid> make_device_fluid(lbm::Geometry geometry, const lbm:
   auto f = std::make_unique<DeviceFluid>(std::move(geometry), params, device);
   if (chosen) *chosen = f->device();
   return f;
+}
+
+LatticeFluid* device_lattice(lbm::Fluid& fluid) {
+  auto* f = dynamic_cast<DeviceFluid*>(&fluid);
+  return f ? &f->lattice() : nullptr;
 }
 
 }  // namespace runout::opencl

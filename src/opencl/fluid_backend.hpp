@@ -17,4 +17,8 @@ namespace runout::opencl {
 std::unique_ptr<lbm::Fluid> make_device_fluid(lbm::Geometry geometry, const lbm::FluidParams& params,
                                               const std::string& device, Device* chosen = nullptr);
 
+class LatticeFluid;
+// the device lattice behind a fluid of make_device_fluid; null for any other fluid
+LatticeFluid* device_lattice(lbm::Fluid& fluid);
+
 }  // namespace runout::opencl

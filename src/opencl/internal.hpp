@@ -10,6 +10,9 @@ struct DeviceContext::Impl {
   cl_device_id device = nullptr;
   cl_context context = nullptr;
   cl_command_queue queue = nullptr;
+  // the waits for the queue so far, by any of its users: an upload staged before one has
+  // been read by the device (the queue is in order)
+  mutable long waits = 0;
 };
 
 struct Program::Impl {

@@ -291,10 +291,11 @@ void LatticeFluid::step(long n) {
     if (std::any_of(add_.begin(), add_.end(), [](double v) { return v != 0.0; }))
       set_pending(std::vector<double>(9, 0.0));  // the step added it
   }
-  if (m.n_discs > 0 && n > 0) {
-    std::vector<double> f(3 * std::size_t(m.n_discs));
-    m.read(m.forces, f.data(), f.size() * sizeof(double));
-    for (std::size_t d = 0; d < forces_.size(); ++d) forces_[d] = {f[3 * d], f[3 * d + 1], f[3 * d + 2]};
+  if (m.n_discs > 0 && n > 0 && keep_forces_) {
+    forces_stale_ = true;  // (no wait: what reads the forces next is queued after the step)
+  } else if (m.n_discs > 0 && n > 0) {
+    forces_stale_ = true;
+    disc_forces();
   } else {
     m.finish();  // (with discs the forces' read above was the step's one wait: the queue is in order)
   }
@@ -337,6 +338,7 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   m.n_discs = n_new;
   discs_ = discs;
   forces_.assign(discs.size(), lbm::DiscForce{});
+  forces_stale_ = false;
   // no wait: the upload and the map's kernels go before the next step's in the queue, and
   // the step's read of the forces waits for all of them
 }
@@ -395,6 +397,20 @@ std::vector<std::int32_t> LatticeFluid::owners() const {
   return o;
 }
 
+const std::vector<lbm::DiscForce>& LatticeFluid::disc_forces() const {
+  if (forces_stale_) {
+    const Impl& m = *impl_;
+    std::vector<double> f(3 * std::size_t(m.n_discs));
+    m.read(m.forces, f.data(), f.size() * sizeof(double));
+    for (std::size_t d = 0; d < forces_.size(); ++d) forces_[d] = {f[3 * d], f[3 * d + 1], f[3 * d + 2]};
+    forces_stale_ = false;
+  }
+  return forces_;
+}
+
+void* LatticeFluid::force_buffer() const { return impl_->forces; }
+const DeviceContext& LatticeFluid::context() const { return *impl_->ctx; }
+
 void LatticeFluid::restore(const std::vector<std::int32_t>& owners, const std::vector<lbm::Disc>& discs,
                            const std::vector<lbm::DiscForce>& forces) {
   Impl& m = *impl_;
@@ -408,6 +424,7 @@ void LatticeFluid::restore(const std::vector<std::int32_t>& owners, const std::v
   discs_ = discs;
   forces_ = forces;
   forces_.resize(discs.size());
+  forces_stale_ = false;
 }
 
 void LatticeFluid::fill_covered(double value) {

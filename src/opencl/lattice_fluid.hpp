@@ -56,8 +56,16 @@ class LatticeFluid {
 
   // Replace the discs: the solid map follows them, the nodes they left are refilled.
   void set_discs(const std::vector<lbm::Disc>& discs);
-  // force and torque on each disc from the last step
-  const std::vector<lbm::DiscForce>& disc_forces() const { return forces_; }
+  // force and torque on each disc from the last step (read back here when they stay on the
+  // device)
+  const std::vector<lbm::DiscForce>& disc_forces() const;
+  // Leave the forces of each step on the device (step() then waits for nothing; disc_forces()
+  // reads them when asked): grains on the same context take them there (opencl::link_forces).
+  void keep_forces(bool on) { keep_forces_ = on; }
+  // the device buffer (a cl_mem) the last step's forces are in, 3 doubles a disc: fx, fy,
+  // torque; for kernels of the same context
+  void* force_buffer() const;
+  const DeviceContext& context() const;
   // the disc covering each padded node, -1 for none; set_owners restores them (and the discs
   // with it, as a checkpoint left them) without refilling anything
   std::vector<std::int32_t> owners() const;
@@ -95,7 +103,9 @@ class LatticeFluid {
   long kept_steps_ = -1;
   std::vector<double> add_;
   std::vector<lbm::Disc> discs_;  // as the solid map has them
-  std::vector<lbm::DiscForce> forces_;
+  mutable std::vector<lbm::DiscForce> forces_;
+  bool keep_forces_ = false;
+  mutable bool forces_stale_ = false;  // forces_ behind the device's (keep_forces)
 };
 
 }  // namespace runout::opencl

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "opencl/device.hpp"
@@ -24,13 +25,15 @@ struct Queue {
     return b;
   }
   // Every blocking call waits for the queue: counted (host_syncs). Uploads that need no
-  // wait (the discs, the parameters) are staged: copied into host memory kept until the next
-  // blocking call, then written without waiting (the queue is in order: what comes after
-  // them sees them).
+  // wait (the discs, the parameters) are staged: copied into host memory kept until a
+  // blocking call on the queue (this user's or another's of the same context) has come after
+  // them, and written without waiting (the queue is in order: what comes after them sees
+  // them).
   mutable long syncs = 0;
-  mutable std::list<std::vector<unsigned char>> staged;
+  mutable std::list<std::pair<long, std::vector<unsigned char>>> staged;  // (the context's waits then, bytes)
   void waited() const {
     ++syncs;
+    ++c->waits;
     staged.clear();
   }
   void write(cl_mem b, const void* p, std::size_t bytes) const {
@@ -58,9 +61,10 @@ struct Queue {
   }
   void stage(cl_mem b, const void* p, std::size_t bytes) const {
     if (!bytes) return;
+    while (!staged.empty() && staged.front().first < c->waits) staged.pop_front();  // (read by the device)
     const auto* s = static_cast<const unsigned char*>(p);
-    staged.emplace_back(s, s + bytes);
-    check(c->api->EnqueueWriteBuffer(c->queue, b, CL_FALSE, 0, bytes, staged.back().data(), 0, nullptr, nullptr),
+    staged.emplace_back(c->waits, std::vector<unsigned char>(s, s + bytes));
+    check(c->api->EnqueueWriteBuffer(c->queue, b, CL_FALSE, 0, bytes, staged.back().second.data(), 0, nullptr, nullptr),
           "clEnqueueWriteBuffer");
   }
   cl_kernel kernel(const Program& p, const char* name) const {

@@ -3,7 +3,8 @@
 # DEM on one thread: configs/tiny.toml submerged for 0.5 tau_c (the fluid on the CPU) and
 # dry for 1.5 tau_c give the same series.csv to the byte and the same final state hash. Then
 # a run stopped part-way on the device (SIGTERM: a checkpoint) and resumed with the grains on
-# the host ends where the uninterrupted one did.
+# the host ends where the uninterrupted one did. With the fluid on the device too, the forces
+# handed over there give what the host's handing over gives.
 set -euo pipefail
 runout="$1" config="$2" work="$3" py="${4:-python3}"
 export OMP_WAIT_POLICY=PASSIVE
@@ -29,6 +30,16 @@ same wet_cpu wet_device "submerged"
 "$runout" -q run "$config" --out "$work/dry_cpu" "${dry[@]}"
 "$runout" -q run "$config" --out "$work/dry_device" "${dry[@]}" --set grains.backend=opencl
 same dry_cpu dry_device "dry"
+
+# the fluid on the device too: its forces handed to the grains there (opencl::link_forces),
+# the same as the host handing them over; stopped part-way and resumed, the same end
+"$runout" -q run "$config" --out "$work/wet_fluid_device" "${wet[@]}" --set fluid.backend=opencl --set grains.backend=cpu
+"$runout" -q run "$config" --out "$work/wet_both_device" "${wet[@]}" --set fluid.backend=opencl
+same wet_fluid_device wet_both_device "the fluid on the device, the grains on the host or there too"
+stop_part_way "$work/both_resumed" "$runout" -q run "$config" "${wet[@]}" --set fluid.backend=opencl
+"$runout" -q run "$config" --out "$work/both_resumed" "${wet[@]}" --set fluid.backend=opencl --resume
+[ "$(hash_of "$work/both_resumed")" = "$(hash_of "$work/wet_both_device")" ] || { echo "both on the device, resumed: the final state differs"; exit 1; }
+echo "both on the device, stopped and resumed: the same final state"
 
 # stopped on the device, resumed on the host
 stop_part_way "$work/switched" "$runout" -q run "$config" "${wet[@]}" --set grains.backend=opencl
