@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include "core/error.hpp"
@@ -28,6 +29,22 @@ Coupled::Coupled(lbm::Fluid& fluid, const dem::Model& model, dem::State& state, 
 }
 
 void Coupled::step(long n) {
+  // the grains' state whole again when the steps end, or stop (the stepper may leave what
+  // only it needs behind while they go)
+  struct Sync {
+    dem::Stepper* stepper;
+    dem::State& state;
+    ~Sync() noexcept(false) {
+      if (std::uncaught_exceptions() == 0) {
+        stepper->sync(state);
+        return;
+      }
+      try {
+        stepper->sync(state);
+      } catch (...) {  // (the error under way is the one to report)
+      }
+    }
+  } sync{stepper_, state_};
   const double dx = p_.units.dx;
   for (long s = 0; s < n; ++s) {
     // 1. fluid step; the forces on the discs come out of its boundary pass
@@ -43,7 +60,7 @@ void Coupled::step(long n) {
     const std::vector<double>&x0 = x0_, &y0 = y0_;
     {
       Timed d(dem_seconds_);
-      stepper_->step(model_, state_, substeps_);
+      stepper_->step_light(model_, state_, substeps_);
     }
     double move2 = 0;
     for (std::size_t i = 0; i < x0.size(); ++i) {

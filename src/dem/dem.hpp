@@ -163,6 +163,11 @@ class Stepper {
   virtual ~Stepper() = default;
   // as dem::step(model, state, n); `state` holds the result when it returns
   virtual void step(const Model& model, State& state, long n);
+  // as step(), but `state` may be left behind in what only the stepper needs to go on (the
+  // contact history and list, the predicted velocities: a device reads back the motion only)
+  // until sync(state) brings it; the coupling steps so and syncs once a call
+  virtual void step_light(const Model& model, State& state, long n) { step(model, state, n); }
+  virtual void sync(State&) {}
   // the calls so far that waited for a device (0 on the host)
   virtual long host_syncs() const { return 0; }
 };

@@ -25,6 +25,8 @@ struct DeviceGrains::Impl : Queue {
   dem::Model model;
   dem::State s;            // the host's copy: what the device does not keep, and what state() reads back
   bool host_current = true;  // s holds the device's positions, velocities, forces and history
+  bool motion_current = true;  // s holds its positions, velocities and forces (external ones too)
+  bool light = false;          // a call's own read brings the motion only (read_light)
   bool list_on_host = true;  // s.contacts holds the device's list (not built there since)
   std::unique_ptr<Program> program;
   cl_kernel pairs = nullptr, walls_k = nullptr, forces = nullptr, verlet = nullptr, now = nullptr;
@@ -360,11 +362,12 @@ struct DeviceGrains::Impl : Queue {
 
   // everything that changes while stepping back into s: the reads queued (into the
   // buffers of `got`, the history and H straight into s), then taken once they are done.
-  // A list built on the device since the last read comes too.
+  // A list built on the device since the last read comes too. With motion_only the
+  // positions, velocities and forces only.
   struct Got {
     std::vector<double> st, g, x0, e;
   };
-  void queue_download(Got& got) {
+  void queue_download(Got& got, bool motion_only = false) {
     const std::size_t N = std::size_t(n);
     got.st.resize(6 * N);
     got.g.resize(3 * N);
@@ -375,6 +378,7 @@ struct DeviceGrains::Impl : Queue {
       got.e.resize(3 * N);
       read_later(ext, got.e.data(), got.e.size() * sizeof(double));
     }
+    if (motion_only) return;
     dem::ContactTable& t = s.contacts;
     if (!list_on_host) {
       for (auto* v : {&t.pi, &t.pj}) v->resize(L.np);
@@ -397,7 +401,7 @@ struct DeviceGrains::Impl : Queue {
       read_later(L.wroll, t.wroll.data(), t.wroll.size() * sizeof(double));
     }
   }
-  void take_download(const Got& got) {
+  void take_download(const Got& got, bool motion_only = false) {
     const std::size_t N = std::size_t(n);
     for (std::size_t k = 0; k < N; ++k) {
       s.x[k] = got.st[k];
@@ -426,7 +430,8 @@ struct DeviceGrains::Impl : Queue {
       s.contacts.y0.assign(got.x0.begin() + std::ptrdiff_t(N), got.x0.end());
       list_on_host = true;
     }
-    host_current = true;
+    motion_current = true;
+    host_current = !motion_only;
   }
   void download() {
     if (host_current) return;
@@ -434,6 +439,13 @@ struct DeviceGrains::Impl : Queue {
     queue_download(got);
     finish();
     take_download(got);
+  }
+  void download_motion() {
+    if (motion_current) return;
+    Got got;
+    queue_download(got, true);
+    finish();
+    take_download(got, true);
   }
 
   // the contact forces of H into F and WF; dt: the time the springs advance by
@@ -492,10 +504,10 @@ struct DeviceGrains::Impl : Queue {
     cl_int flag = 0;
     Got got;
     read_later(moved, &flag, sizeof flag);
-    queue_download(got);
+    queue_download(got, light);
     finish();
     if (!flag) {
-      take_download(got);
+      take_download(got, light);
       return true;
     }
     const cl_int zero = 0;
@@ -517,6 +529,7 @@ struct DeviceGrains::Impl : Queue {
       return;
     }
     host_current = false;
+    motion_current = false;
     const double dt = model.dt_si;
     const bool use_ext = s.external;
     const cl_int nn = n;
@@ -706,6 +719,32 @@ void DeviceGrains::set_state(const dem::State& state) {
   if (m.s.wall_active.size() != m.model.walls.size()) m.s.wall_active.assign(m.model.walls.size(), 1);
   m.upload_all();
   m.host_current = true;
+  m.motion_current = true;
+}
+
+void DeviceGrains::read_light(bool on) { impl_->light = on; }
+
+void DeviceGrains::motion_into(dem::State& out) {
+  Impl& m = *impl_;
+  m.download_motion();
+  const dem::State& s = m.s;
+  out.x = s.x;
+  out.y = s.y;
+  out.vx = s.vx;
+  out.vy = s.vy;
+  out.omega = s.omega;
+  out.angle = s.angle;
+  out.fx = s.fx;
+  out.fy = s.fy;
+  out.torque = s.torque;
+  out.fx_ext = s.fx_ext;
+  out.fy_ext = s.fy_ext;
+  out.torque_ext = s.torque_ext;
+  out.external = s.external;
+  out.wall_active = s.wall_active;
+  out.t_si = s.t_si;
+  out.step = s.step;
+  out.forces_current = s.forces_current;
 }
 
 const dem::State& DeviceGrains::state() {
@@ -732,11 +771,21 @@ class DeviceStepper final : public dem::Stepper {
     }
     if (handed_) grains_->external_from(forces_, fs_, ts_);
     handed_ = false;
+    grains_->read_light(light_);
     grains_->step(n);
-    state = grains_->state();
+    if (light_) grains_->motion_into(state);
+    else state = grains_->state();
     step_ = state.step;
     t_ = state.t_si;
     active_ = state.wall_active;
+  }
+  void step_light(const dem::Model& model, dem::State& state, long n) override {
+    light_ = true;
+    step(model, state, n);
+    light_ = false;
+  }
+  void sync(dem::State& state) override {
+    if (grains_) state = grains_->state();
   }
   long host_syncs() const override { return grains_ ? grains_->host_syncs() : 0; }
   const DeviceContext& context() const { return *ctx_; }
@@ -762,6 +811,7 @@ class DeviceStepper final : public dem::Stepper {
   long step_ = -1;  // the state the device has: its step, time and walls
   double t_ = 0;
   std::vector<char> active_;
+  bool light_ = false;   // step_light: the motion read back only
   bool handed_ = false;  // hand_over: the forces of the next call
   void* forces_ = nullptr;
   double fs_ = 0, ts_ = 0;

@@ -48,6 +48,12 @@ class DeviceGrains {
   // the state now, read back from the device when it has stepped since the last call
   // (positions, velocities, forces, the contact history): what dem::step would go on from
   const dem::State& state();
+  // the read at the end of each call then brings the grains' motion only (positions,
+  // velocities, forces, the external ones too: what a coupled step reads of them), not the
+  // contact history, the list or the predicted velocities; state() still brings everything
+  void read_light(bool on);
+  // the motion now (as read_light names it), the time, step and walls, into `out`
+  void motion_into(dem::State& out);
   // the calls so far that waited for the device: a call of up to 32 steps reads the flag (did
   // a grain move half the skin on the way) with the state once; a longer one reads it every
   // step; a rebuild of the list reads its size

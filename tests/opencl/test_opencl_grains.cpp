@@ -125,6 +125,31 @@ TEST(OpenClGrains, ASubstepsCallWaitsOnceAndIsTheHostsToTheBit) {
   EXPECT_LE(syncs, calls + (substeps + 4) * d.contacts.rebuilds + 8);
 }
 
+// Read light, each call brings back the motion only (what a coupled step reads), the same as
+// the host's; state() then brings the rest, the same too
+TEST(OpenClGrains, ALightReadIsTheHostsMotionAndTheRestComesWhenAsked) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  opencl::DeviceContext ctx("0");
+  Grains host = dropped(150, 0.3, 5.0, 2e-3, 6);
+  const Grains start = host;
+  opencl::DeviceGrains dev(ctx, start.model, start.state);
+  dev.read_light(true);
+  dem::State motion = start.state;
+  for (int k = 0; k < 300; ++k) {
+    dem::step(host.model, host.state, 7);
+    dev.step(7);
+    dev.motion_into(motion);
+    ASSERT_EQ(motion.x, host.state.x) << "call " << k;
+    ASSERT_EQ(motion.vy, host.state.vy) << "call " << k;
+    ASSERT_EQ(motion.omega, host.state.omega) << "call " << k;
+    ASSERT_EQ(motion.fx, host.state.fx) << "call " << k;
+    ASSERT_EQ(motion.step, host.state.step) << "call " << k;
+  }
+  EXPECT_EQ(motion.wall_active, host.state.wall_active);
+  EXPECT_NE(motion.contacts.xi, host.state.contacts.xi) << "the history stayed behind";
+  expect_same(host.state, dev.state(), "300 light calls of 7 steps, then the whole state");
+}
+
 TEST(OpenClGrains, InPiecesAndBackOnTheHostItGoesOnAsOneRun) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
