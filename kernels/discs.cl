@@ -420,3 +420,27 @@ void flow_check(__global const REAL* f, __global const uchar* types, __global co
     stored_out[t] = ls[0];
   }
 }
+
+// The fluid's mass correction on the device (opencl::LatticeFluid::hold_mass_step): the tiles'
+// mass and fluid nodes (fluid_mass) summed in tile order, as the host sums them; the deficit
+// against `target` spread over the fluid nodes as w_k drho on what the next step reads
+// (P[9 + k], in REAL; in double at hold[1 + k]), and added to hold[0], the deficits so far.
+// One work item.
+__kernel void mass_hold(__global const double* mass, __global const int* count, const int tiles, const double target,
+                        const double w0, const double w1, const double w5, __global REAL* P, __global double* hold) {
+  if (get_global_id(0) != 0) return;
+  double total = 0;
+  long c = 0;
+  for (int t = 0; t < tiles; ++t) {
+    total += mass[t];
+    c += count[t];
+  }
+  const double deficit = target - total;
+  const double drho = deficit / (double)c;
+  hold[0] += deficit;
+  for (int k = 0; k < 9; ++k) {
+    const double a = (k == 0 ? w0 : (k < 5 ? w1 : w5)) * drho;
+    hold[1 + k] = a;
+    P[9 + k] = (REAL)a;
+  }
+}

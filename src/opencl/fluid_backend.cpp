@@ -204,7 +204,7 @@ class DeviceFluid final : public lbm::Fluid {
         }
     fluid_->set_sponge(nodes, frac);
   }
-  double mass_corrected() const override { return mass_corrected_; }
+  double mass_corrected() const override { return fluid_->mass_held(); }
   std::uint64_t hash() const override {
     const auto& g = populations();
     const lbm::Geometry& geo = geometry();
@@ -255,7 +255,7 @@ class DeviceFluid final : public lbm::Fluid {
     else load_populations<double>(a, pre, steps);
     hold_every_ = int(a.get_int(pre + "hold_every"));
     mass_target_ = a.get_double(pre + "mass_target");
-    mass_corrected_ = a.get_double(pre + "mass_corrected");
+    fluid_->set_mass_held(a.get_double(pre + "mass_corrected"));
     fluid_->set_pending(a.has(pre + "mass_pending") ? a.get<double>(pre + "mass_pending", 9) : std::vector<double>(9, 0.0));
     const auto force = a.get<double>(pre + "force", 2);
     set_force(force[0], force[1]);
@@ -301,16 +301,9 @@ class DeviceFluid final : public lbm::Fluid {
     return g_;
   }
 
-  // the mass deficit spread over the fluid nodes by the next step (FluidT::correct_mass)
-  void correct_mass() {
-    const auto [mass, count] = fluid_->mass();
-    const double deficit = mass_target_ - mass;
-    const double drho = deficit / double(count);
-    mass_corrected_ += deficit;
-    std::vector<double> add(9);
-    for (int k = 0; k < 9; ++k) add[std::size_t(k)] = lbm::w[k] * drho;
-    fluid_->set_pending(add);
-  }
+  // the mass deficit spread over the fluid nodes by the next step (FluidT::correct_mass),
+  // made on the device (no wait)
+  void correct_mass() { fluid_->hold_mass_step(mass_target_); }
 
   // the padded layout of the CPU solver: population k of padded node i at f[k][i] after an
   // even number of steps, at f[opp(k)][i - off(k)] after an odd one (FluidState::in_slot)
@@ -338,7 +331,7 @@ class DeviceFluid final : public lbm::Fluid {
     double force_x = 0, force_y = 0;
   };
   HostPart now() const {
-    return {discs_, fluid_->disc_forces(), fluid_->steps(), mass_target_, mass_corrected_, fluid_->pending(),
+    return {discs_, fluid_->disc_forces(), fluid_->steps(), mass_target_, fluid_->mass_held(), fluid_->pending(),
             p_.force_x, p_.force_y};
   }
   // the CPU solver's checkpoint (lbm/fluid.cpp, FluidT::save): its one array of nine
@@ -393,7 +386,7 @@ class DeviceFluid final : public lbm::Fluid {
   std::vector<lbm::Disc> discs_;
   std::optional<HostPart> kept_;  // keep(): the host's part of the last good state
   int hold_every_ = 0;
-  double mass_target_ = 0, mass_corrected_ = 0;
+  double mass_target_ = 0;
   int avg_every_ = 0;  // the running average of rho - 1 (average_density)
   double avg_weight_ = 0;
   mutable bool covered_stale_ = false;

@@ -28,13 +28,14 @@ struct LatticeFluid::Impl : Queue {
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr;
+            mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr, hold_k = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr;
   cl_mem sigma = nullptr, avg = nullptr;  // sigma: the layer's fractions (a dummy without)
   cl_mem tile_d = nullptr, tile_i[3] = {nullptr, nullptr, nullptr};  // the reductions' values a tile (discs.cl)
+  cl_mem hold = nullptr;  // the mass correction: the deficits so far, then the pending one (10 doubles)
   cl_mem kept_f = nullptr, kept_owner = nullptr, kept_avg = nullptr;  // keep(): the last good state
   cl_mem mom[3] = {nullptr, nullptr, nullptr};  // rho, ux, uy of every node (moments(), on first use)
   std::size_t disc_capacity = 0;
@@ -50,10 +51,11 @@ struct LatticeFluid::Impl : Queue {
   ~Impl() {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments, hold_k})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, tile_d,
-                     tile_i[0], tile_i[1], tile_i[2], sigma, avg, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg})
+                     tile_i[0], tile_i[1], tile_i[2], sigma, avg, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg,
+                     hold})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -126,6 +128,9 @@ struct LatticeFluid::Impl : Queue {
     moments = kernel(*disc_program, "moments");
     average = kernel(*disc_program, "density_average");
     flow = kernel(*disc_program, "flow_check");
+    hold_k = kernel(*disc_program, "mass_hold");
+    const double zeros[10] = {};
+    hold = buffer(sizeof zeros, zeros);
     tile_d = buffer(sizeof(double) * tiles());
     for (cl_mem& b : tile_i) b = buffer(sizeof(cl_int) * tiles());
   }
@@ -224,6 +229,7 @@ LatticeFluid::LatticeFluid(const DeviceContext& ctx, const LatticeSpec& lattice,
 LatticeFluid::~LatticeFluid() = default;
 
 void LatticeFluid::set_force(double fx, double fy) {
+  pending();  // (a correction made on the device into the host's copy of the parameters first)
   impl_->P[7] = fx;
   impl_->P[8] = fy;
   impl_->write_params();
@@ -231,6 +237,7 @@ void LatticeFluid::set_force(double fx, double fy) {
 
 void LatticeFluid::set_pending(const std::vector<double>& add) {
   if (add.size() != 9) throw config_error("OpenCL fluid: set_pending() needs 9 values");
+  pending_on_device_ = false;
   add_ = add;
   for (int k = 0; k < 9; ++k) impl_->P[9 + k] = impl_->single ? double(float(add[std::size_t(k)])) : add[std::size_t(k)];
   impl_->write_params();
@@ -288,7 +295,7 @@ void LatticeFluid::step(long n) {
       m.launch_discs(m.links, m.n_discs, "clEnqueueNDRangeKernel(disc_links)");
     }
     ++steps_;
-    if (std::any_of(add_.begin(), add_.end(), [](double v) { return v != 0.0; }))
+    if (pending_on_device_ || std::any_of(add_.begin(), add_.end(), [](double v) { return v != 0.0; }))
       set_pending(std::vector<double>(9, 0.0));  // the step added it
   }
   if (m.n_discs > 0 && n > 0 && keep_forces_) {
@@ -436,6 +443,44 @@ void LatticeFluid::fill_covered(double value) {
   check(m.c->api->SetKernelArg(m.fill, 4, sizeof(int), &m.ny), "clSetKernelArg");
   m.launch_lattice(m.fill, "clEnqueueNDRangeKernel(fill_covered)");
   m.finish();
+}
+
+void LatticeFluid::hold_mass_step(double target) {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  m.args(m.mass, m.buf[steps_ & 1], m.types, m.owner, m.tile_d, m.tile_i[0], m.nx, m.ny);
+  m.launch_tiles(m.mass, "clEnqueueNDRangeKernel(fluid_mass)");
+  const cl_int tiles = cl_int(m.tiles());
+  m.args(m.hold_k, m.tile_d, m.tile_i[0], tiles, target, lbm::w[0], lbm::w[1], lbm::w[5], m.params, m.hold);
+  m.launch_1d(m.hold_k, 1, "clEnqueueNDRangeKernel(mass_hold)", 1);
+  pending_on_device_ = true;
+}
+
+const std::vector<double>& LatticeFluid::pending() const {
+  if (pending_on_device_) {
+    Impl& m = *impl_;
+    double h[10];
+    m.read(m.hold, h, sizeof h);
+    for (int k = 0; k < 9; ++k) {
+      add_[std::size_t(k)] = h[1 + k];
+      m.P[9 + k] = m.single ? double(float(h[1 + k])) : h[1 + k];
+    }
+    pending_on_device_ = false;
+  }
+  return add_;
+}
+
+double LatticeFluid::mass_held() const {
+  if (!impl_->hold) return 0.0;
+  double h = 0;
+  impl_->read(impl_->hold, &h, sizeof h);
+  return h;
+}
+
+void LatticeFluid::set_mass_held(double deficits) {
+  Impl& m = *impl_;
+  m.ensure_aux();
+  m.write(m.hold, &deficits, sizeof deficits);
 }
 
 std::pair<double, std::int64_t> LatticeFluid::mass() const {

@@ -43,7 +43,14 @@ class LatticeFluid {
   // the next step adds add[k] to population k of every fluid node as it reads it (a mass
   // correction); after that step it is zero again
   void set_pending(const std::vector<double>& add);
-  const std::vector<double>& pending() const { return add_; }
+  const std::vector<double>& pending() const;  // (read back when hold_mass_step made it)
+  // The fluid's mass held at `target` (DeviceFluid's correction, made on the device, nothing
+  // read back): the mass of the fluid nodes summed as mass() sums it, the deficit spread as
+  // w_k (target - mass) / count over what the next step reads, and added to mass_held()
+  void hold_mass_step(double target);
+  // the deficits hold_mass_step has made up so far (a read), and setting them (a checkpoint's)
+  double mass_held() const;
+  void set_mass_held(double deficits);
   void step(long n = 1);
   long steps() const { return steps_; }
   // the calls so far that waited for the device (blocking transfers, clFinish): a coupled
@@ -101,7 +108,8 @@ class LatticeFluid {
   std::unique_ptr<Impl> impl_;
   long steps_ = 0;
   long kept_steps_ = -1;
-  std::vector<double> add_;
+  mutable std::vector<double> add_;
+  mutable bool pending_on_device_ = false;  // add_ behind the device's (hold_mass_step)
   std::vector<lbm::Disc> discs_;  // as the solid map has them
   mutable std::vector<lbm::DiscForce> forces_;
   bool keep_forces_ = false;

@@ -75,8 +75,8 @@ TEST(OpenClDiscs, MovingDiscsMatchTheCpuBitForBitInFloat) {
 }
 
 // A coupled step on the device waits for it once: the discs' upload and the solid map's
-// kernels are queued without waiting, and the step's read of the forces is the one wait;
-// the fluid stays the CPU's to the bit meanwhile.
+// kernels are queued without waiting, and the step's read of the forces is the one wait (the
+// mass correction, made on the device, adds none); the fluid stays the CPU's to the bit meanwhile.
 TEST(OpenClDiscs, ACoupledStepWaitsForTheDeviceOnce) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   for (const bool single : {false, true}) {
@@ -92,6 +92,15 @@ TEST(OpenClDiscs, ACoupledStepWaitsForTheDeviceOnce) {
     EXPECT_EQ(p.dev->host_syncs() - s0, steps) << (single ? "float" : "double");
     EXPECT_EQ(p.cpu->host_syncs(), 0);
     expect_same_fluid(*p.cpu, *p.dev, 0.0, single ? "one wait a step, float" : "one wait a step, double");
+    // the mass held every 5 steps: corrected on the device, no wait more
+    p.dev->hold_mass(5);
+    const long s1 = p.dev->host_syncs();
+    for (long s = steps + 1; s <= 2 * steps; ++s) {
+      p.set_discs(discs_at(8, s));
+      p.step();
+    }
+    EXPECT_EQ(p.dev->host_syncs() - s1, steps) << (single ? "float" : "double") << ", the mass held";
+    EXPECT_NE(p.dev->mass_corrected(), 0.0);
   }
 }
 
