@@ -37,6 +37,18 @@ inline double onset_share(double delta, double vn, double dt) {
   return sclamp(0.5 + delta / avn, 0.0, 1.0);
 }
 
+// the closest point (cx, cy) of wall w (walls: ax, ay, bx, by of each) to (px, py)
+// (dem::detail::closest_on_wall)
+inline void closest_on_wall(__global const double* walls, int w, double px, double py, double* cx, double* cy) {
+  const double ax = walls[4 * w], ay = walls[4 * w + 1], bx = walls[4 * w + 2], by = walls[4 * w + 3];
+  const double ex = bx - ax, ey = by - ay;
+  const double l2 = ex * ex + ey * ey;
+  double t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0.0;
+  t = sclamp(t, 0.0, 1.0);
+  *cx = ax + t * ex;
+  *cy = ay + t * ey;
+}
+
 // what a pair's law reads of its two grains (H), and how far apart they are
 typedef struct {
   double vxi, vyi, wi, ri, vxj, vyj, wj, rj;
@@ -190,14 +202,9 @@ __kernel void dem_walls(__global const double* H, __global const int* wi, __glob
     wroll[p] = 0.0;
     return;
   }
-  const double ax = walls[4 * w], ay = walls[4 * w + 1], bx = walls[4 * w + 2], by = walls[4 * w + 3];
   const double px = H[8 * i + 0], py = H[8 * i + 1];
-  // dem::detail::closest_on_wall
-  const double ex = bx - ax, ey = by - ay;
-  const double l2 = ex * ex + ey * ey;
-  double t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0.0;
-  t = sclamp(t, 0.0, 1.0);
-  const double cx = ax + t * ex, cy = ay + t * ey;
+  double cx, cy;
+  closest_on_wall(walls, w, px, py, &cx, &cy);
   const double dx = cx - px, dy = cy - py;
   const double d2 = dx * dx + dy * dy;
   if (d2 == 0.0) return;
@@ -493,12 +500,8 @@ __kernel void nb_place(__global const int* cell, __global const int* start, cons
 inline int nb_wall_near(__global const double* walls, __global const uchar* active, int w, double px, double py,
                         double r, double skin) {
   if (!active[w]) return 0;
-  const double ax = walls[4 * w], ay = walls[4 * w + 1], bx = walls[4 * w + 2], by = walls[4 * w + 3];
-  const double ex = bx - ax, ey = by - ay;
-  const double l2 = ex * ex + ey * ey;
-  double t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0.0;
-  t = sclamp(t, 0.0, 1.0);
-  const double cx = ax + t * ex, cy = ay + t * ey;
+  double cx, cy;
+  closest_on_wall(walls, w, px, py, &cx, &cy);
   const double dx = cx - px, dy = cy - py;
   const double cut = r + skin;
   return !(dx * dx + dy * dy >= cut * cut);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dem/detail.hpp"
+#include "dem/neighbour_grid.hpp"
 
 namespace runout::dem::detail {
 
@@ -24,14 +25,9 @@ void rebuild(const Model& model, State& s) {
     ymax = std::max(ymax, s.y[i]);
   }
   // cell size: the largest pair cutoff; grow it if a few far grains would make the grid huge
-  double h = 2 * rmax + skin;
-  long nx = 1, ny = 1;
-  for (;;) {
-    nx = long((xmax - xmin) / h) + 1;
-    ny = long((ymax - ymin) / h) + 1;
-    if (nx * ny <= 4L * n + 1024) break;
-    h *= 1.5;
-  }
+  const NeighbourGrid grid = neighbour_grid(xmin, xmax, ymin, ymax, 2 * rmax + skin, n);
+  const double h = grid.h;
+  const long nx = grid.nx, ny = grid.ny;
   // counting sort of the grains by cell
   std::vector<int> cell(n), start(nx * ny + 1, 0), sorted(n);
   for (int i = 0; i < n; ++i) {
@@ -157,6 +153,16 @@ void ensure_list(const Model& model, State& s) {
 }  // namespace runout::dem::detail
 
 namespace runout::dem {
+
+NeighbourGrid neighbour_grid(double xmin, double xmax, double ymin, double ymax, double cutoff, long n) {
+  NeighbourGrid g{cutoff, 1, 1};
+  for (;;) {
+    g.nx = long((xmax - xmin) / g.h) + 1;
+    g.ny = long((ymax - ymin) / g.h) + 1;
+    if (g.nx * g.ny <= 4L * n + 1024) return g;
+    g.h *= 1.5;
+  }
+}
 
 bool contacts_stale(const Model& model, const State& state) { return detail::needs_rebuild(model, state); }
 

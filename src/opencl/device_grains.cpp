@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "dem/neighbour_grid.hpp"
 #include "opencl/assets.hpp"
 #include "opencl/fluid_backend.hpp"
 #include "opencl/lattice_fluid.hpp"
@@ -128,17 +129,10 @@ struct DeviceGrains::Impl : Queue {
       take(w.bx_si, w.by_si);
     }
     if (xmin > xmax) xmin = xmax = ymin = ymax = 0;
-    double h = 2 * rmax + model.skin_si;
-    long nx = 1, ny = 1;
-    for (;;) {
-      nx = long((xmax - xmin) / h) + 1;
-      ny = long((ymax - ymin) / h) + 1;
-      if (nx * ny <= 4L * n + 1024) break;
-      h *= 1.5;
-    }
-    gnx = int(nx);
-    gny = int(ny);
-    const double g[3] = {xmin, ymin, h};
+    const dem::NeighbourGrid cells_of = dem::neighbour_grid(xmin, xmax, ymin, ymax, 2 * rmax + model.skin_si, n);
+    gnx = int(cells_of.nx);
+    gny = int(cells_of.ny);
+    const double g[3] = {xmin, ymin, cells_of.h};
     if (!grid) grid = buffer(sizeof g);
     write(grid, g, sizeof g);
     const std::size_t cells = std::size_t(gnx) * std::size_t(gny);
