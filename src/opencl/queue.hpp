@@ -4,6 +4,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <list>
 #include <string>
 #include <utility>
@@ -17,10 +18,17 @@ namespace runout::opencl {
 struct Queue {
   const DeviceContext::Impl* c = nullptr;
 
+  // `bytes` on the device (at least 8), the first `bytes` of `init` copied there
   cl_mem buffer(std::size_t bytes, const void* init = nullptr) const {
+    constexpr std::size_t least = 8;
+    unsigned char padded[least] = {};  // (the driver copies the whole buffer's size from `init`)
+    if (init && bytes < least) {
+      std::memcpy(padded, init, bytes);
+      init = padded;
+    }
     cl_int e = CL_SUCCESS;
     cl_mem b = c->api->CreateBuffer(c->context, CL_MEM_READ_WRITE | (init ? CL_MEM_COPY_HOST_PTR : 0),
-                                    std::max<std::size_t>(bytes, 8), const_cast<void*>(init), &e);
+                                    std::max(bytes, least), const_cast<void*>(init), &e);
     check(e, "clCreateBuffer");
     return b;
   }
