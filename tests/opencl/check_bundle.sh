@@ -12,8 +12,16 @@ mkdir -p "$out"
 ls "$build"/gpu-bundle/cache/deposit-*.bin > /dev/null 2>&1 || { cat "$out/bundle.log"; echo "the bundle carries no deposit"; exit 1; }
 [ -x "$build/gpu-bundle/lib/ld-linux-x86-64.so.2" ] && [ -e "$build/gpu-bundle/lib/libc.so.6" ] ||
   { ls "$build/gpu-bundle/lib"; echo "the bundle lacks the C library or its loader"; exit 1; }
-env -i PATH=/usr/bin:/bin HOME="$out" bash "$src/scripts/gpu-check" --build "$build" --out "$out/run" --quick --budget 600 \
-  > "$out/run.log" 2>&1 || { cat "$out/run.log"; echo "gpu-check under env -i failed"; exit 1; }
+# (a sanitizer's options go through when the tests run under one: they are the harness's,
+# not the machine's; with the full stack of each allocation, so that tests/lsan.supp names
+# PoCL's kernel cache, which its worker threads fill in the fresh HOME)
+keep=()
+for v in ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS TSAN_OPTIONS; do
+  if [ -n "${!v:-}" ]; then keep+=("$v=${!v}"); fi
+done
+if [ -n "${ASAN_OPTIONS:-}" ]; then keep+=("ASAN_OPTIONS=$ASAN_OPTIONS:fast_unwind_on_malloc=0"); fi
+env -i PATH=/usr/bin:/bin HOME="$out" "${keep[@]}" bash "$src/scripts/gpu-check" --build "$build" --out "$out/run" --quick \
+  --budget 600 > "$out/run.log" 2>&1 || { cat "$out/run.log"; echo "gpu-check under env -i failed"; exit 1; }
 "$py" - "$out/run/gpu-check.json" <<'PY'
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1])]
