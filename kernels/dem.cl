@@ -324,7 +324,8 @@ __kernel void dem_forces(__global const int* i_start, __global const int* j_star
 // One velocity Verlet pass (integrate.cpp's integrate<1, KICK2, DRIFT, EXT>): with kick2 the
 // contact forces just evaluated are summed and the second half kick applied (and, without
 // drift, kept in G); with drift the first half kick and the drift of the next step, H
-// predicted; moved[0] = 1 when a grain left half the skin (or went non-finite).
+// predicted; moved[0] = the least step_no of the passes whose drift took a grain half the skin
+// from the list's build (or made it non-finite).
 // S: x, y, vx, vy, omega, angle (6 n, by field); M: inverse mass, inverse inertia (2 n);
 // X0: the positions at the list's build (2 n).
 __kernel void dem_verlet(__global const int* i_start, __global const int* j_start, __global const int* j_pairs,
@@ -332,7 +333,7 @@ __kernel void dem_verlet(__global const int* i_start, __global const int* j_star
                          __global const uchar* kind, __global const double* mass, __global const double* M,
                          __global const double* ext, __global double* S, __global double* G, __global double* H,
                          __global const double* X0, __global int* moved, __constant const double* D, const double dt,
-                         const int kick2, const int drift, const int use_ext, const int n) {
+                         const int kick2, const int drift, const int use_ext, const int n, const int step_no) {
   const int i = get_global_id(0);
   if (i >= n) return;
   const double h = 0.5 * dt;
@@ -388,7 +389,7 @@ __kernel void dem_verlet(__global const int* i_start, __global const int* j_star
     y[i] = ny;
     th[i] += dt * uw;
     const double dx = nx - X0[i], dy = ny - X0[n + i];
-    if (!(dx * dx + dy * dy <= D[D_LIM])) moved[0] = 1;
+    if (!(dx * dx + dy * dy <= D[D_LIM])) atomic_min(&moved[0], step_no);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -455,12 +456,16 @@ struct DeviceGrains::Impl : Queue {
     }
   }
 
-  void pass(double dt, bool kick2, bool drift, bool use_ext) {
-    const cl_int k2 = kick2, dr = drift, ue = use_ext, nn = n;
+  // a pass of step `k` of a run of passes (moved[0] takes the first k whose drift took a grain
+  // half the skin from the list's build)
+  void pass(double dt, bool kick2, bool drift, bool use_ext, long k = 0) {
+    const cl_int k2 = kick2, dr = drift, ue = use_ext, nn = n, kk = cl_int(k);
     args(verlet, L.i_start, L.j_start, L.j_pairs, L.w_start, F, WF, kind, mass, M, ext, S, G, H, X0, moved, params, dt,
-         k2, dr, ue, nn);
+         k2, dr, ue, nn, kk);
     launch_1d(verlet, std::size_t(n), "clEnqueueNDRangeKernel(dem_verlet)");
   }
+  static constexpr cl_int kNone = INT_MAX;  // moved[0]: no grain has left half the skin
+  void reset_moved() { stage(moved, &kNone, sizeof kNone); }
 
   // the steps a call takes ahead of the flag at most (speculate)
   static constexpr long kAhead = 32;
@@ -486,28 +491,39 @@ struct DeviceGrains::Impl : Queue {
       else copy(keep[k], *live[std::size_t(k)], b);
     }
   }
-  // nsteps steps without a rebuild, then one read of the flag: true when none was needed (the
-  // steps stand), false when one was (the state is put back as it was)
-  bool speculate(long nsteps, double dt, bool use_ext) {
+  // Up to nsteps steps ahead of the flag, from a copy of what they change, then one read of
+  // it (and of the state when `last`): the steps done. When a grain left half the skin at
+  // the drift of step k0 on the way, the copy is put back, the steps up to k0 go again, the
+  // list is rebuilt there (a wait) and the call ends after step k0; the same arithmetic as
+  // step by step. `finite` false: a position went non-finite (nothing rebuilt).
+  long speculate(long nsteps, double dt, bool use_ext, bool last, bool& finite) {
     keep_state(true);
     for (long k = 0; k <= nsteps; ++k) {
-      pass(dt, k > 0, k < nsteps, use_ext && k > 0);
+      pass(dt, k > 0, k < nsteps, use_ext && k > 0, k);
       if (k < nsteps) contacts(dt);
     }
-    // the flag and the state in one wait: what the caller reads next comes with it
-    cl_int flag = 0;
+    cl_int first = kNone;
     Got got;
-    read_later(moved, &flag, sizeof flag);
-    queue_download(got, light);
+    read_later(moved, &first, sizeof first);
+    if (last) queue_download(got, light);
     finish();
-    if (!flag) {
-      take_download(got, light);
-      return true;
+    if (first == kNone) {
+      if (last) take_download(got, light);
+      return nsteps;
     }
-    const cl_int zero = 0;
-    stage(moved, &zero, sizeof zero);
+    const long k0 = first;
     keep_state(false);
-    return false;
+    reset_moved();
+    for (long k = 0; k <= k0; ++k) {
+      pass(dt, k > 0, true, use_ext && k > 0, k);
+      if (k < k0) contacts(dt);
+    }
+    reset_moved();
+    finite = rebuild();
+    if (!finite) return k0;
+    contacts(dt);
+    pass(dt, true, false, use_ext);
+    return k0 + 1;
   }
 
   // dem::step's step_plain on one thread: the forces of the state as it is when they are
@@ -539,25 +555,14 @@ struct DeviceGrains::Impl : Queue {
     }
     bool finite = true;
     long done = 0;
-    // A few steps (a fluid step's substeps) go ahead without looking at the flag, from a copy
-    // of what they change; the flag is read once at the end. Raised (a grain left half the
-    // skin: the list had to be rebuilt on the way), the copy is put back and the steps go
-    // again one by one: the same arithmetic either way, one wait instead of one a step.
-    const bool ahead = nsteps <= kAhead && speculate(nsteps, dt, use_ext);  // (s current when it went)
-    if (ahead) done = nsteps;
-    for (long k = 0; k <= nsteps && !ahead; ++k) {
-      pass(dt, k > 0, k < nsteps, use_ext && k > 0);
-      if (k == nsteps) break;
-      cl_int flag = 0;
-      read(moved, &flag, sizeof flag);
-      if (flag) {
-        const cl_int zero = 0;
-        stage(moved, &zero, sizeof zero);
-        finite = rebuild();
-        if (!finite) break;
-      }
-      contacts(dt);
-      ++done;
+    // The steps go ahead of the flag in runs of up to kAhead (a fluid step's substeps in one),
+    // each from a copy of what it changes, the flag read once at its end; where a rebuild was
+    // due on the way the run goes again up to it (speculate): the same arithmetic as step by
+    // step, a wait a run and one more a rebuild.
+    while (done < nsteps && finite) {
+      const long chunk = std::min(kAhead, nsteps - done);
+      const long went = speculate(chunk, dt, use_ext, done + chunk == nsteps, finite);
+      done += went;
     }
     for (long k = 0; k < done; ++k) {
       s.t_si += dt;
@@ -616,8 +621,7 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   for (cl_mem* b : {&m.cell, &m.sorted, &m.np_of, &m.nw_of, &m.j_count}) *b = m.buffer(N * sizeof(cl_int));
   m.flags = m.buffer(2 * sizeof(cl_int));
   m.prev = m.buffer(3 * N * sizeof(double));
-  const cl_int zero = 0;
-  m.moved = m.buffer(sizeof(cl_int), &zero);
+  m.moved = m.buffer(sizeof(cl_int), &Impl::kNone);
   m.walls = m.buffer(4 * std::size_t(std::max(1, m.nwalls)) * sizeof(double));
   m.active = m.buffer(std::size_t(std::max(1, m.nwalls)));
   m.params = m.buffer(kParams * sizeof(double));

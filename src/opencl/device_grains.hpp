@@ -1,11 +1,11 @@
 // The grains on an OpenCL device (kernels/dem.cl): the contact law of dem::step (pairs and
 // walls, tangential history, rolling resistance), its velocity Verlet and its neighbour list
 // (a uniform grid, the pairs sorted, the history carried) run as kernels, the grains' state
-// kept on the device; it crosses to the host when state() asks for it. A call of a few steps
-// (a fluid step's substeps) goes ahead of the rebuild flag and, when a rebuild was due on the
-// way, again step by step from a copy, each rebuild waiting once for the list's size. A step
-// is dem::step's with model.threads = 1, to the bit, the list included
-// (tests/opencl/test_opencl_grains.cpp).
+// kept on the device; it crosses to the host when state() asks for it. The steps go ahead of
+// the rebuild flag in runs of up to 32 (a fluid step's substeps in one), each from a copy of
+// what it changes; where a rebuild was due on the way, the run goes again up to that step and
+// the list is rebuilt there, waiting once for its size. A step is dem::step's with
+// model.threads = 1, to the bit, the list included (tests/opencl/test_opencl_grains.cpp).
 #pragma once
 #include <memory>
 #include <string>
@@ -54,9 +54,9 @@ class DeviceGrains {
   void read_light(bool on);
   // the motion now (as read_light names it), the time, step and walls, into `out`
   void motion_into(dem::State& out);
-  // the calls so far that waited for the device: a call of up to 32 steps reads the flag (did
-  // a grain move half the skin on the way) with the state once; a longer one reads it every
-  // step; a rebuild of the list reads its size
+  // the calls so far that waited for the device: each run of up to 32 steps reads the flag
+  // (did a grain move half the skin on the way, and at which step) once, the last of a call
+  // with the state; a rebuild on the way reads the list's size
   long host_syncs() const;
 
  private:

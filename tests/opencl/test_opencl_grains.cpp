@@ -99,13 +99,15 @@ TEST(OpenClGrains, AStepIsTheHostsOnOneThreadToTheBit) {
     EXPECT_GT(touching, 2 * dem::size(host.state)) << what << ": grains in contact";
     EXPECT_EQ(host.state.wall_active, d.wall_active) << what;
     EXPECT_FALSE(d.wall_active[2]) << what << ": the gate went";
-    // one wait a step for the rebuild flag, a few more a rebuild
-    EXPECT_LE(dev.host_syncs(), steps + 4 * d.contacts.rebuilds + 8) << what;
+    // one wait a run of 32 steps for the rebuild flag, two more a rebuild (its size, and the
+    // rest of the run it cut short)
+    EXPECT_LE(dev.host_syncs(), steps / 32 + 10 + 2 * d.contacts.rebuilds + 8) << what;
   }
 }
 
 // A coupled run steps the grains a fluid step's substeps at a time: the device takes them
-// ahead of its rebuild flag, reads it once, and goes again step by step when a rebuild was due
+// ahead of its rebuild flag, reads it once, and when a rebuild was due on the way goes again
+// up to that step, rebuilds, and goes on
 TEST(OpenClGrains, ASubstepsCallWaitsOnceAndIsTheHostsToTheBit) {
   if (!have_device()) GTEST_SKIP() << "no OpenCL device";
   opencl::DeviceContext ctx("0");
@@ -121,8 +123,9 @@ TEST(OpenClGrains, ASubstepsCallWaitsOnceAndIsTheHostsToTheBit) {
   const dem::State& d = dev.state();
   expect_same(host.state, d, "600 calls of 7 steps");
   EXPECT_GT(d.contacts.rebuilds, 10) << "some calls had to go again";
-  // one wait a call; a call that needed a rebuild waits once more a step and for the rebuild
-  EXPECT_LE(syncs, calls + (substeps + 4) * d.contacts.rebuilds + 8);
+  // one wait a call; a call that needed a rebuild twice more: for the list's size and for the
+  // rest of its steps
+  EXPECT_LE(syncs, calls + 2 * d.contacts.rebuilds + 8);
 }
 
 // Read light, each call brings back the motion only (what a coupled step reads), the same as
