@@ -150,12 +150,6 @@ void add_grain(const Model& model, State& s, double x, double y, double r);
 // A wall whose remove_at_si falls inside the n steps is switched off at the first step that
 // starts at or after that time.
 void step(const Model& model, State& state, long n = 1);
-// The neighbour list, for a backend that steps the grains elsewhere (the OpenCL device):
-// whether it must be built before the next force evaluation (never built, or a grain has
-// moved half the skin since), and building it now, carrying the contact history, as step()
-// does.
-bool contacts_stale(const Model& model, const State& state);
-void rebuild_contacts(const Model& model, State& state);
 // What steps the grains of a run: dem::step on the host's threads, or a device's
 // (opencl::make_device_stepper); the runs call it where they would call dem::step.
 class Stepper {

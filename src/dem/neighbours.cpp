@@ -164,11 +164,4 @@ NeighbourGrid neighbour_grid(double xmin, double xmax, double ymin, double ymax,
   }
 }
 
-bool contacts_stale(const Model& model, const State& state) { return detail::needs_rebuild(model, state); }
-
-void rebuild_contacts(const Model& model, State& state) {
-  if (state.wall_active.size() != model.walls.size()) state.wall_active.assign(model.walls.size(), 1);
-  detail::rebuild(model, state);
-}
-
 }  // namespace runout::dem

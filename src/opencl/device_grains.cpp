@@ -283,7 +283,7 @@ struct DeviceGrains::Impl : Queue {
     list_on_host = true;
   }
 
-  // Build the list on the device from the positions now, as dem::rebuild_contacts would on
+  // Build the list on the device from the positions now, as dem::step's rebuild would on
   // the host: one wait, for the counts (and whether a position went non-finite: then no
   // list is built and false comes back).
   bool rebuild() {
@@ -338,7 +338,7 @@ struct DeviceGrains::Impl : Queue {
     ++s.contacts.rebuilds;
     return true;
   }
-  // has a grain moved half the skin since the list was built (dem::contacts_stale): one wait
+  // has a grain moved half the skin since the list was built (as dem::step tests it): one wait
   bool stale() {
     const cl_int nn = n, two = 2;
     args(nb_zero, flags, two);
