@@ -625,3 +625,65 @@ __kernel void dem_take_forces(__global const double* f, __global double* prev, c
     prev[3 * i + c] = a;
   }
 }
+
+// ---- what a coupled step needs of the grains on the device (coupling::DeviceLink) ----
+
+// The largest squared displacement of a grain from P (x then y, n each) to now, as
+// coupling::Coupled::step takes it on the host (a NaN is passed over), into out[0]; one work
+// group of SCAN_WG items (a maximum is the same in any order).
+__kernel __attribute__((reqd_work_group_size(SCAN_WG, 1, 1))) void dem_max_move(__global const double* S,
+                                                                                __global const double* P, const int n,
+                                                                                __global double* out) {
+  __local double part[SCAN_WG];
+  const int t = get_local_id(0);
+  double m = 0.0;
+  for (int i = t; i < n; i += SCAN_WG) {
+    const double dx = S[i] - P[i], dy = S[n + i] - P[n + i];
+    m = smax(m, dx * dx + dy * dy);
+  }
+  part[t] = m;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (int w = SCAN_WG / 2; w > 0; w /= 2) {
+    if (t < w) part[t] = smax(part[t], part[t + w]);
+    barrier(CLK_LOCAL_MEM_FENCE);
+  }
+  if (t == 0) out[0] = part[0];
+}
+
+// The grains as the discs of a fluid on the same device (coupling::Coupled::place_discs):
+// 6 doubles a disc, the centre in lattice units (x - ox) / dx - 0.5, the radius the fluid
+// sees hr r / dx, the velocity v / vs, the rotation omega dt.
+__kernel void dem_discs(__global const double* S, __global const double* H, const double ox, const double oy,
+                        const double dx, const double hr, const double vs, const double dt, const int n,
+                        __global double* discs) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  discs[6 * i] = (S[i] - ox) / dx - 0.5;
+  discs[6 * i + 1] = (S[n + i] - oy) / dx - 0.5;
+  discs[6 * i + 2] = hr * H[8 * i + 5] / dx;
+  discs[6 * i + 3] = S[2 * n + i] / vs;
+  discs[6 * i + 4] = S[3 * n + i] / vs;
+  discs[6 * i + 5] = S[4 * n + i] * dt;
+}
+
+// One step of every grain into slot `slot` of a ring of steps, 10 doubles a grain
+// (coupling::Coupled::record): x, y, vx, vy, the external force, the contact force (the last
+// substep's total less the weight and the external force), the weight m g buoy.
+__kernel void dem_record(__global const double* S, __global const double* G, __global const double* ext,
+                         __global const double* mass, const double gx, const double gy, const double buoy,
+                         const int n, const int slot, __global double* ring) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const double wx = mass[i] * gx * buoy, wy = mass[i] * gy * buoy;
+  __global double* r = ring + ((long)slot * n + i) * 10;
+  r[0] = S[i];
+  r[1] = S[n + i];
+  r[2] = S[2 * n + i];
+  r[3] = S[3 * n + i];
+  r[4] = ext[3 * i];
+  r[5] = ext[3 * i + 1];
+  r[6] = G[3 * i] - wx - ext[3 * i];
+  r[7] = G[3 * i + 1] - wy - ext[3 * i + 1];
+  r[8] = wx;
+  r[9] = wy;
+}

@@ -51,13 +51,26 @@ double equilibrium(int i, double rho, double ux, double uy) {
 // discs that cover it; domain walls stay walls. `was` holds, until `forget`, the disc a node
 // was given up by (-1: none).
 
+// all[0] |= 1 when disc n of the new list moved a cell or more along an axis from the old
+// list's, or its radius by half a cell or more (NaN too): then the map starts over, as
+// LatticeFluid::set_discs decides on the host for discs made there
+__kernel void solid_moved(__global const double* old_d, __global const double* new_d, const int n,
+                          __global int* all) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const int near = fabs(new_d[6 * i] - old_d[6 * i]) < 1.0 && fabs(new_d[6 * i + 1] - old_d[6 * i + 1]) < 1.0 &&
+                   fabs(new_d[6 * i + 2] - old_d[6 * i + 2]) < 0.5;
+  if (!near) all[0] = 1;
+}
+
 // each old disc n (a work group) gives up the nodes it owns that its new position (the
-// same index in the new list, if any) no longer covers, or with `all` every node it owns
+// same index in the new list, if any) no longer covers, or with all[0] every node it owns
 // (the solid map starts over, as the CPU's does when the discs jumped or changed in number)
 __kernel void solid_release(__global int* owner, __global int* was, __global const double* old_d,
-                            __global const double* new_d, const int n_new, const int all, const int nx,
-                            const int ny) {
+                            __global const double* new_d, const int n_new, __global const int* all_of,
+                            const int nx, const int ny) {
   const int n = get_group_id(0);
+  const int all = all_of[0];
   const Box b = box_of(old_d, n, 1, nx, ny);
   for (int q = get_local_id(0); q < b.w * b.h; q += get_local_size(0)) {
     const int x = b.x0 + q % b.w, y = b.y0 + q / b.w, p = padded(x, y, nx);

@@ -22,9 +22,10 @@ set(RUNOUT_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 # the OpenCL backend against the CPU solver (PoCL's CPU device; skipped where there is none)
-add_executable(opencl_tests opencl/test_opencl_fluid.cpp opencl/test_opencl_discs.cpp opencl/test_opencl_grains.cpp)
-target_link_libraries(opencl_tests PRIVATE runout_opencl runout_lbm runout_dem GTest::gtest_main)
-runout_include_view(opencl_tests test_opencl core lbm dem opencl)
+add_executable(opencl_tests opencl/test_opencl_fluid.cpp opencl/test_opencl_discs.cpp opencl/test_opencl_grains.cpp
+                            opencl/test_opencl_coupled.cpp)
+target_link_libraries(opencl_tests PRIVATE runout_opencl runout_coupling runout_lbm runout_dem GTest::gtest_main)
+runout_include_view(opencl_tests test_opencl core lbm dem coupling opencl)
 gtest_discover_tests(opencl_tests PROPERTIES LABELS unit ENVIRONMENT "${RUNOUT_TEST_ENV}" TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 # the device check scripts/gpu-check runs on a GPU machine (links only the solver and OpenCL
 # modules, so it travels with libstdc++ and libgomp alone); here on PoCL, small

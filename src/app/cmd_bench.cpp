@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "lbm/lattice.hpp"
+#include "opencl/device.hpp"
 #include "opencl/fluid_backend.hpp"
 #include "opencl/runtime.hpp"
 #include "scenario/solver_params.hpp"
@@ -207,11 +208,15 @@ int bench_coupled(const BenchArgs& a) {
                           device ? a.device : "", &dev);
   std::vector<double> mlups, alone_mlups, ratio;
   long syncs = 0, grain_syncs = 0;  // the host's waits for the device in the coupled steps (fluid, grains)
+  long long read = 0;               // the bytes they read back (the grains' state at each call's end included)
+  const auto ctx = device ? opencl::shared_context(a.device) : nullptr;  // (the run's: it holds it)
   for (int k = 0; k < a.repeat; ++k) {
     const long s0 = sys.fluid->host_syncs(), g0 = sys.stepper->host_syncs();
+    const long long r0 = ctx ? ctx->bytes_read() : 0;
     mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { sys.coupled->step(n); }));
     syncs += sys.fluid->host_syncs() - s0;
     grain_syncs += sys.stepper->host_syncs() - g0;
+    if (ctx) read += ctx->bytes_read() - r0;
     alone_mlups.push_back(timed_mlups(cells, a.steps, [&](long n) { alone->step(n); }));
     ratio.push_back(mlups.back() / alone_mlups.back());
   }
@@ -227,7 +232,10 @@ int bench_coupled(const BenchArgs& a) {
                         {"host_syncs_per_step", double(syncs) / double(a.repeat * a.steps)},
                         {"grain_host_syncs_per_step", double(grain_syncs) / double(a.repeat * a.steps)},
                         {"grains_on_device", scenario::grains_on_device(c)}};
-    if (device) j["device_name"] = dev.name;
+    if (device) {
+      j["device_name"] = dev.name;
+      j["bytes_read_per_step"] = double(read) / double(a.repeat * a.steps);
+    }
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("coupled %dx%d, %ld grains, %s, %d DEM substeps per LBM step, %d threads%s, %ld steps x %d: median %.1f MLUPS (runs:",
@@ -239,9 +247,11 @@ int bench_coupled(const BenchArgs& a) {
     for (double v : alone_mlups) std::printf(" %.1f", v);
     std::printf("); coupled / fluid alone: median %.3f\n", m_ratio);
     if (device)
-      std::printf("  the host waited for the device %.2f times a coupled step for the fluid, %.2f for the grains (%s)\n",
+      std::printf("  the host waited for the device %.2f times a coupled step for the fluid, %.2f for the grains (%s), "
+                  "and read back %.0f bytes a step (the grains' state at the end of each run of %ld steps included)\n",
                   double(syncs) / double(a.repeat * a.steps), double(grain_syncs) / double(a.repeat * a.steps),
-                  scenario::grains_on_device(c) ? "on the device" : "on the host");
+                  scenario::grains_on_device(c) ? "on the device" : "on the host", double(read) / double(a.repeat * a.steps),
+                  a.steps);
   }
   return 0;
 }

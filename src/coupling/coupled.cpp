@@ -51,25 +51,40 @@ void Coupled::step(long n) {
     fluid_.step(1);
     Timed t(coupling_seconds_);
     // 2. hydrodynamic force and torque, averaged over this and the previous step, held
-    //    constant over the substeps
-    if (link_) link_->hand_over(p_.units.force_scale(), p_.units.force_scale() * p_.units.dx);
-    else take_forces();
-    // 3. DEM substeps
-    x0_ = state_.x;
-    y0_ = state_.y;
-    const std::vector<double>&x0 = x0_, &y0 = y0_;
-    {
-      Timed d(dem_seconds_);
-      stepper_->step_light(model_, state_, substeps_);
-    }
+    //    constant over
+    // 3. the DEM substeps (with everything on one device: there, the largest displacement
+    //    alone read back, the grains' record kept there)
     double move2 = 0;
-    for (std::size_t i = 0; i < x0.size(); ++i) {
-      const double ddx = state_.x[i] - x0[i], ddy = state_.y[i] - y0[i];
-      move2 = std::max(move2, ddx * ddx + ddy * ddy);
+    if (link_) {
+      link_->hand_over(p_.units.force_scale(), p_.units.force_scale() * p_.units.dx);
+      {
+        Timed d(dem_seconds_);
+        move2 = link_->step_grains(model_, state_, substeps_);
+      }
+      link_->record(int(recorded_ % kHistory), kHistory, buoyancy());
+      note_recorded();
+    } else {
+      take_forces();
+      x0_ = state_.x;
+      y0_ = state_.y;
+      {
+        Timed d(dem_seconds_);
+        stepper_->step_light(model_, state_, substeps_);
+      }
+      for (std::size_t i = 0; i < x0_.size(); ++i) {
+        const double ddx = state_.x[i] - x0_[i], ddy = state_.y[i] - y0_[i];
+        move2 = std::max(move2, ddx * ddx + ddy * ddy);
+      }
+      record();
     }
     max_move_ = std::sqrt(move2) / dx;
-    record();
     if (max_move_ > 0.5) {
+      if (link_) {  // what the report reads, from the device
+        stepper_->sync(state_);
+        link_->positions_before(x0_, y0_);
+        ring_ = link_->ring();
+      }
+      const std::vector<double>&x0 = x0_, &y0 = y0_;
       std::size_t worst = 0;
       double w2 = -1;
       for (std::size_t i = 0; i < x0.size(); ++i) {
@@ -85,7 +100,8 @@ void Coupled::step(long n) {
                            std::to_string(steps_) + "); the moving-boundary scheme needs < 0.5");
     }
     // 4. solid map at the new positions
-    place_discs();
+    if (link_) link_->place_discs(disc_scale());
+    else place_discs();
     ++steps_;
   }
 }
@@ -104,6 +120,16 @@ double Coupled::fluid_solid_seconds() const {
   return 0;
 }
 
+double Coupled::buoyancy() const {
+  return model_.fluid_density_si > 0 ? 1.0 - model_.fluid_density_si / model_.material.density_si : 1.0;
+}
+
+void Coupled::note_recorded() {
+  if (ring_step_.size() != std::size_t(kHistory)) ring_step_.assign(kHistory, -1);
+  ring_step_[std::size_t(recorded_ % kHistory)] = steps_;
+  ++recorded_;
+}
+
 void Coupled::record() {
   const std::size_t n = dem::size(state_);
   constexpr std::size_t W = 10;
@@ -113,7 +139,7 @@ void Coupled::record() {
     recorded_ = 0;
   }
   const std::size_t slot = std::size_t(recorded_ % kHistory);
-  const double buoy = model_.fluid_density_si > 0 ? 1.0 - model_.fluid_density_si / model_.material.density_si : 1.0;
+  const double buoy = buoyancy();
   double* r = ring_.data() + slot * W * n;
   for (std::size_t i = 0; i < n; ++i, r += W) {
     const double wx = state_.mass[i] * model_.gx_si * buoy, wy = state_.mass[i] * model_.gy_si * buoy;
@@ -129,8 +155,7 @@ void Coupled::record() {
     r[8] = wx;
     r[9] = wy;
   }
-  ring_step_[slot] = steps_;
-  ++recorded_;
+  note_recorded();
 }
 
 void Coupled::report(std::size_t grain, double cells) {
@@ -163,16 +188,20 @@ void Coupled::report(std::size_t grain, double cells) {
     }
 }
 
+DiscScale Coupled::disc_scale() const {
+  return {p_.origin_x_si, p_.origin_y_si, p_.units.dx, p_.hydro_radius, p_.units.velocity_scale(), p_.units.dt};
+}
+
 void Coupled::place_discs() {
-  const double vs = p_.units.velocity_scale(), dt = p_.units.dt, dx = p_.units.dx;
+  const DiscScale k = disc_scale();
   for (std::size_t i = 0; i < discs_.size(); ++i) {
     lbm::Disc& d = discs_[i];
-    d.x = x_to_lattice(state_.x[i]);
-    d.y = y_to_lattice(state_.y[i]);
-    d.r = p_.hydro_radius * state_.radius[i] / dx;
-    d.ux = state_.vx[i] / vs;
-    d.uy = state_.vy[i] / vs;
-    d.omega = state_.omega[i] * dt;
+    d.x = (state_.x[i] - k.origin_x) / k.dx - 0.5;
+    d.y = (state_.y[i] - k.origin_y) / k.dx - 0.5;
+    d.r = k.hydro_radius * state_.radius[i] / k.dx;
+    d.ux = state_.vx[i] / k.velocity;
+    d.uy = state_.vy[i] / k.velocity;
+    d.omega = state_.omega[i] * k.dt;
   }
   fluid_.set_discs(discs_);
 }

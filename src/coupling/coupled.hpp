@@ -62,17 +62,37 @@ struct Instability {
   std::vector<GrainRecord> history;   // by grain (the failing one first), then by step
 };
 
-// A fluid and grains that live on one device can pass the hydrodynamic forces there, so that
-// nothing crosses to the host for them (opencl::link_forces). Coupled hands them over through
-// this instead of reading the fluid's forces and setting the grains' external ones; the
-// grains' state brings the external forces back with it.
-class ForceLink {
+// How a grain becomes a disc of the fluid: its centre (x - origin_x) / dx - 0.5 (lattice
+// node 0 sits at +dx/2), the radius the fluid sees hydro_radius r / dx, its velocity
+// v / velocity, its rotation omega dt.
+struct DiscScale {
+  double origin_x = 0, origin_y = 0, dx = 1, hydro_radius = 1, velocity = 1, dt = 1;
+};
+
+// A fluid and grains that live on one device can be coupled there, so that nothing of the
+// grains crosses to the host in a step (opencl::link_on_device): Coupled hands the forces
+// over, steps the grains, keeps their recent steps and puts them into the fluid through
+// this, and reads back only the largest displacement of a step (and the rest when a grain
+// moved too far, or when the steps end: dem::Stepper::sync).
+class DeviceLink {
  public:
-  virtual ~ForceLink() = default;
+  virtual ~DeviceLink() = default;
   // step 2 of a coupled step, where they live: the forces of the fluid's last step, averaged
   // with the previous step's (the same on the first), times fs (forces) and ts (torques), as
   // the grains' external forces for their next substeps
   virtual void hand_over(double fs, double ts) = 0;
+  // step 3: n substeps of the grains there (`state` keeps the clock, the time, step and walls;
+  // the rest is behind until the stepper's sync), and the largest squared displacement of a
+  // grain over them back, m^2
+  virtual double step_grains(const dem::Model& model, dem::State& state, long n) = 0;
+  // the grains now into slot `slot` of a ring of `slots` steps kept there, laid out as
+  // Coupled's (buoy: the buoyant fraction of the weight); the ring, and where the grains were
+  // before the last step_grains, read back
+  virtual void record(int slot, int slots, double buoy) = 0;
+  virtual std::vector<double> ring() = 0;
+  virtual void positions_before(std::vector<double>& x, std::vector<double>& y) = 0;
+  // step 4: the grains as they are now into the fluid's solid map
+  virtual void place_discs(const DiscScale& scale) = 0;
   // the previous step's forces, lattice units (a checkpoint's; empty before the first step)
   virtual std::vector<lbm::DiscForce> previous() = 0;
   virtual void set_previous(const std::vector<lbm::DiscForce>& f) = 0;
@@ -87,8 +107,8 @@ class Coupled {
 
   // n coupled steps (each one LBM step and its DEM substeps)
   void step(long n = 1);
-  // hand the forces over through `link` from now on (null: on the host); it must outlive this
-  void link(ForceLink* link) { link_ = link; }
+  // couple through `link` from now on (null: on the host); it must outlive this
+  void link(DeviceLink* link) { link_ = link; }
 
   int substeps() const { return substeps_; }
   // wall seconds so far by phase: the fluid's (lbm::Fluid::timing), the DEM substeps and the
@@ -110,9 +130,12 @@ class Coupled {
   double y_to_lattice(double y_si) const { return (y_si - p_.origin_y_si) / p_.units.dx - 0.5; }
 
  private:
+  DiscScale disc_scale() const;
+  double buoyancy() const;  // the buoyant fraction of the weight
   void place_discs();
   void take_forces();
   void record();  // this step's GrainRecords into the ring of the last kHistory steps
+  void note_recorded();  // (the ring's bookkeeping, on the host wherever the ring is)
   void report(std::size_t grain, double cells);  // fill instability_
 
   lbm::Fluid& fluid_;
@@ -120,7 +143,7 @@ class Coupled {
   dem::State& state_;
   dem::Stepper host_stepper_;
   dem::Stepper* stepper_;
-  ForceLink* link_ = nullptr;
+  DeviceLink* link_ = nullptr;
   Params p_;
   int substeps_;
   long steps_ = 0;

@@ -51,6 +51,8 @@ DeviceContext::~DeviceContext() {
   if (impl_->context) impl_->api->ReleaseContext(impl_->context);
 }
 
+long long DeviceContext::bytes_read() const { return impl_->read_bytes; }
+
 std::shared_ptr<const DeviceContext> shared_context(const std::string& which) {
   static std::mutex lock;
   static std::map<int, std::weak_ptr<const DeviceContext>> open;

@@ -26,6 +26,9 @@ class DeviceContext {
   DeviceContext(const DeviceContext&) = delete;
   DeviceContext& operator=(const DeviceContext&) = delete;
   const Device& device() const { return device_; }
+  // the bytes read back from the device so far by everything that uses this context (what
+  // crossed to the host: a coupled step with everything on the device reads a few)
+  long long bytes_read() const;
 
   struct Impl;
   Impl& impl() const { return *impl_; }

@@ -25,7 +25,7 @@ struct DeviceGrains::Impl : Queue {
   dem::State s;            // the host's copy: what the device does not keep, and what state() reads back
   bool host_current = true;  // s holds the device's positions, velocities, forces and history
   bool motion_current = true;  // s holds its positions, velocities and forces (external ones too)
-  bool light = false;          // a call's own read brings the motion only (read_light)
+  Read reads = Read::state;    // what a call's own read brings (DeviceGrains::reads)
   bool list_on_host = true;  // s.contacts holds the device's list (not built there since)
   std::unique_ptr<Program> program;
   cl_kernel pairs = nullptr, walls_k = nullptr, forces = nullptr, verlet = nullptr, now = nullptr;
@@ -33,6 +33,13 @@ struct DeviceGrains::Impl : Queue {
   cl_kernel nb_zero = nullptr, nb_bin = nullptr, nb_scan = nullptr, nb_place = nullptr, nb_count = nullptr,
             nb_fill = nullptr, nb_count_j = nullptr, nb_place_j = nullptr, nb_sort_j = nullptr, nb_check = nullptr;
   cl_kernel take_forces = nullptr;  // dem_take_forces
+  // what a coupled step needs (coupling::DeviceLink): the largest displacement over a call,
+  // the grains as a fluid's discs, a ring of their recent steps
+  cl_kernel max_move = nullptr, discs_k = nullptr, record_k = nullptr;
+  cl_mem P = nullptr, move = nullptr, ring = nullptr;  // positions at the call's start, the result, the ring
+  double move2 = 0;        // the last call's largest squared displacement (Read::clock)
+  bool move_read = false;  // move2 is this call's
+  int ring_slots = 0;
   cl_mem prev = nullptr;     // the fluid's forces of the previous step (external_from)
   bool have_prev = false;
   bool ext_on_device = false;  // the external forces are made here (external_from): read back with the state
@@ -65,10 +72,10 @@ struct DeviceGrains::Impl : Queue {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);
     for (cl_kernel k : {pairs, walls_k, forces, verlet, now, nb_zero, nb_bin, nb_scan, nb_place, nb_count, nb_fill,
-                        nb_count_j, nb_place_j, nb_sort_j, nb_check, take_forces})
+                        nb_count_j, nb_place_j, nb_sort_j, nb_check, take_forces, max_move, discs_k, record_k})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {S, G, H, M, mass, ext, X0, moved, walls, active, params, F, WF, kind, grid, cell, c_count, c_start,
-                     sorted, np_of, nw_of, j_count, flags, prev})
+                     sorted, np_of, nw_of, j_count, flags, prev, P, move, ring})
       if (b) c->api->ReleaseMemObject(b);
     for (List* l : {&L, &spare})
       for (cl_mem* b : l->all())
@@ -341,6 +348,12 @@ struct DeviceGrains::Impl : Queue {
     args(nb_check, S, X0, params, nn, flags);
     launch_1d(nb_check, std::size_t(n), "clEnqueueNDRangeKernel(nb_check)");
   }
+  // the largest squared displacement since P into `move` (queued)
+  void queue_max_move() {
+    const cl_int nn = n;
+    args(max_move, S, P, nn, move);
+    launch_1d(max_move, kScanGroup, "clEnqueueNDRangeKernel(dem_max_move)", kScanGroup);
+  }
   // the first m ints of b set to 0
   void zero(cl_mem b, cl_int m) {
     args(nb_zero, b, m);
@@ -502,10 +515,16 @@ struct DeviceGrains::Impl : Queue {
     cl_int first = kNone;
     Got got;
     read_later(moved, &first, sizeof first);
-    if (last) queue_download(got, light);
+    const bool clock = reads == Read::clock;
+    if (last && !clock) queue_download(got, reads == Read::motion);
+    if (last && clock) {
+      queue_max_move();
+      read_later(move, &move2, sizeof move2);
+    }
     finish();
     if (first == kNone) {
-      if (last) take_download(got, light);
+      if (last && !clock) take_download(got, reads == Read::motion);
+      if (last && clock) move_read = true;
       return nsteps;
     }
     const long k0 = first;
@@ -605,6 +624,9 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   m.nb_sort_j = m.kernel(*m.program, "nb_sort_j");
   m.nb_check = m.kernel(*m.program, "nb_check");
   m.take_forces = m.kernel(*m.program, "dem_take_forces");
+  m.max_move = m.kernel(*m.program, "dem_max_move");
+  m.discs_k = m.kernel(*m.program, "dem_discs");
+  m.record_k = m.kernel(*m.program, "dem_record");
   const std::size_t N = std::size_t(std::max(1, m.n));
   m.S = m.buffer(6 * N * sizeof(double));
   m.G = m.buffer(3 * N * sizeof(double));
@@ -618,6 +640,8 @@ DeviceGrains::DeviceGrains(const DeviceContext& ctx, const dem::Model& model, co
   for (cl_mem* b : {&m.cell, &m.sorted, &m.np_of, &m.nw_of, &m.j_count}) *b = m.buffer(N * sizeof(cl_int));
   m.flags = m.buffer(2 * sizeof(cl_int));
   m.prev = m.buffer(3 * N * sizeof(double));
+  m.P = m.buffer(2 * N * sizeof(double));
+  m.move = m.buffer(sizeof(double));
   m.moved = m.buffer(sizeof(cl_int), &Impl::kNone);
   m.walls = m.buffer(4 * std::size_t(std::max(1, m.nwalls)) * sizeof(double));
   m.active = m.buffer(std::size_t(std::max(1, m.nwalls)));
@@ -632,6 +656,12 @@ DeviceGrains::~DeviceGrains() = default;
 void DeviceGrains::step(long nsteps) {
   Impl& m = *impl_;
   dem::State& s = m.s;
+  const bool watch = m.reads == Read::clock;
+  if (watch) {
+    m.copy(m.S, m.P, 2 * std::size_t(m.n) * sizeof(double));
+    m.move_read = false;
+    m.move2 = 0;
+  }
   // dem::step: the steps up to each timed wall removal, then the wall switched off
   while (nsteps > 0) {
     long chunk = nsteps;
@@ -653,6 +683,11 @@ void DeviceGrains::step(long nsteps) {
     }
     m.step_plain(chunk);
     nsteps -= chunk;
+  }
+  if (watch && m.n > 0 && !m.move_read) {  // (a rebuild at the call's last step: read on its own)
+    m.queue_max_move();
+    m.read(m.move, &m.move2, sizeof m.move2);
+    m.move_read = true;
   }
 }
 
@@ -717,7 +752,57 @@ void DeviceGrains::set_state(const dem::State& state) {
   m.motion_current = true;
 }
 
-void DeviceGrains::read_light(bool on) { impl_->light = on; }
+void DeviceGrains::reads(Read r) { impl_->reads = r; }
+
+double DeviceGrains::max_move2() const { return impl_->move2; }
+
+void DeviceGrains::clock_into(dem::State& out) const {
+  const dem::State& s = impl_->s;
+  out.wall_active = s.wall_active;
+  out.t_si = s.t_si;
+  out.step = s.step;
+  out.forces_current = s.forces_current;
+  out.external = s.external;
+}
+
+void DeviceGrains::discs_into(void* discs, const coupling::DiscScale& k) {
+  Impl& m = *impl_;
+  if (m.n == 0) return;
+  const cl_int nn = m.n;
+  const cl_mem d = static_cast<cl_mem>(discs);
+  m.args(m.discs_k, m.S, m.H, k.origin_x, k.origin_y, k.dx, k.hydro_radius, k.velocity, k.dt, nn, d);
+  m.launch_1d(m.discs_k, std::size_t(m.n), "clEnqueueNDRangeKernel(dem_discs)");
+}
+
+void DeviceGrains::record(int slot, int slots, double buoy) {
+  Impl& m = *impl_;
+  if (m.n == 0) return;
+  if (slot < 0 || slot >= slots) throw config_error("OpenCL grains: record() needs a slot of the ring");
+  if (slots != m.ring_slots) {
+    m.release(m.ring);
+    m.ring = m.buffer(std::size_t(slots) * 10 * std::size_t(m.n) * sizeof(double));
+    m.ring_slots = slots;
+  }
+  const cl_int nn = m.n, sl = slot;
+  m.args(m.record_k, m.S, m.G, m.ext, m.mass, m.model.gx_si, m.model.gy_si, buoy, nn, sl, m.ring);
+  m.launch_1d(m.record_k, std::size_t(m.n), "clEnqueueNDRangeKernel(dem_record)");
+}
+
+std::vector<double> DeviceGrains::ring() const {
+  const Impl& m = *impl_;
+  std::vector<double> r(std::size_t(m.ring_slots) * 10 * std::size_t(m.n));
+  if (m.ring) m.read(m.ring, r.data(), r.size() * sizeof(double));
+  return r;
+}
+
+void DeviceGrains::positions_before(std::vector<double>& x, std::vector<double>& y) const {
+  const Impl& m = *impl_;
+  const std::size_t N = std::size_t(m.n);
+  std::vector<double> p(2 * N);
+  m.read(m.P, p.data(), p.size() * sizeof(double));
+  x.assign(p.begin(), p.begin() + std::ptrdiff_t(N));
+  y.assign(p.begin() + std::ptrdiff_t(N), p.end());
+}
 
 void DeviceGrains::motion_into(dem::State& out) {
   Impl& m = *impl_;
@@ -746,6 +831,8 @@ const dem::State& DeviceGrains::state() {
   impl_->download();
   return impl_->s;
 }
+
+std::size_t DeviceGrains::size() const { return std::size_t(impl_->n); }
 
 long DeviceGrains::host_syncs() const { return impl_->syncs; }
 

@@ -27,6 +27,8 @@ class DeviceGrains {
   DeviceGrains(const DeviceGrains&) = delete;
   DeviceGrains& operator=(const DeviceGrains&) = delete;
 
+  // the number of grains
+  std::size_t size() const;
   // as dem::step(model, state, n): timed wall removals, Error(Exit::unstable) when a grain's
   // position goes non-finite
   void step(long n = 1);
@@ -48,12 +50,31 @@ class DeviceGrains {
   // the state now, read back from the device when it has stepped since the last call
   // (positions, velocities, forces, the contact history): what dem::step would go on from
   const dem::State& state();
-  // the read at the end of each call then brings the grains' motion only (positions,
-  // velocities, forces, the external ones too: what a coupled step reads of them), not the
-  // contact history, the list or the predicted velocities; state() still brings everything
-  void read_light(bool on);
-  // the motion now (as read_light names it), the time, step and walls, into `out`
+  // What the read at the end of each call brings: the whole state (state()); the grains'
+  // motion only (positions, velocities, forces, the external ones too: what a coupled step on
+  // the host reads of them), not the contact history, the list or the predicted velocities;
+  // or nothing of the grains (the clock: the time, step and walls are the host's anyway) but
+  // the largest squared displacement of a grain over the call (max_move2), what a coupled
+  // step with everything on the device reads. state() still brings everything.
+  enum class Read { state, motion, clock };
+  void reads(Read r);
+  // the motion now (as Read::motion names it), the time, step and walls, into `out`
   void motion_into(dem::State& out);
+  // the time, step, walls and whether the forces are current, into `out` (nothing read)
+  void clock_into(dem::State& out) const;
+  // with Read::clock: the largest (x - x0)^2 + (y - y0)^2 of a grain over the last call, m^2,
+  // x0, y0 where it was at the call's start (as coupling::Coupled::step takes it); and those
+  // starting positions, read back
+  double max_move2() const;
+  void positions_before(std::vector<double>& x, std::vector<double>& y) const;
+  // the grains now as the discs of a fluid on the same context (`discs`: a cl_mem of 6
+  // doubles a disc, LatticeFluid::next_discs), as Coupled::place_discs makes them
+  void discs_into(void* discs, const coupling::DiscScale& scale);
+  // the grains now into slot `slot` of a ring of `slots` steps kept here, laid out as
+  // coupling::Coupled's (10 doubles a grain a step, slot by slot; buoy: the buoyant fraction
+  // of the weight), and the ring read back
+  void record(int slot, int slots, double buoy);
+  std::vector<double> ring() const;
   // the calls so far that waited for the device: each run of up to 32 steps reads the flag
   // (did a grain move half the skin on the way, and at which step) once, the last of a call
   // with the state; a rebuild on the way reads the list's size
@@ -71,8 +92,10 @@ class DeviceGrains {
 std::unique_ptr<dem::Stepper> make_device_stepper(const std::string& which);
 
 // Where `fluid` (make_device_fluid) and `grains` (make_device_stepper) are on one device: the
-// link that hands the fluid's forces to the grains there (coupling::Coupled::link), the
-// fluid's forces left on the device from now on. Null otherwise (then the host hands them).
-std::unique_ptr<coupling::ForceLink> link_forces(lbm::Fluid& fluid, dem::Stepper& grains);
+// link that couples them there (coupling::Coupled::link): the fluid's forces handed to the
+// grains, the grains stepped, recorded and put into the fluid's solid map, nothing of them
+// crossing but the largest displacement of each step. Null otherwise (then the host couples
+// them).
+std::unique_ptr<coupling::DeviceLink> link_on_device(lbm::Fluid& fluid, dem::Stepper& grains);
 
 }  // namespace runout::opencl

@@ -106,6 +106,7 @@ class DeviceFluid final : public lbm::Fluid {
   const Device& device() const { return ctx_->device(); }
   LatticeFluid& lattice() { return *fluid_; }
   const lbm::Geometry& geometry() const override {
+    follow();
     if (covered_stale_) {
       const auto owner = fluid_->owners();
       for (int y = 0; y < geo_.ny(); ++y)
@@ -177,9 +178,7 @@ class DeviceFluid final : public lbm::Fluid {
       Timed t(time_.discs);
       fluid_->set_discs(discs);
     }
-    discs_ = discs;
-    covered_stale_ = true;
-    cached_ = false;
+    follow();
   }
   const std::vector<lbm::DiscForce>& disc_forces() const override { return fluid_->disc_forces(); }
   void fill_covered(double value) override {
@@ -272,7 +271,6 @@ class DeviceFluid final : public lbm::Fluid {
     if (owner.size() != std::size_t(geo_.padded_size()))
       throw io_error("checkpoint: entry '" + pre + "owner' does not fit the lattice");
     fluid_->restore(owner, discs, forces);
-    discs_ = discs;
     if (a.has(pre + "density_average")) {
       fluid_->set_average(a.get<float>(pre + "density_average", std::size_t(geo_.nx()) * std::size_t(geo_.ny())));
       const auto rate = a.get<double>(pre + "density_average_rate", 2);
@@ -294,6 +292,7 @@ class DeviceFluid final : public lbm::Fluid {
   }
   // the device's populations, read back once per state
   const std::vector<double>& populations() const {
+    follow();
     if (!cached_) {
       g_ = fluid_->get();
       cached_ = true;
@@ -331,7 +330,7 @@ class DeviceFluid final : public lbm::Fluid {
     double force_x = 0, force_y = 0;
   };
   HostPart now() const {
-    return {discs_, fluid_->disc_forces(), fluid_->steps(), mass_target_, fluid_->mass_held(), fluid_->pending(),
+    return {fluid_->discs(), fluid_->disc_forces(), fluid_->steps(), mass_target_, fluid_->mass_held(), fluid_->pending(),
             p_.force_x, p_.force_y};
   }
   // the CPU solver's checkpoint (lbm/fluid.cpp, FluidT::save): its one array of nine
@@ -383,13 +382,21 @@ class DeviceFluid final : public lbm::Fluid {
   lbm::FluidParams p_;
   std::shared_ptr<const DeviceContext> ctx_;  // (the grains of the run share it)
   std::unique_ptr<LatticeFluid> fluid_;
-  std::vector<lbm::Disc> discs_;
   std::optional<HostPart> kept_;  // keep(): the host's part of the last good state
   int hold_every_ = 0;
   double mass_target_ = 0;
   int avg_every_ = 0;  // the running average of rho - 1 (average_density)
   double avg_weight_ = 0;
   mutable bool covered_stale_ = false;
+  mutable long seen_changes_ = 0;  // the lattice's map_changes() that covered_stale_ and cached_ follow
+  // the solid map moved since (set_discs, or discs made on the device): the covered nodes and
+  // populations kept here are behind
+  void follow() const {
+    if (seen_changes_ == fluid_->map_changes()) return;
+    seen_changes_ = fluid_->map_changes();
+    covered_stale_ = true;
+    cached_ = false;
+  }
   mutable std::vector<double> g_;
   mutable bool cached_ = false;
   struct {

@@ -13,6 +13,7 @@ struct DeviceContext::Impl {
   // the waits for the queue so far, by any of its users: an upload staged before one has
   // been read by the device (the queue is in order)
   mutable long waits = 0;
+  mutable long long read_bytes = 0;  // the bytes read back from the device so far, by any of its users
 };
 
 struct Program::Impl {

@@ -28,11 +28,13 @@ struct LatticeFluid::Impl : Queue {
   std::unique_ptr<Program> step_program, disc_program;
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
-            mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr, hold_k = nullptr;
+            mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr, hold_k = nullptr,
+            moved = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
   cl_mem forces = nullptr, claims = nullptr, was = nullptr;
+  cl_mem all = nullptr;  // 1 int: the solid map starts over at the next move (solid_moved)
   cl_mem sigma = nullptr, avg = nullptr;  // sigma: the layer's fractions (a dummy without)
   cl_mem tile_d = nullptr, tile_i[3] = {nullptr, nullptr, nullptr};  // the reductions' values a tile (discs.cl)
   cl_mem hold = nullptr;  // the mass correction: the deficits so far, then the pending one (10 doubles)
@@ -51,11 +53,11 @@ struct LatticeFluid::Impl : Queue {
   ~Impl() {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments, hold_k})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments, hold_k, moved})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, tile_d,
                      tile_i[0], tile_i[1], tile_i[2], sigma, avg, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg,
-                     hold})
+                     hold, all})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -129,6 +131,7 @@ struct LatticeFluid::Impl : Queue {
     average = kernel(*disc_program, "density_average");
     flow = kernel(*disc_program, "flow_check");
     hold_k = kernel(*disc_program, "mass_hold");
+    moved = kernel(*disc_program, "solid_moved");
     const double zeros[10] = {};
     hold = buffer(sizeof zeros, zeros);
     tile_d = buffer(sizeof(double) * tiles());
@@ -142,6 +145,7 @@ struct LatticeFluid::Impl : Queue {
       const std::vector<cl_int> none(padded(), -1), free(padded(), INT_MAX);
       claims = buffer(free.size() * sizeof(cl_int), free.data());
       was = buffer(none.size() * sizeof(cl_int), none.data());
+      all = buffer(sizeof(cl_int));
     }
     if (n > disc_capacity) {
       const std::size_t cap = std::max<std::size_t>(n, 2 * disc_capacity);
@@ -312,23 +316,70 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   Impl& m = *impl_;
   if (discs.empty() && m.n_discs == 0) return;
   if (discs.size() > std::size_t(INT_MAX / kLinkGroup)) throw config_error("OpenCL fluid: too many discs");
+  const std::vector<lbm::Disc>& old = this->discs();
   m.ensure_discs(discs.size());
   std::vector<double> d;
   d.reserve(6 * discs.size());
   for (const lbm::Disc& q : discs) d.insert(d.end(), {q.x, q.y, q.r, q.ux, q.uy, q.omega});
   m.stage(m.discs[1], d.data(), d.size() * sizeof(double));
-  const int n_old = m.n_discs, n_new = int(discs.size());
-  cl_mem f = m.buf[steps_ & 1];
   // incremental when every disc is still there and moved less than a cell along each axis
   // (lbm::detail::SolidMap::move): only nodes near its edge change hands; otherwise the map
   // starts over and the lowest index takes a node two discs cover
-  bool incremental = discs.size() == discs_.size();
+  bool incremental = discs.size() == old.size();
   for (std::size_t n = 0; incremental && n < discs.size(); ++n)
-    incremental = std::abs(discs[n].x - discs_[n].x) < 1.0 && std::abs(discs[n].y - discs_[n].y) < 1.0 &&
-                  std::abs(discs[n].r - discs_[n].r) < 0.5;
-  const int all = incremental ? 0 : 1;
+    incremental = std::abs(discs[n].x - old[n].x) < 1.0 && std::abs(discs[n].y - old[n].y) < 1.0 &&
+                  std::abs(discs[n].r - old[n].r) < 0.5;
+  const cl_int all = incremental ? 0 : 1;
+  m.stage(m.all, &all, sizeof all);
+  move_map(int(discs.size()));
+  discs_ = discs;
+}
+
+void* LatticeFluid::next_discs(std::size_t n) {
+  if (n > std::size_t(INT_MAX / kLinkGroup)) throw config_error("OpenCL fluid: too many discs");
+  impl_->ensure_discs(n);
+  coming_ = int(n);
+  return impl_->discs[1];
+}
+
+void LatticeFluid::commit_discs() {
+  Impl& m = *impl_;
+  if (coming_ < 0) throw Error(Exit::usage, "OpenCL fluid: commit_discs() without next_discs()");
+  const int n_new = coming_;
+  coming_ = -1;
+  if (n_new == 0 && m.n_discs == 0) return;
+  // the same test as set_discs', made where the discs are
+  const cl_int all = n_new == m.n_discs ? 0 : 1;
+  m.stage(m.all, &all, sizeof all);
+  if (!all) {
+    m.args(m.moved, m.discs[0], m.discs[1], n_new, m.all);
+    m.launch_1d(m.moved, std::size_t(n_new), "clEnqueueNDRangeKernel(solid_moved)");
+  }
+  move_map(n_new);
+  discs_stale_ = true;
+}
+
+const std::vector<lbm::Disc>& LatticeFluid::discs() const {
+  if (discs_stale_) {
+    const Impl& m = *impl_;
+    std::vector<double> d(6 * std::size_t(m.n_discs));
+    m.read(m.discs[0], d.data(), d.size() * sizeof(double));
+    discs_.resize(std::size_t(m.n_discs));
+    for (std::size_t n = 0; n < discs_.size(); ++n)
+      discs_[n] = {d[6 * n], d[6 * n + 1], d[6 * n + 2], d[6 * n + 3], d[6 * n + 4], d[6 * n + 5]};
+    discs_stale_ = false;
+  }
+  return discs_;
+}
+
+// the solid map from the discs of discs[0] to those staged or made in discs[1] (n_new of
+// them), all[0] saying whether it starts over; then they are the map's
+void LatticeFluid::move_map(int n_new) {
+  Impl& m = *impl_;
+  const int n_old = m.n_discs;
+  cl_mem f = m.buf[steps_ & 1];
   if (n_old > 0) {
-    m.args(m.release, m.owner, m.was, m.discs[0], m.discs[1], n_new, all, m.nx, m.ny);
+    m.args(m.release, m.owner, m.was, m.discs[0], m.discs[1], n_new, m.all, m.nx, m.ny);
     m.launch_discs(m.release, n_old, "clEnqueueNDRangeKernel(solid_release)");
   }
   m.args(m.claim, m.owner, m.claims, m.types, m.discs[1], m.nx, m.ny);
@@ -343,9 +394,9 @@ void LatticeFluid::set_discs(const std::vector<lbm::Disc>& discs) {
   }
   std::swap(m.discs[0], m.discs[1]);
   m.n_discs = n_new;
-  discs_ = discs;
-  forces_.assign(discs.size(), lbm::DiscForce{});
+  forces_.assign(std::size_t(n_new), lbm::DiscForce{});
   forces_stale_ = false;
+  ++map_changes_;
   // no wait: the upload and the map's kernels go before the next step's in the queue, and
   // the step's read of the forces waits for all of them
 }
@@ -429,6 +480,8 @@ void LatticeFluid::restore(const std::vector<std::int32_t>& owners, const std::v
   if (!d.empty()) m.write(m.discs[0], d.data(), d.size() * sizeof(double));
   m.n_discs = int(discs.size());
   discs_ = discs;
+  discs_stale_ = false;
+  ++map_changes_;
   forces_ = forces;
   forces_.resize(discs.size());
   forces_stale_ = false;

@@ -63,11 +63,22 @@ class LatticeFluid {
 
   // Replace the discs: the solid map follows them, the nodes they left are refilled.
   void set_discs(const std::vector<lbm::Disc>& discs);
+  // The same for n discs made on the device by a kernel of the same context: next_discs(n)
+  // is the buffer (a cl_mem) to write them into, 6 doubles a disc (x, y, r, ux, uy, omega);
+  // commit_discs() then moves the solid map to them, deciding there whether it starts over
+  // (as set_discs does), and nothing crosses.
+  void* next_discs(std::size_t n);
+  void commit_discs();
+  // the discs as the solid map has them (read back when they were made on the device)
+  const std::vector<lbm::Disc>& discs() const;
+  // how many times the solid map has moved (set_discs, commit_discs, restore): what keeps a
+  // copy of the covered nodes or populations knows when it is behind
+  long map_changes() const { return map_changes_; }
   // force and torque on each disc from the last step (read back here when they stay on the
   // device)
   const std::vector<lbm::DiscForce>& disc_forces() const;
   // Leave the forces of each step on the device (step() then waits for nothing; disc_forces()
-  // reads them when asked): grains on the same context take them there (opencl::link_forces).
+  // reads them when asked): grains on the same context take them there (opencl::link_on_device).
   void keep_forces(bool on) { keep_forces_ = on; }
   // the device buffer (a cl_mem) the last step's forces are in, 3 doubles a disc: fx, fy,
   // torque; for kernels of the same context
@@ -110,7 +121,11 @@ class LatticeFluid {
   long kept_steps_ = -1;
   mutable std::vector<double> add_;
   mutable bool pending_on_device_ = false;  // add_ behind the device's (hold_mass_step)
-  std::vector<lbm::Disc> discs_;  // as the solid map has them
+  void move_map(int n_new);
+  mutable std::vector<lbm::Disc> discs_;  // as the solid map has them
+  mutable bool discs_stale_ = false;      // discs_ behind the device's (commit_discs)
+  int coming_ = -1;                       // the discs next_discs() was asked for
+  long map_changes_ = 0;
   mutable std::vector<lbm::DiscForce> forces_;
   bool keep_forces_ = false;
   mutable bool forces_stale_ = false;  // forces_ behind the device's (keep_forces)

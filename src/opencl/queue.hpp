@@ -52,12 +52,14 @@ struct Queue {
   void read(cl_mem b, void* p, std::size_t bytes) const {
     if (!bytes) return;
     check(c->api->EnqueueReadBuffer(c->queue, b, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+    c->read_bytes += (long long)bytes;
     waited();
   }
   // a read that does not wait: `p` must outlive the next blocking call
   void read_later(cl_mem b, void* p, std::size_t bytes, std::size_t offset = 0) const {
-    if (bytes)
-      check(c->api->EnqueueReadBuffer(c->queue, b, CL_FALSE, offset, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+    if (!bytes) return;
+    check(c->api->EnqueueReadBuffer(c->queue, b, CL_FALSE, offset, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+    c->read_bytes += (long long)bytes;
   }
   // a device-to-device copy of `bytes`, queued (no wait)
   void copy(cl_mem from, cl_mem to, std::size_t bytes) const {

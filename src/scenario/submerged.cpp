@@ -71,8 +71,8 @@ SubmergedSystem::SubmergedSystem(const CollapseSpec& spec, const setup::Deposit&
   }
   stepper = make_grain_stepper(c);
   coupled = std::make_unique<coupling::Coupled>(*fluid, model, grains, coupling_params(c, fd.units, sponge), stepper.get());
-  force_link = opencl::link_forces(*fluid, *stepper);  // (null unless both are on one device)
-  coupled->link(force_link.get());
+  device_link = opencl::link_on_device(*fluid, *stepper);  // (null unless both are on one device)
+  coupled->link(device_link.get());
   mass0 = fluid->total_mass();
 }
 

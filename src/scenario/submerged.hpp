@@ -23,7 +23,7 @@ struct SubmergedSystem {
   dem::State grains;
   std::unique_ptr<dem::Stepper> stepper;  // where the grains step (grains.backend)
   std::unique_ptr<lbm::Fluid> fluid;
-  std::unique_ptr<coupling::ForceLink> force_link;  // the forces handed over on the device, where both are there
+  std::unique_ptr<coupling::DeviceLink> device_link;  // the coupling on the device, where both are there
   std::unique_ptr<coupling::Coupled> coupled;
   double mass0 = 0;  // fluid mass with the grains in place
   mutable lbm::Moments moments;  // the snapshots' moments, kept (no fresh lattice-sized arrays a frame)

@@ -31,8 +31,8 @@ same wet_cpu wet_device "submerged"
 "$runout" -q run "$config" --out "$work/dry_device" "${dry[@]}" --set grains.backend=opencl
 same dry_cpu dry_device "dry"
 
-# the fluid on the device too: its forces handed to the grains there (opencl::link_forces),
-# the same as the host handing them over; stopped part-way and resumed, the same end
+# the fluid on the device too: the two coupled there (opencl::link_on_device),
+# the same as the host coupling them; stopped part-way and resumed, the same end
 "$runout" -q run "$config" --out "$work/wet_fluid_device" "${wet[@]}" --set fluid.backend=opencl --set grains.backend=cpu
 "$runout" -q run "$config" --out "$work/wet_both_device" "${wet[@]}" --set fluid.backend=opencl
 same wet_fluid_device wet_both_device "the fluid on the device, the grains on the host or there too"

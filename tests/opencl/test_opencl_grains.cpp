@@ -136,7 +136,7 @@ TEST(OpenClGrains, ALightReadIsTheHostsMotionAndTheRestComesWhenAsked) {
   Grains host = dropped(150, 0.3, 5.0, 2e-3, 6);
   const Grains start = host;
   opencl::DeviceGrains dev(ctx, start.model, start.state);
-  dev.read_light(true);
+  dev.reads(opencl::DeviceGrains::Read::motion);
   dem::State motion = start.state;
   for (int k = 0; k < 300; ++k) {
     dem::step(host.model, host.state, 7);
