@@ -189,6 +189,10 @@ runout_validation(dem_collision dem-collision --threads 1)
 runout_validation(dem_collision_e09 dem-collision --set grains.restitution=0.9 --threads 1)
 runout_validation(dem_energy dem-energy --threads 1)
 runout_validation(dem_incline dem-incline --threads 1)
+# the same cases with the grains on the OpenCL device (PoCL here): within the same tolerances
+runout_validation(dem_collision_opencl dem-collision --set grains.backend=opencl)
+runout_validation(dem_energy_opencl dem-energy --set grains.backend=opencl)
+runout_validation(dem_incline_opencl dem-incline --set grains.backend=opencl)
 # ~2300 grains: the packing of a 350-grain column moves by +-0.02 from one seed to the next
 runout_validation(deposition deposition --set column.length=0.15 --set column.height=0.03 --set setup.cache=false --threads 1)
 # a heap of 700 grains poured from a point at 50 a second: its angle against sand's 30-35 deg

@@ -1,6 +1,7 @@
 // DEM validation cases: binary and wall collisions against the analytic spring-dashpot,
 // energy conservation of an elastic frictionless gas, a disc on a frictionless incline, the
-// deposition of a column, determinism of a fixed scene.
+// deposition of a column, determinism of a fixed scene. The collisions, the gas and the
+// incline step their grains where grains.backend puts them (the host, or an OpenCL device).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include "core/geometry.hpp"
 #include "dem/dem.hpp"
 #include "scenario/collapse.hpp"
+#include "scenario/solver_params.hpp"
 #include "scenario/validation.hpp"
 #include "setup/column.hpp"
 
@@ -43,6 +45,7 @@ Collision collide(const Config& c, double r1, double r2) {
   }
   const dem::Model model = dem::make_model(mat, walls, 0.0, 0.0, dt, setup::dem_skin(c), 1);
   dem::State s = dem::make_state(model, x, y, r);
+  const auto stepper = make_grain_stepper(c);
   if (r2 > 0) {
     s.vx = {v0, -v0};
   } else {
@@ -54,13 +57,13 @@ Collision collide(const Config& c, double r1, double r2) {
   double prev = overlap(), t_start = -1, t_stop = -1;
   for (long k = 0; k < 100000 && t_stop < 0; ++k) {
     const double t_prev = s.t_si;
-    dem::step(model, s, 1);
+    stepper->step(model, s, 1);
     const double now = overlap();
     if (prev <= 0 && now > 0) t_start = t_prev + dt * (-prev) / (now - prev);
     if (prev > 0 && now <= 0 && t_start >= 0) t_stop = t_prev + dt * prev / (prev - now);
     prev = now;
   }
-  dem::step(model, s, 5);  // free flight: velocities no longer change
+  stepper->step(model, s, 5);  // free flight: velocities no longer change
   Collision out;
   out.restitution = -rel_v() / v_in;
   out.contact_time = t_stop - t_start;
@@ -68,6 +71,11 @@ Collision collide(const Config& c, double r1, double r2) {
   const double m_eff = r2 > 0 ? m1 * dem::disc_mass(mat.density_si, r2) / (m1 + dem::disc_mass(mat.density_si, r2)) : m1;
   out.expected_time = dem::overlap_time(mat, m_eff);  // the overlap outlasts the force by 2 zeta / w0
   return out;
+}
+
+// where the grains were stepped, for a case's notes (empty on the host)
+void note_backend(const Config& c, CaseResult& r) {
+  if (grains_on_device(c)) r.notes.push_back("the grains stepped on the OpenCL device '" + c.fluid.device + "' (grains.backend)");
 }
 
 Metric relative(const std::string& name, double value, double reference, double tol) {
@@ -100,6 +108,7 @@ CaseResult run_dem_collision(const Config& c, const ProgressFn&) {
                     fmt(std::round(-std::log(e) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(e) * std::log(e)) * 1e4) / 1e4) +
                     " for the law that pulls); the contact time is the overlap's; tolerance 1 % on restitution and "
                     "contact time");
+  note_backend(c, r);
   return r;
 }
 
@@ -128,6 +137,7 @@ CaseResult run_dem_energy(const Config& c, const ProgressFn& progress) {
   const dem::Model model = dem::make_model(setup::material(cc), walls, 0.0, 0.0, setup::dem_time_step(cc),
                                            setup::dem_skin(cc), c.run.threads);
   dem::State st = dem::make_state(model, x, y, r);
+  const auto stepper = make_grain_stepper(c);
   for (std::size_t i = 0; i < dem::size(st); ++i) {
     const double a = 2 * std::numbers::pi * u();
     st.vx[i] = 0.5 * std::cos(a);
@@ -138,7 +148,7 @@ CaseResult run_dem_energy(const Config& c, const ProgressFn& progress) {
   double worst = 0;
   long contacts_seen = 0;
   for (long k = 0; k < steps; k += 1000) {
-    dem::step(model, st, 1000);
+    stepper->step(model, st, 1000);
     const double e = dem::kinetic_energy(st) + dem::elastic_energy(model, st);
     worst = std::max(worst, std::abs(e - e0) / e0);
     contacts_seen += long(dem::contact_pairs(model, st).size());
@@ -153,6 +163,7 @@ CaseResult run_dem_energy(const Config& c, const ProgressFn& progress) {
                       fmt(std::round(analysis::packing_fraction(x, y, r, 0, box, 0, box) * 1000) / 1000) + ", " +
                       std::to_string(steps) + " steps, e = 1, mu = 0; bound " + fmt(drift_bound) +
                       " on the relative change of kinetic + elastic energy");
+  note_backend(c, res);
   return res;
 }
 
@@ -178,10 +189,11 @@ CaseResult run_dem_incline(const Config& c, const ProgressFn&) {
     const dem::Model model = dem::make_model(mt, walls, gx, gy, setup::dem_time_step(cfg), setup::dem_skin(cfg), 1);
     const double delta_eq = m * g * std::cos(b) / mt.kn_si;
     dem::State s = dem::make_state(model, {(r - delta_eq) * nx}, {(r - delta_eq) * ny}, {r});
+    const auto stepper = make_grain_stepper(cfg);
     auto along = [&]() { return s.vx[0] * ux + s.vy[0] * uy; };
-    dem::step(model, s, long(std::llround(t1 / model.dt_si)));
+    stepper->step(model, s, long(std::llround(t1 / model.dt_si)));
     const double v1 = along(), ta = s.t_si;
-    dem::step(model, s, long(std::llround((t2 - t1) / model.dt_si)));
+    stepper->step(model, s, long(std::llround((t2 - t1) / model.dt_si)));
     return Slide{(along() - v1) / (s.t_si - ta), along(), s.omega[0]};
   };
   // (a) a tilted wall under vertical gravity; (b) a level floor under gravity rotated by the slope
@@ -212,6 +224,7 @@ CaseResult run_dem_incline(const Config& c, const ProgressFn&) {
   res.notes.push_back("disc r = " + fmt(r) + " m on an incline of " + fmt(b_deg) +
                       " deg: frictionless slides at g sin b, with friction rolls at 2/3 g sin b" + rolling_note +
                       "; acceleration from the velocity change between t = 0.02 s and 0.1 s; tolerance 0.5 %");
+  note_backend(c, res);
   return res;
 }
 

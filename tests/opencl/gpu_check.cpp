@@ -168,9 +168,12 @@ json coupled(const std::string& path, const std::string& device, double tau_c, l
   const double cells = double(sys.domain.nx) * sys.domain.ny;
   sys.coupled->step(4);  // warm up
   const long f0 = sys.fluid->host_syncs(), g0 = sys.stepper->host_syncs();
+  const auto ctx = opencl::shared_context(device);  // (the run's: it holds it)
+  const long long r0 = ctx->bytes_read();
   const auto t1 = std::chrono::steady_clock::now();
   sys.coupled->step(steps);
   const double wall = seconds_since(t1);
+  const double read = double(ctx->bytes_read() - r0) / double(steps);
   const double fluid_syncs = double(sys.fluid->host_syncs() - f0) / double(steps),
                grain_syncs = double(sys.stepper->host_syncs() - g0) / double(steps);
   return {{"config", path}, {"lattice", std::to_string(sys.domain.nx) + "x" + std::to_string(sys.domain.ny)},
@@ -179,7 +182,7 @@ json coupled(const std::string& path, const std::string& device, double tau_c, l
           {"mlups", cells * double(steps) / wall / 1e6}, {"deposit_seconds", deposit_s},
           {"host_threads", c.run.threads}, {"finite", sys.fluid->finite()},
           {"grains_on", grains_on_device ? "device" : "host"}, {"host_syncs_per_step", fluid_syncs},
-          {"grain_host_syncs_per_step", grain_syncs}};
+          {"grain_host_syncs_per_step", grain_syncs}, {"bytes_read_per_step", read}};
 }
 
 // The real run of `path` on the device for `tau_c` tau_c after the gate: what `runout run`
