@@ -53,7 +53,7 @@ add_custom_command(
   VERBATIM)
 runout_module(opencl
   SOURCES opencl/runtime.cpp opencl/device.cpp opencl/lattice_fluid.cpp opencl/fluid_backend.cpp
-          opencl/device_grains.cpp opencl/device_stepper.cpp "${RUNOUT_KERNELS_CPP}"
+          opencl/device_grains.cpp opencl/grain_list.cpp opencl/device_stepper.cpp "${RUNOUT_KERNELS_CPP}"
   DEPS core lbm dem coupling
   LIBS ${CMAKE_DL_LIBS})
 

@@ -196,8 +196,8 @@ void Coupled::place_discs() {
   const DiscScale k = disc_scale();
   for (std::size_t i = 0; i < discs_.size(); ++i) {
     lbm::Disc& d = discs_[i];
-    d.x = (state_.x[i] - k.origin_x) / k.dx - 0.5;
-    d.y = (state_.y[i] - k.origin_y) / k.dx - 0.5;
+    d.x = x_to_lattice(state_.x[i]);
+    d.y = y_to_lattice(state_.y[i]);
     d.r = k.hydro_radius * state_.radius[i] / k.dx;
     d.ux = state_.vx[i] / k.velocity;
     d.uy = state_.vy[i] / k.velocity;

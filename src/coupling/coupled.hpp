@@ -107,7 +107,8 @@ class Coupled {
 
   // n coupled steps (each one LBM step and its DEM substeps)
   void step(long n = 1);
-  // couple through `link` from now on (null: on the host); it must outlive this
+  // couple through `link` from now on (null: on the host): its grains are the ones `stepper`
+  // steps (opencl::link_on_device of this fluid and that stepper); it must outlive this
   void link(DeviceLink* link) { link_ = link; }
 
   int substeps() const { return substeps_; }
