@@ -310,6 +310,22 @@ void fluid_mass(__global const REAL* f, __global const uchar* types, __global co
   }
 }
 
+// the density and velocity of fluid node i (the pending correction P[9 + k] added in REAL,
+// then summed in double in lbm::sum_moments' order; Guo's half force in the velocity)
+inline void moments_at(__global const REAL* f, __constant const REAL* P, const double fx, const double fy,
+                       const long N, const long i, double* rho, double* ux, double* uy) {
+  double r = 1, jx = 0, jy = 0;
+  for (int k = 0; k < 9; ++k) {
+    const double g = (double)(f[k * N + i] + P[9 + k]);
+    r += g;
+    jx += g * (double)CX[k];
+    jy += g * (double)CY[k];
+  }
+  *rho = r;
+  *ux = (jx + 0.5 * fx) / r;
+  *uy = (jy + 0.5 * fy) / r;
+}
+
 // the moments of every node (lbm::Fluid::moments): at a fluid node the density and the
 // velocity of its populations as the next step reads them (the pending correction P[9 + k]
 // added in REAL, then summed in double in lbm::sum_moments' order; Guo's half force in the
@@ -327,16 +343,57 @@ __kernel void moments(__global const REAL* f, __global const uchar* types, __glo
     uy_out[i] = 0.0;
     return;
   }
-  double rho = 1, jx = 0, jy = 0;
-  for (int k = 0; k < 9; ++k) {
-    const double g = (double)(f[k * N + i] + P[9 + k]);
-    rho += g;
-    jx += g * (double)CX[k];
-    jy += g * (double)CY[k];
-  }
+  double rho, ux, uy;
+  moments_at(f, P, fx, fy, N, i, &rho, &ux, &uy);
   rho_out[i] = rho;
-  ux_out[i] = (jx + 0.5 * fx) / rho;
-  uy_out[i] = (jy + 0.5 * fy) / rho;
+  ux_out[i] = ux;
+  uy_out[i] = uy;
+}
+
+// Every k-th node along each axis (lbm::sample_moments), sx x sy of them: 6 doubles each in
+// out (whether it is fluid, rho, ux, uy, d uy / dx, d ux / dy: central differences, one-sided
+// next to a node that is not fluid and at the lattice's edge), and with has_avg the density
+// average there (NaN where none); what a frame reads back instead of every node's moments
+__kernel void sampled_moments(__global const REAL* f, __global const uchar* types, __global const int* owner,
+                              __constant const REAL* P, const double fx, const double fy, const int nx, const int ny,
+                              const int k, const int sx, const int sy, __global const float* avg, const int has_avg,
+                              __global double* out, __global float* avg_out) {
+  const int i = get_global_id(0), j = get_global_id(1);
+  if (i >= sx || j >= sy) return;
+  const int x = i * k, y = j * k;
+  const long N = (long)nx * ny, o = i + (long)sx * j;
+  __global double* d = out + 6 * o;
+  if (has_avg) avg_out[o] = avg[x + (long)nx * y];
+  if (!fluid_at(x, y, nx, ny, types, owner)) {
+    d[0] = 0.0;
+    d[1] = 1.0;
+    d[2] = d[3] = d[4] = d[5] = 0.0;
+    return;
+  }
+  double rho, ux, uy;
+  moments_at(f, P, fx, fy, N, x + (long)nx * y, &rho, &ux, &uy);
+  const int xm = x > 0 && fluid_at(x - 1, y, nx, ny, types, owner) ? x - 1 : x;
+  const int xp = x + 1 < nx && fluid_at(x + 1, y, nx, ny, types, owner) ? x + 1 : x;
+  const int ym = y > 0 && fluid_at(x, y - 1, nx, ny, types, owner) ? y - 1 : y;
+  const int yp = y + 1 < ny && fluid_at(x, y + 1, nx, ny, types, owner) ? y + 1 : y;
+  double r, a, b, uy_p, uy_m, ux_p, ux_m;
+  double dvdx = 0.0, dudy = 0.0;
+  if (xp > xm) {
+    moments_at(f, P, fx, fy, N, xp + (long)nx * y, &r, &a, &uy_p);
+    moments_at(f, P, fx, fy, N, xm + (long)nx * y, &r, &a, &uy_m);
+    dvdx = (uy_p - uy_m) / (double)(xp - xm);
+  }
+  if (yp > ym) {
+    moments_at(f, P, fx, fy, N, x + (long)nx * yp, &r, &ux_p, &b);
+    moments_at(f, P, fx, fy, N, x + (long)nx * ym, &r, &ux_m, &b);
+    dudy = (ux_p - ux_m) / (double)(yp - ym);
+  }
+  d[0] = 1.0;
+  d[1] = rho;
+  d[2] = ux;
+  d[3] = uy;
+  d[4] = dvdx;
+  d[5] = dudy;
 }
 
 // every population of the covered nodes set to `value`

@@ -564,6 +564,45 @@ class FluidT final : public Fluid {
 
 }  // namespace
 
+void sample_moments(const Moments& m, const Geometry& geo, const std::vector<float>& average, int k,
+                    SampledMoments& out) {
+  if (k < 1) throw std::invalid_argument("lbm: sample_moments needs a stride of at least 1");
+  const int nx = m.nx, ny = m.ny;
+  out.k = k;
+  out.nx = (nx + k - 1) / k;
+  out.ny = (ny + k - 1) / k;
+  const std::size_t n = std::size_t(out.nx) * std::size_t(out.ny);
+  out.fluid.assign(n, 0);
+  for (auto* v : {&out.rho, &out.ux, &out.uy, &out.dvdx, &out.dudy}) v->assign(n, 0.0);
+  out.average.clear();
+  if (!average.empty()) out.average.assign(n, std::numeric_limits<float>::quiet_NaN());
+  const auto fluid = [&](int x, int y) { return geo.type(x, y) == Node::fluid; };
+  const auto at = [&](const std::vector<double>& a, int x, int y) { return a[std::size_t(x) + std::size_t(nx) * y]; };
+  for (int j = 0; j < out.ny; ++j)
+    for (int i = 0; i < out.nx; ++i) {
+      const int x = i * k, y = j * k;
+      const std::size_t o = std::size_t(i) + std::size_t(out.nx) * j;
+      if (!average.empty()) out.average[o] = average[std::size_t(x) + std::size_t(nx) * y];
+      if (!fluid(x, y)) {
+        out.rho[o] = 1.0;
+        continue;
+      }
+      out.fluid[o] = 1;
+      out.rho[o] = at(m.rho, x, y);
+      out.ux[o] = at(m.ux, x, y);
+      out.uy[o] = at(m.uy, x, y);
+      const int xm = x > 0 && fluid(x - 1, y) ? x - 1 : x, xp = x + 1 < nx && fluid(x + 1, y) ? x + 1 : x;
+      const int ym = y > 0 && fluid(x, y - 1) ? y - 1 : y, yp = y + 1 < ny && fluid(x, y + 1) ? y + 1 : y;
+      out.dvdx[o] = xp > xm ? (at(m.uy, xp, y) - at(m.uy, xm, y)) / (xp - xm) : 0.0;
+      out.dudy[o] = yp > ym ? (at(m.ux, x, yp) - at(m.ux, x, ym)) / (yp - ym) : 0.0;
+    }
+}
+
+void Fluid::sampled_moments(int k, bool average, SampledMoments& out) const {
+  moments(out.lattice);
+  sample_moments(out.lattice, geometry(), average ? density_average() : std::vector<float>{}, k, out);
+}
+
 std::unique_ptr<Fluid> make_fluid(Geometry geometry, const FluidParams& params) {
   if (params.single_precision) return std::make_unique<FluidT<float>>(std::move(geometry), params);
   return std::make_unique<FluidT<double>>(std::move(geometry), params);

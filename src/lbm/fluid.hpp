@@ -54,6 +54,21 @@ struct Moments {
   std::vector<double> rho, ux, uy;
 };
 
+// Every k-th node along each axis, (i k, j k) for i < nx, j < ny, row-major (i + nx j): whether
+// it is fluid, its moments (as Moments), and the velocity's derivatives d uy / dx and d ux / dy
+// by central differences, one-sided next to a node that is not fluid and at the lattice's
+// edge (0 where neither side is fluid), lattice units per cell; with `average` the running
+// average of rho - 1 there (NaN where none). What a frame's fields read of the fluid.
+struct SampledMoments {
+  int k = 1, nx = 0, ny = 0;
+  std::vector<std::uint8_t> fluid;
+  std::vector<double> rho, ux, uy, dvdx, dudy;
+  std::vector<float> average;  // empty unless asked for
+  Moments lattice;  // every node's moments where the samples were made from them (kept: no fresh arrays a call)
+};
+// the samples from every node's moments, the geometry and (when not empty) the density average
+void sample_moments(const Moments& m, const Geometry& geo, const std::vector<float>& average, int k, SampledMoments& out);
+
 // What a run checks of its fluid after each series row: every node's density and velocity
 // finite, and the fastest fluid node (its speed, force-corrected, lattice units, and where).
 struct FlowCheck {
@@ -79,6 +94,10 @@ class Fluid {
   virtual void init_equilibrium(const InitFn& init) = 0;
   // density and velocity (force-corrected) at the current time
   virtual void moments(Moments& out) const = 0;
+  // every k-th node's moments and derivatives (SampledMoments), with the density average
+  // there when `average`: by default from moments(), geometry() and density_average(); a
+  // device backend samples where the populations are and reads back only the samples
+  virtual void sampled_moments(int k, bool average, SampledMoments& out) const;
   // the nine distributions at fluid node (x, y) at the current time (unshifted f_i)
   virtual void distributions(int x, int y, double* f) const = 0;
   // sum of the density over fluid nodes (the fluid mass in lattice units)

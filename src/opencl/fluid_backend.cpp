@@ -149,6 +149,10 @@ class DeviceFluid final : public lbm::Fluid {
     m.ny = geo_.ny();
     fluid_->moments(m.rho, m.ux, m.uy);
   }
+  // on the device too: a frame reads the samples back, not the lattice's moments and owners
+  void sampled_moments(int k, bool average, lbm::SampledMoments& out) const override {
+    fluid_->sampled_moments(k, average, out);
+  }
   void distributions(int x, int y, double* f) const override {
     const auto& g = populations();
     for (int k = 0; k < 9; ++k) f[k] = corrected(g, k, x, y) + lbm::w[k];

@@ -29,7 +29,7 @@ struct LatticeFluid::Impl : Queue {
   cl_kernel step = nullptr;
   cl_kernel links = nullptr, release = nullptr, claim = nullptr, commit = nullptr, refill = nullptr, forget = nullptr,
             mass = nullptr, fill = nullptr, moments = nullptr, average = nullptr, flow = nullptr, hold_k = nullptr,
-            moved = nullptr;
+            moved = nullptr, sampled = nullptr;
   cl_mem buf[2] = {nullptr, nullptr};
   cl_mem types = nullptr, wall_u = nullptr, owner = nullptr, params = nullptr;
   cl_mem discs[2] = {nullptr, nullptr};  // the discs as the solid map has them, and the ones coming
@@ -40,6 +40,8 @@ struct LatticeFluid::Impl : Queue {
   cl_mem hold = nullptr;  // the mass correction: the deficits so far, then the pending one (10 doubles)
   cl_mem kept_f = nullptr, kept_owner = nullptr, kept_avg = nullptr;  // keep(): the last good state
   cl_mem mom[3] = {nullptr, nullptr, nullptr};  // rho, ux, uy of every node (moments(), on first use)
+  cl_mem samples = nullptr, sample_avg = nullptr;  // sampled_moments(): 6 doubles and a float a sample
+  std::size_t sample_cap = 0;
   std::size_t disc_capacity = 0;
   int n_discs = 0;
   int nx = 0, ny = 0, periodic = 0;
@@ -53,11 +55,11 @@ struct LatticeFluid::Impl : Queue {
   ~Impl() {
     if (!c) return;
     if (!staged.empty()) c->api->Finish(c->queue);  // (the staged uploads read memory about to go)
-    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments, hold_k, moved})
+    for (cl_kernel k : {step, links, release, claim, commit, refill, forget, mass, fill, average, flow, moments, hold_k, moved, sampled})
       if (k) c->api->ReleaseKernel(k);
     for (cl_mem b : {buf[0], buf[1], types, wall_u, owner, params, discs[0], discs[1], forces, claims, was, tile_d,
                      tile_i[0], tile_i[1], tile_i[2], sigma, avg, mom[0], mom[1], mom[2], kept_f, kept_owner, kept_avg,
-                     hold, all})
+                     hold, all, samples, sample_avg})
       if (b) c->api->ReleaseMemObject(b);
   }
 
@@ -132,6 +134,7 @@ struct LatticeFluid::Impl : Queue {
     flow = kernel(*disc_program, "flow_check");
     hold_k = kernel(*disc_program, "mass_hold");
     moved = kernel(*disc_program, "solid_moved");
+    sampled = kernel(*disc_program, "sampled_moments");
     const double zeros[10] = {};
     hold = buffer(sizeof zeros, zeros);
     tile_d = buffer(sizeof(double) * tiles());
@@ -286,6 +289,48 @@ void LatticeFluid::moments(std::vector<double>& rho, std::vector<double>& ux, st
   m.read_later(m.mom[0], rho.data(), rho.size() * sizeof(double));
   m.read_later(m.mom[1], ux.data(), ux.size() * sizeof(double));
   m.read(m.mom[2], uy.data(), uy.size() * sizeof(double));  // (one wait for the three)
+}
+
+void LatticeFluid::sampled_moments(int k, bool average, lbm::SampledMoments& out) const {
+  Impl& m = *impl_;
+  if (k < 1) throw config_error("OpenCL fluid: sampled_moments() needs a stride of at least 1");
+  m.ensure_aux();
+  const int sx = (m.nx + k - 1) / k, sy = (m.ny + k - 1) / k;
+  const std::size_t n = std::size_t(sx) * std::size_t(sy);
+  if (n > m.sample_cap) {
+    for (cl_mem* b : {&m.samples, &m.sample_avg})
+      if (*b) m.c->api->ReleaseMemObject(*b);
+    m.samples = m.buffer(6 * n * sizeof(double));
+    m.sample_avg = m.buffer(n * sizeof(float));
+    m.sample_cap = n;
+  }
+  const cl_int has_avg = average && m.avg ? 1 : 0;
+  const cl_mem avg = m.avg ? m.avg : m.sample_avg;  // (not read without one)
+  m.args(m.sampled, m.buf[steps_ & 1], m.types, m.owner, m.params, m.P[7], m.P[8], m.nx, m.ny, k, sx, sy, avg, has_avg,
+         m.samples, m.sample_avg);
+  const size_t local[2] = {16, 4};
+  const size_t global[2] = {(size_t(sx) + 15) / 16 * 16, (size_t(sy) + 3) / 4 * 4};
+  check(m.c->api->EnqueueNDRangeKernel(m.c->queue, m.sampled, 2, nullptr, global, local, 0, nullptr, nullptr),
+        "clEnqueueNDRangeKernel(sampled_moments)");
+  std::vector<double> d(6 * n);
+  out.k = k;
+  out.nx = sx;
+  out.ny = sy;
+  out.average.clear();
+  if (average) out.average.assign(n, std::nanf(""));
+  if (has_avg) m.read_later(m.sample_avg, out.average.data(), n * sizeof(float));
+  m.read(m.samples, d.data(), d.size() * sizeof(double));  // (one wait for both)
+  out.fluid.resize(n);
+  for (auto* v : {&out.rho, &out.ux, &out.uy, &out.dvdx, &out.dudy}) v->resize(n);
+  for (std::size_t o = 0; o < n; ++o) {
+    const double* q = d.data() + 6 * o;
+    out.fluid[o] = q[0] != 0.0 ? 1 : 0;
+    out.rho[o] = q[1];
+    out.ux[o] = q[2];
+    out.uy[o] = q[3];
+    out.dvdx[o] = q[4];
+    out.dudy[o] = q[5];
+  }
 }
 
 void LatticeFluid::step(long n) {

@@ -59,6 +59,9 @@ class LatticeFluid {
   // every node's density and velocity (lbm::Fluid::moments), computed on the device: three
   // arrays of nx ny doubles (x + nx y) read back instead of the populations
   void moments(std::vector<double>& rho, std::vector<double>& ux, std::vector<double>& uy) const;
+  // every k-th node's moments and derivatives (lbm::sample_moments), computed on the device:
+  // 6 doubles a sample (and a float of the density average with `average`) read back, one wait
+  void sampled_moments(int k, bool average, lbm::SampledMoments& out) const;
   void set_steps(long s) { steps_ = s; }
 
   // Replace the discs: the solid map follows them, the nodes they left are refilled.

@@ -77,51 +77,41 @@ SubmergedSystem::SubmergedSystem(const CollapseSpec& spec, const setup::Deposit&
 }
 
 void fill_fields(const SubmergedSystem& sys, const Config& c, double H, int k, snapshot::FieldGrid& f) {
-  lbm::Moments& m = sys.moments;
-  sys.fluid->moments(m);
-  const auto& geo = sys.fluid->geometry();
+  lbm::SampledMoments& m = sys.samples;
+  const bool with_avg = c.output.pore_pressure_window > 0;
+  sys.fluid->sampled_moments(k, with_avg, m);
   const FluidUnits& u = sys.domain.units;
-  const int nx = m.nx, ny = m.ny;
-  f.nx = (nx + k - 1) / k;
-  f.ny = (ny + k - 1) / k;
+  f.nx = m.nx;
+  f.ny = m.ny;
   f.x0 = f.y0 = 0.5 * u.dx;
   f.dx = f.dy = k * u.dx;
   const std::size_t n = f.nodes();
   for (auto* v : {&f.vorticity, &f.pressure, &f.speed, &f.solid, &f.ux, &f.uy}) v->assign(n, 0.0f);
-  const std::vector<float> avg =
-      c.output.pore_pressure_window > 0 ? sys.fluid->density_average() : std::vector<float>{};
-  if (!avg.empty()) f.pore_pressure.assign(n, 0.0f);
+  if (with_avg) f.pore_pressure.assign(n, 0.0f);
   const double vs = u.velocity_scale(), pnorm = u.pressure_scale() / (c.fluid.density * g_si * H);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const auto fluid = [&](int x, int y) { return geo.type(x, y) == lbm::Node::fluid; };
-  const auto at = [&](const std::vector<double>& a, int x, int y) { return a[std::size_t(x) + std::size_t(nx) * y]; };
 #pragma omp parallel for schedule(static) num_threads(c.run.threads)
   for (int j = 0; j < f.ny; ++j)
     for (int i = 0; i < f.nx; ++i) {
-      const int x = i * k, y = j * k;
       const std::size_t o = std::size_t(i) + std::size_t(f.nx) * j;
-      if (!fluid(x, y)) {
+      if (!m.fluid[o]) {
         f.solid[o] = 1.0f;
         f.vorticity[o] = f.pressure[o] = nan;
-        if (!avg.empty()) f.pore_pressure[o] = nan;
+        if (with_avg) f.pore_pressure[o] = nan;
         continue;
       }
-      const double ux = at(m.ux, x, y) * vs, uy = at(m.uy, x, y) * vs;
+      const double ux = m.ux[o] * vs, uy = m.uy[o] * vs;
       f.ux[o] = float(ux);
       f.uy[o] = float(uy);
       f.speed[o] = float(std::hypot(ux, uy));
-      f.pressure[o] = float((at(m.rho, x, y) - 1.0) * cs2 * pnorm);
-      if (!avg.empty()) {
+      f.pressure[o] = float((m.rho[o] - 1.0) * cs2 * pnorm);
+      if (with_avg) {
         // (a node uncovered since the average's last update has no average yet: its value now)
-        const float a = avg[std::size_t(x) + std::size_t(nx) * y];
+        const float a = m.average[o];
         f.pore_pressure[o] = std::isnan(a) ? f.pressure[o] : float(double(a) * cs2 * pnorm);
       }
-      // central differences, one-sided next to solids and the domain edge
-      const int xm = x > 0 && fluid(x - 1, y) ? x - 1 : x, xp = x + 1 < nx && fluid(x + 1, y) ? x + 1 : x;
-      const int ym = y > 0 && fluid(x, y - 1) ? y - 1 : y, yp = y + 1 < ny && fluid(x, y + 1) ? y + 1 : y;
-      const double dvdx = xp > xm ? (at(m.uy, xp, y) - at(m.uy, xm, y)) / (xp - xm) : 0.0;
-      const double dudy = yp > ym ? (at(m.ux, x, yp) - at(m.ux, x, ym)) / (yp - ym) : 0.0;
-      f.vorticity[o] = float((dvdx - dudy) * vs / u.dx);
+      // central differences, one-sided next to solids and the domain edge (lbm::sample_moments)
+      f.vorticity[o] = float((m.dvdx[o] - m.dudy[o]) * vs / u.dx);
     }
 }
 

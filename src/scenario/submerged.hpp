@@ -26,7 +26,7 @@ struct SubmergedSystem {
   std::unique_ptr<coupling::DeviceLink> device_link;  // the coupling on the device, where both are there
   std::unique_ptr<coupling::Coupled> coupled;
   double mass0 = 0;  // fluid mass with the grains in place
-  mutable lbm::Moments moments;  // the snapshots' moments, kept (no fresh lattice-sized arrays a frame)
+  mutable lbm::SampledMoments samples;  // the snapshots' samples of the fluid, kept (no fresh arrays a frame)
 
   // the compiled collapse (its fluid domain, material, DEM step and tank) and its deposit;
   // Error(Exit::usage) for a dry one

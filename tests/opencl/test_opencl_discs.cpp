@@ -10,11 +10,13 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "core/archive.hpp"
 #include "lbm/fluid.hpp"
 #include "lbm/lattice.hpp"
+#include "opencl/device.hpp"
 #include "opencl/fluid_backend.hpp"
 #include "opencl/runtime.hpp"
 #include "cases.hpp"
@@ -135,6 +137,51 @@ TEST(OpenClDiscs, TheDevicesMomentsAreTheCpus) {
       EXPECT_EQ(differ, 0u) << (single ? "float" : "double") << (held ? ", mass held" : "")
                             << ": nodes whose moments differ";
     }
+}
+
+// A frame's samples (every k-th node's moments, the velocity's derivatives there, the density
+// average) are made on the device and only they are read back: the CPU's to the bit, moving
+// discs and a body force, both precisions, the average on; the bytes read a fraction of the
+// moments' at stride 3
+TEST(OpenClDiscs, AFramesSamplesAreTheCpusAndOnlyTheyAreReadBack) {
+  if (!have_device()) GTEST_SKIP() << "no OpenCL device";
+  for (const bool single : {false, true}) {
+    Pair p(61, 47, single);
+    for (auto* f : {p.cpu.get(), p.dev.get()}) {
+      f->set_force(1e-6, -2e-6);
+      f->average_density(4, 0.05);
+    }
+    for (long s = 0; s < 25; ++s) {
+      p.set_discs(discs_at(8, s));
+      p.step();
+    }
+    for (const int k : {1, 3, 7}) {
+      lbm::SampledMoments a, b;
+      p.cpu->sampled_moments(k, true, a);
+      const auto ctx = opencl::shared_context("0");
+      const long long r0 = ctx->bytes_read();
+      p.dev->sampled_moments(k, true, b);
+      const long long read = ctx->bytes_read() - r0;
+      const std::string what = std::string(single ? "float" : "double") + ", stride " + std::to_string(k);
+      ASSERT_EQ(b.nx, (61 + k - 1) / k) << what;
+      ASSERT_EQ(b.ny, (47 + k - 1) / k) << what;
+      EXPECT_EQ(a.fluid, b.fluid) << what;
+      EXPECT_EQ(a.rho, b.rho) << what;
+      EXPECT_EQ(a.ux, b.ux) << what;
+      EXPECT_EQ(a.uy, b.uy) << what;
+      EXPECT_EQ(a.dvdx, b.dvdx) << what;
+      EXPECT_EQ(a.dudy, b.dudy) << what;
+      ASSERT_EQ(a.average.size(), b.average.size()) << what;
+      std::size_t differ = 0, solid = 0;
+      for (std::size_t o = 0; o < a.average.size(); ++o) {
+        differ += !(a.average[o] == b.average[o] || (std::isnan(a.average[o]) && std::isnan(b.average[o])));
+        solid += !a.fluid[o];
+      }
+      EXPECT_EQ(differ, 0u) << what << ": the average";
+      EXPECT_GT(solid, 0u) << what << ": some samples in the discs";
+      EXPECT_EQ(read, (long long)(b.nx * b.ny) * (6 * 8 + 4)) << what << ": 52 bytes a sample, nothing else";
+    }
+  }
 }
 
 TEST(OpenClDiscs, NoFluidNodeReadsWhatACoveredNodeHolds) {
