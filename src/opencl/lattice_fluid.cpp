@@ -69,10 +69,13 @@ struct LatticeFluid::Impl : Queue {
     if (single) check(c->api->SetKernelArg(k, i, sizeof(float), &f), "clSetKernelArg");
     else check(c->api->SetKernelArg(k, i, sizeof(double), &v), "clSetKernelArg");
   }
-  // over the lattice, rounded up to whole work groups of 16 x 4 (the kernels skip the excess)
-  void launch_lattice(cl_kernel k, const char* what) const {
+  // over w x h items (the lattice by default), rounded up to whole work groups of 16 x 4 (the
+  // kernels skip the excess)
+  void launch_lattice(cl_kernel k, const char* what, int w = -1, int h = -1) const {
+    if (w < 0) w = nx;
+    if (h < 0) h = ny;
     const size_t local[2] = {16, 4};
-    const size_t global[2] = {(size_t(nx) + 15) / 16 * 16, (size_t(ny) + 3) / 4 * 4};
+    const size_t global[2] = {(size_t(w) + 15) / 16 * 16, (size_t(h) + 3) / 4 * 4};
     check(c->api->EnqueueNDRangeKernel(c->queue, k, 2, nullptr, global, local, 0, nullptr, nullptr), what);
   }
   // one work group of kLinkGroup items a disc
@@ -308,10 +311,7 @@ void LatticeFluid::sampled_moments(int k, bool average, lbm::SampledMoments& out
   const cl_mem avg = m.avg ? m.avg : m.sample_avg;  // (not read without one)
   m.args(m.sampled, m.buf[steps_ & 1], m.types, m.owner, m.params, m.P[7], m.P[8], m.nx, m.ny, k, sx, sy, avg, has_avg,
          m.samples, m.sample_avg);
-  const size_t local[2] = {16, 4};
-  const size_t global[2] = {(size_t(sx) + 15) / 16 * 16, (size_t(sy) + 3) / 4 * 4};
-  check(m.c->api->EnqueueNDRangeKernel(m.c->queue, m.sampled, 2, nullptr, global, local, 0, nullptr, nullptr),
-        "clEnqueueNDRangeKernel(sampled_moments)");
+  m.launch_lattice(m.sampled, "clEnqueueNDRangeKernel(sampled_moments)", sx, sy);
   std::vector<double> d(6 * n);
   out.k = k;
   out.nx = sx;
