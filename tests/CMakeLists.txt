@@ -314,6 +314,7 @@ set_tests_properties(video_needs_ffmpeg PROPERTIES LABELS unit)
 # (label `smoke`)
 add_executable(sweep_tests sweep/test_sweep.cpp)
 target_link_libraries(sweep_tests PRIVATE runout_sweep GTest::gtest_main)
+target_compile_definitions(sweep_tests PRIVATE RUNOUT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 runout_include_view(sweep_tests test_sweep sweep)
 gtest_discover_tests(sweep_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_test(NAME sweep_errors

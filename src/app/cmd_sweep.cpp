@@ -14,7 +14,6 @@
 #include "core/log.hpp"
 #include "core/run_dir.hpp"
 #include "io/files.hpp"
-#include "scenario/plan.hpp"
 #include "sweep/plan.hpp"
 #include "sweep/run.hpp"
 
@@ -74,14 +73,10 @@ int cmd_sweep(const SweepArgs& a) {
   if (a.budget > 0) limits.seconds = a.budget;
   if (!a.until.empty()) limits.seconds = std::min(limits.seconds, seconds_until(a.until));
   // each case's plan at the threads it will get (the sweep file's estimates are at the
-  // config's own thread count)
+  // config's own thread count), to the rest time of the finished cases like it
+  const std::vector<CasePlan> plans = plan_cases(sw, threads, out, limits.results);
   limits.planned.resize(std::size_t(n), 0.0);
-  for (const auto& c : sw.cases) {
-    if (c.config.run.scenario != Scenario::collapse) continue;
-    Config cc = c.config;
-    cc.run.threads = threads;
-    limits.planned[std::size_t(c.index)] = scenario::plan_collapse(cc).expected_wall_s_max;
-  }
+  for (const auto& c : sw.cases) limits.planned[std::size_t(c.index)] = plans[std::size_t(c.index)].seconds;
   const auto in_results = [&](const SweepCase& c) {
     return !limits.results.empty() && fs::exists(limits.results / c.name / run_dir::summary);
   };
@@ -100,7 +95,16 @@ int cmd_sweep(const SweepArgs& a) {
       const bool here = decide(out / c.name) == Action::skip, there = in_results(c);
       std::string state = here ? " (finished)" : there ? " (finished, in " + limits.results.string() + ")" : "";
       if (c.further && !here && !there) state = " (a further deposit: runs where its column's first ones are close)";
-      std::printf("  %3d %s: expected at most %s%s\n", c.index, c.name.c_str(), hours(p).c_str(), state.c_str());
+      const CasePlan& cp = plans[std::size_t(c.index)];
+      std::string to;
+      if (!here && !there && cp.like_finished > 0) {
+        char b[160];
+        std::snprintf(b, sizeof b, " to %.1f tau_c (the latest rest of %d finished like it, x %.2f)", cp.t_end_tau_c,
+                      cp.like_finished, kRestMargin);
+        to = b;
+      }
+      std::printf("  %3d %s: expected at most %s%s%s\n", c.index, c.name.c_str(), hours(p).c_str(), to.c_str(),
+                  state.c_str());
       total += p;
       longest = std::max(longest, p);
       if (here || there) ++finished;
@@ -111,7 +115,7 @@ int cmd_sweep(const SweepArgs& a) {
     }
     const int cores = usable_cores();
     const int at_once = std::max(1, std::min(a.jobs, cores / std::max(1, threads)));
-    std::printf("expected at most %s of %d-thread run time in all (run --check estimates), longest case %s; "
+    std::printf("expected at most %s of %d-thread run time in all (the plans' upper ends), longest case %s; "
                 "%d finished, %s left; %d at a time: about %s\n",
                 hours(total).c_str(), threads, hours(longest).c_str(), finished, hours(left).c_str(), at_once,
                 hours(std::max(all.empty() ? 0.0 : longest, left / at_once)).c_str());

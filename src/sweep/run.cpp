@@ -31,6 +31,7 @@
 #include "core/run_dir.hpp"
 #include "io/files.hpp"
 #include "io/run_summary.hpp"
+#include "scenario/plan.hpp"
 #include "setup/column.hpp"
 
 namespace runout::sweep {
@@ -261,6 +262,49 @@ int import_results(const Sweep& sw, const std::vector<int>& cases, const fs::pat
     ++n;
   }
   return n;
+}
+
+std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const fs::path& out, const fs::path& results) {
+  // like cases: the values of every varied key but the volume and the deposit
+  const auto like_of = [&](const SweepCase& c) {
+    std::string k;
+    for (std::size_t v = 0; v < sw.vary.size(); ++v)
+      if (sw.vary[v].key != "column.area" && sw.vary[v].key != "setup.seed") k += sw.vary[v].values[c.choice[v]].toml + "|";
+    return k;
+  };
+  struct Rest {
+    int finished = 0;
+    bool all_at_rest = true;
+    double latest = 0;  // tau_c
+  };
+  std::map<std::string, Rest> rest;
+  for (const auto& c : sw.cases) {
+    std::optional<io::RunSummary> s;
+    for (const fs::path& f : {out, results})
+      if (!s && !f.empty() && fs::exists(f / c.name / run_dir::summary))
+        s = io::read_summary((f / c.name / run_dir::summary).string());
+    if (!s) continue;
+    Rest& r = rest[like_of(c)];
+    ++r.finished;
+    if (s->at_rest.value_or(false) && s->at_rest_t_tc) r.latest = std::max(r.latest, *s->at_rest_t_tc);
+    else r.all_at_rest = false;
+  }
+  std::vector<CasePlan> plans(sw.cases.size());
+  for (const auto& c : sw.cases) {
+    if (c.config.run.scenario != Scenario::collapse) continue;
+    Config cc = c.config;
+    cc.run.threads = threads;
+    CasePlan& p = plans[std::size_t(c.index)];
+    const auto it = rest.find(like_of(c));
+    if (it != rest.end() && it->second.finished >= 2 && it->second.all_at_rest &&
+        it->second.latest * kRestMargin < cc.run.t_end) {
+      cc.run.t_end = it->second.latest * kRestMargin;
+      p.like_finished = it->second.finished;
+    }
+    p.t_end_tau_c = cc.run.t_end;
+    p.seconds = scenario::plan_collapse(cc).expected_wall_s_max;
+  }
+  return plans;
 }
 
 int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out, int jobs, int threads,

@@ -37,6 +37,22 @@ struct Limits {
   std::filesystem::path results;       // empty: none
 };
 
+// Each case's plan at `threads`, and the run length it is planned to. The rest test ends a
+// collapse long before run.t_end (the study's at 8-12 tau_c of 20), so a case whose like
+// cases (the same values of every varied key but column.area and setup.seed) include at
+// least two finished ones, every one of them at rest, is planned to the latest rest time
+// among them times kRestMargin (when that is shorter than its run.t_end); any other case to
+// its run.t_end. Finished cases are those with a summary in `out` or in `results` (either
+// may be empty).
+inline constexpr double kRestMargin = 1.15;
+struct CasePlan {
+  double seconds = 0;      // the plan's upper end (0: not a collapse)
+  double t_end_tau_c = 0;  // the run length planned to
+  int like_finished = 0;   // finished like cases behind a plan shorter than run.t_end (0: none)
+};
+std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const std::filesystem::path& out,
+                                 const std::filesystem::path& results);
+
 // run the given cases in the given order, `jobs` at a time, `threads` each; a case with a
 // deposit that is not cached yet does not start next to another case of the same deposit
 // (it would deposit the same grains twice); a case whose plan does not fit in the time left

@@ -1,11 +1,17 @@
-// Sweep helpers: folder names from values, the threshold volume.
+// Sweep helpers: folder names from values, the threshold volume, the order and the plans.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/run_dir.hpp"
+#include "io/files.hpp"
+#include "io/run_summary.hpp"
 #include "sweep/plan.hpp"
+#include "sweep/run.hpp"
 
 using namespace runout::sweep;
 
@@ -104,4 +110,54 @@ TEST(SweepOrder, EndSlopesFirstThenTheLongestPlan) {
   EXPECT_EQ(run_order(sw, {1, 2, 4}, planned), (std::vector<int>{4, 2, 1}));
   const Sweep two = slopes_sweep({0.0, 5.0}, 2);
   EXPECT_EQ(run_order(two, {0, 1, 2, 3}, {1, 4, 2, 3}), (std::vector<int>{1, 3, 2, 0}));
+}
+
+// A case is planned to the latest rest time of the finished cases like it (the same slope and
+// state, other deposits) times the margin, once two of them are in and all came to rest;
+// else to its run.t_end.
+TEST(SweepPlan, ToTheLatestRestOfTheFinishedCasesLikeIt) {
+  namespace fs = std::filesystem;
+  const Sweep sw = load_sweep(RUNOUT_SOURCE_DIR "/tests/sweep/further.toml");  // slope 5, dry/wet x seeds 1-3
+  const fs::path results = fs::temp_directory_path() / ("runout_plan_cases_" + std::to_string(::getpid()));
+  fs::remove_all(results);
+  const auto finish = [&](int index, bool at_rest, double t_tc) {
+    runout::io::RunSummary s;
+    s.at_rest = at_rest;
+    if (at_rest) s.at_rest_t_tc = t_tc;
+    s.t_end_tau_c = t_tc;
+    runout::io::make_dir((results / sw.cases[std::size_t(index)].name).string());
+    runout::io::write_summary((results / sw.cases[std::size_t(index)].name / runout::run_dir::summary).string(), s);
+  };
+  const auto find = [&](bool wet, const std::string& seed) {
+    for (const auto& c : sw.cases)
+      if (c.config.fluid.enabled == wet && c.name.find("seed-" + seed) != std::string::npos) return c.index;
+    return -1;
+  };
+  const int dry1 = find(false, "1"), dry2 = find(false, "2"), dry3 = find(false, "3");
+  const int wet1 = find(true, "1"), wet2 = find(true, "2"), wet3 = find(true, "3");
+  ASSERT_TRUE(dry1 >= 0 && dry2 >= 0 && dry3 >= 0 && wet1 >= 0 && wet2 >= 0 && wet3 >= 0);
+  const double t_end = sw.cases[std::size_t(dry3)].config.run.t_end;  // 0.6 tau_c
+  const std::vector<CasePlan> before = plan_cases(sw, 1, {}, results);
+  for (const auto& p : before) {
+    EXPECT_DOUBLE_EQ(p.t_end_tau_c, t_end);
+    EXPECT_EQ(p.like_finished, 0);
+    EXPECT_GT(p.seconds, 0.0);
+  }
+  finish(dry1, true, 0.30);
+  finish(dry2, true, 0.40);
+  finish(wet1, true, 0.20);
+  finish(wet2, false, 0.6);  // ran to t_end
+  const std::vector<CasePlan> after = plan_cases(sw, 1, {}, results);
+  EXPECT_NEAR(after[std::size_t(dry3)].t_end_tau_c, 0.40 * kRestMargin, 1e-12);
+  EXPECT_EQ(after[std::size_t(dry3)].like_finished, 2);
+  EXPECT_LT(after[std::size_t(dry3)].seconds, before[std::size_t(dry3)].seconds);
+  EXPECT_GT(after[std::size_t(dry3)].seconds, 0.5 * before[std::size_t(dry3)].seconds);  // 0.46 of 0.6 tau_c, and the fixed costs
+  // one of the submerged ones did not come to rest: their plans stay at t_end
+  EXPECT_DOUBLE_EQ(after[std::size_t(wet3)].t_end_tau_c, t_end);
+  EXPECT_EQ(after[std::size_t(wet3)].like_finished, 0);
+  EXPECT_DOUBLE_EQ(after[std::size_t(wet3)].seconds, before[std::size_t(wet3)].seconds);
+  // a margin past t_end leaves the plan at t_end
+  finish(dry2, true, 0.58);
+  EXPECT_DOUBLE_EQ(plan_cases(sw, 1, {}, results)[std::size_t(dry3)].t_end_tau_c, t_end);
+  fs::remove_all(results);
 }
