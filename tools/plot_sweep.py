@@ -541,6 +541,8 @@ def bootstrap_thresholds(cases, draws=4000, seed=1):
     for slope, vols in sorted(twins.items()):
         paired = {v: [d for d in seeds.values() if "dry" in d and "wet" in d] for v, seeds in vols.items()}
         paired = {v: p for v, p in paired.items() if p}
+        # volumes where a deposit has one twin only: the draws leave it out, the rule does not
+        unpaired = {v: (len(paired[v]), len(vols[v])) for v in sorted(paired) if len(paired[v]) < len(vols[v])}
         if not paired:
             continue
         few = [v for v, p in paired.items() if len(p) < 2]
@@ -562,7 +564,7 @@ def bootstrap_thresholds(cases, draws=4000, seed=1):
         out[slope] = {"lo": fin(q(0.05)), "mid": fin(q(0.5)), "hi": fin(q(0.95)),
                       "reached": sum(1 for x in values if not math.isinf(x)) / len(values),
                       "largest": max(paired), "deposits": min(len(p) for p in paired.values()),
-                      "volumes": len(paired), "draws": draws}
+                      "volumes": len(paired), "draws": draws, "unpaired": unpaired}
     return out
 
 
@@ -575,7 +577,9 @@ def interval_text(b):
     return (f"90 % interval {lo} to {hi}" if lo != hi else f"90 % interval: {lo}") + \
         f"; reached in {100 * b['reached']:.0f} % of {b['draws']} draws ({b['volumes']} volume" \
         f"{'s' if b['volumes'] > 1 else ''}, " \
-        f"at least {b['deposits']} deposits each)"
+        f"at least {b['deposits']} deposits each)" + \
+        "".join(f"; at {vol_label(v)} only the {n} of {m} deposits with both twins"
+                for v, (n, m) in b.get("unpaired", {}).items())
 
 
 # ---------------------------------------------------------------------------- report

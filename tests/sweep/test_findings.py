@@ -69,4 +69,10 @@ assert "note" in b and "10,000 mm" in b["note"], b
 close = twin(0.01, 1, 1.0, 0.9) + twin(0.01, 2, 1.0, 1.3) + twin(0.01, 3, 1.0, 1.1)
 b = plot_sweep.bootstrap_thresholds(close, draws=2000)[0.0]
 assert 0.0 < b["reached"] < 1.0, b
-print("threshold bootstrap: holds on far, behind, single and close deposits")
+# a deposit with its dry twin only: left out of the draws, and the interval says so
+lone = far + [dict(case(0.02, 4, 1.2), slope=0.0, seed=4)]
+b = plot_sweep.bootstrap_thresholds(lone, draws=200)[0.0]
+assert b["deposits"] == 3 and b["unpaired"] == {0.02: (3, 4)}, b
+assert "at 20,000 mm² only the 3 of 4 deposits with both twins" in plot_sweep.interval_text(b), plot_sweep.interval_text(b)
+assert "only the" not in plot_sweep.interval_text(plot_sweep.bootstrap_thresholds(far, draws=100)[0.0])
+print("threshold bootstrap: holds on far, behind, single, close and unpaired deposits")
