@@ -38,7 +38,7 @@ struct Limits {
 };
 
 // Each case's plan at `threads`, and the run length it is planned to. The rest test ends a
-// collapse long before run.t_end (the study's at 8-12 tau_c of 20), so a case whose like
+// collapse long before run.t_end (the study's at 5-12 tau_c of 20), so a case whose like
 // cases (the same values of every varied key but column.area and setup.seed) include at
 // least two finished ones, every one of them at rest, is planned to the latest rest time
 // among them times kRestMargin (when that is shorter than its run.t_end); any other case to
