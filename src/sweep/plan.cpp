@@ -179,12 +179,12 @@ Sweep load_sweep(const std::string& path) {
                        ": TOML syntax error: " + std::string(e.description()));
   }
 
-  // top-level keys: base, name, results, [vary], [set]
-  const std::vector<std::string> top = {"base", "name", "results", "further_seeds", "vary", "set"};
+  // top-level keys: base, name, results, further_seeds, keep_fields, [vary], [set]
+  const std::vector<std::string> top = {"base", "name", "results", "further_seeds", "keep_fields", "vary", "set"};
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (std::find(top.begin(), top.end(), key) == top.end()) {
-      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, results, further_seeds, [vary], [set]";
+      std::string msg = at(path, node) + "unknown sweep key '" + key + "'; allowed: base, name, results, further_seeds, keep_fields, [vary], [set]";
       if (auto s = closest(key, top)) msg += " (did you mean '" + *s + "'?)";
       throw config_error(msg);
     }
@@ -208,6 +208,12 @@ Sweep load_sweep(const std::string& path) {
       throw config_error(at(path, *r) + "sweep key 'results' = " + toml_text(*r) +
                          " is not a folder; allowed: a folder, relative to the sweep file (results = \"../../results/study\")");
     sw.results = fs::absolute(fs::path(path).parent_path() / *r->value<std::string>()).lexically_normal().string();
+  }
+  if (const auto* k = root.get("keep_fields")) {
+    if (!k->is_boolean())
+      throw config_error(at(path, *k) + "sweep key 'keep_fields' = " + toml_text(*k) +
+                         " is not true or false; allowed: true (a finished case keeps its run.h5 and run.xdmf) or false");
+    sw.keep_fields = *k->value<bool>();
   }
 
   // [set]: fixed overrides of every case

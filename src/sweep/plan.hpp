@@ -42,6 +42,7 @@ struct Sweep {
   std::string name;        // `name` in the file, else the file's stem
   std::string results;     // `results` in the file (absolute; empty: none): finished cases' compact results
   std::vector<std::string> further_seeds;  // `further_seeds` (setup.seed values run where the first ones are close)
+  bool keep_fields = true;  // `keep_fields`: a finished case keeps its run.h5 and run.xdmf in the sweep folder
   std::vector<std::string> sets;  // [set] table as KEY=VALUE
   std::vector<VaryKey> vary;      // in file order; the last one varies fastest
   std::vector<SweepCase> cases;

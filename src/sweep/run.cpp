@@ -246,6 +246,28 @@ void export_result(const fs::path& run_dir, const fs::path& result_dir) {
   if (ec) throw io_error("cannot write '" + result_dir.string() + "': " + ec.message());
 }
 
+void tidy_finished(const fs::path& dir, bool keep_fields) {
+  std::vector<const char*> drop = {run_dir::checkpoint};
+  if (!keep_fields) drop.insert(drop.end(), {run_dir::run_h5, run_dir::run_xdmf});
+  std::uintmax_t freed = 0;
+  std::string removed;
+  for (const char* f : drop) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir / f, ec);
+    if (ec) continue;  // not there
+    if (fs::remove(dir / f, ec)) {
+      freed += size;
+      removed += (removed.empty() ? "" : ", ") + std::string(f);
+    } else {
+      log::warn("sweep: cannot remove '" + (dir / f).string() + "': " + ec.message());
+    }
+  }
+  if (removed.empty()) return;
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f GB", double(freed) / 1e9);
+  log::info("sweep: " + dir.filename().string() + ": finished; removed " + removed + " (" + b + ")");
+}
+
 int import_results(const Sweep& sw, const std::vector<int>& cases, const fs::path& out, const fs::path& results) {
   int n = 0;
   for (int i : cases) {
@@ -325,6 +347,7 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
       const auto s = io::read_summary((dir / run_dir::summary).string());
       const double wall = s ? s->wall_seconds.value_or(0.0) : 0.0;
       write_record(dir, c, "skipped", 0, wall, ranks);
+      tidy_finished(dir, true);
       log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished, skipped");
       continue;
     }
@@ -418,16 +441,22 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     const SweepCase& c = sw.cases[r.index];
     write_record(out / c.name, c, action_name(r.action), code, wall, ranks);
     if (code != 0) ++failed;
-    if (code == 0 && !limits.results.empty() && fs::exists(out / c.name / run_dir::summary)) {
-      try {
-        io::make_dir(limits.results.string());
-        export_result(out / c.name, limits.results / c.name);
-        write_tables(sw, limits.results);
-        log::info("sweep: case " + std::to_string(r.index) + " " + c.name + ": result in " +
-                  (limits.results / c.name).string());
-      } catch (const Error& e) {
-        log::warn("sweep: case " + std::to_string(r.index) + " " + c.name + ": its result was not copied: " + e.what());
+    if (code == 0 && fs::exists(out / c.name / run_dir::summary)) {
+      bool exported = true;
+      if (!limits.results.empty()) {
+        try {
+          io::make_dir(limits.results.string());
+          export_result(out / c.name, limits.results / c.name);
+          write_tables(sw, limits.results);
+          log::info("sweep: case " + std::to_string(r.index) + " " + c.name + ": result in " +
+                    (limits.results / c.name).string());
+        } catch (const Error& e) {
+          exported = false;
+          log::warn("sweep: case " + std::to_string(r.index) + " " + c.name + ": its result was not copied: " + e.what());
+        }
       }
+      // a result not copied keeps its fields: they may be all that is left of it elsewhere
+      tidy_finished(out / c.name, sw.keep_fields || !exported);
     }
     char b[64];
     std::snprintf(b, sizeof b, "%.1f s", wall);

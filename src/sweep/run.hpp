@@ -74,6 +74,10 @@ std::vector<int> further_deposits(const Sweep& sw, const std::filesystem::path& 
 // the compact result of a finished case (summary.json, series.csv, config.toml,
 // sweep_case.json) copied from its run folder to RESULTS/CASE, whole or not at all
 void export_result(const std::filesystem::path& run_dir, const std::filesystem::path& result_dir);
+// a finished case's folder (summary.json in it) made smaller: its checkpoint.h5, which no
+// --resume of a finished run reads, removed, and with keep_fields false its run.h5 and
+// run.xdmf too (the frames: 1-2 GB a case at the paper's scale); says what it freed
+void tidy_finished(const std::filesystem::path& dir, bool keep_fields);
 // cases found finished in the results folder and not in the sweep folder: copied into it
 // (so that they are skipped and the tables hold them); returns how many
 int import_results(const Sweep& sw, const std::vector<int>& cases, const std::filesystem::path& out,

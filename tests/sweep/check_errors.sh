@@ -34,6 +34,12 @@ base = "$base"
 [vary]
 "fluid.enabled" = [false, "yes"]
 EOF2
+bad keep_fields "sweep key 'keep_fields' = 'no' is not true or false; allowed" <<EOF2
+base = "$base"
+keep_fields = "no"
+[vary]
+"bed.slope_deg" = [0.0, 5.0]
+EOF2
 bad empty_list "not a non-empty list" <<EOF2
 base = "$base"
 [vary]

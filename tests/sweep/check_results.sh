@@ -2,7 +2,8 @@
 # A study that survives being stopped: the 4-case tiny sweep with a results folder copies each
 # finished case's compact result there; a second sweep folder with the same results folder
 # runs nothing and tabulates all four; a budget too short for a case does not start it and
-# says so; a case finished meanwhile by another sweep is not run again; --until past the end
+# says so; a case finished meanwhile by another sweep is not run again; a finished case's
+# checkpoint is removed, and its fields too with keep_fields = false; --until past the end
 # of a day is refused; --check names the cases found in the results.
 # usage: check_results.sh RUNOUT SOURCE_DIR OUT_DIR
 set -euo pipefail
@@ -37,6 +38,39 @@ done
 ! grep -qF "$src" "$res/sweep.json" && ! grep -qE '"(base|sweep_file)": "/' "$res/sweep.json" || fail "sweep.json names absolute paths: $(grep -F "$src" "$res/sweep.json")"
 [ "$(tail -n +2 "$res/sweep.csv" | cut -d, -f6 | sort -u)" = done ] || fail "results' sweep.csv: $(cut -d, -f6 "$res/sweep.csv")"
 [ "$(du -sk "$res" | cut -f1)" -lt 4096 ] || fail "results take $(du -sk "$res" | cut -f1) kB"
+
+# a finished case keeps its fields but never its checkpoint: one left in a finished case's
+# folder goes at the next start, which runs nothing
+a0=$(ls -d "$out/a"/*/ | head -1)
+[ -f "$a0/run.h5" ] || fail "finished case $a0 lost its run.h5 (keep_fields is true by default)"
+echo stale > "$a0/checkpoint.h5"
+"$runout" sweep "$sweep" --out "$out/a" --results "$res" > "$out/a2.log" 2>&1 || { cat "$out/a2.log"; fail "second start on a exited $?"; }
+! grep -q ": running" "$out/a2.log" || fail "second start on a ran a case"
+[ ! -e "$a0/checkpoint.h5" ] && [ -f "$a0/run.h5" ] || { cat "$out/a2.log"; fail "the finished case's checkpoint was not removed, or its run.h5 was"; }
+grep -q "finished; removed checkpoint.h5 (" "$out/a2.log" || { cat "$out/a2.log"; fail "no word on the checkpoint removed"; }
+
+# keep_fields = false: a case that checkpointed as it ran keeps its compact result (in its
+# folder and the results folder) and log, and neither its checkpoint nor its fields
+cat > "$out/tidy.toml" <<TIDY
+base = "$src/configs/tiny.toml"
+name = "tidy"
+results = "tidy_results"
+keep_fields = false
+[set]
+"run.t_end" = 1.0
+"fluid.settle_time" = 0.05
+"run.checkpoint_clock" = "sim"
+"run.checkpoint_every" = 0.25
+[vary]
+"fluid.enabled" = [true]
+TIDY
+"$runout" sweep "$out/tidy.toml" --out "$out/tidy" > "$out/tidy.log" 2>&1 || { cat "$out/tidy.log"; fail "keep_fields = false sweep exited $?"; }
+t0="$out/tidy/enabled-true"
+for f in summary.json series.csv config.toml sweep_case.json log.txt; do [ -f "$t0/$f" ] || fail "keep_fields = false removed $f"; done
+for f in checkpoint.h5 run.h5 run.xdmf; do [ ! -e "$t0/$f" ] || fail "keep_fields = false left $f"; done
+[ -f "$out/tidy_results/enabled-true/summary.json" ] || fail "keep_fields = false: no result copied"
+# (the checkpoint named: the case wrote one as it ran, so the test tests its removal)
+grep -q "finished; removed checkpoint.h5, run.h5, run.xdmf (" "$out/tidy.log" || { cat "$out/tidy.log"; fail "no word on the checkpoint and fields removed"; }
 
 # another machine, a fresh sweep folder, the committed results: nothing runs
 "$runout" sweep "$sweep" --check --out "$out/b" --results "$res" > "$out/check.log" 2>&1 || fail "--check failed"
