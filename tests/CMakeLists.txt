@@ -331,6 +331,11 @@ add_test(NAME sweep_results_budget
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep_results)
 set_tests_properties(sweep_results_budget PROPERTIES LABELS smoke TIMEOUT 600
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
+add_test(NAME sweep_stretches
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/check_stretches.sh $<TARGET_FILE:runout> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep_stretches)
+set_tests_properties(sweep_stretches PROPERTIES LABELS smoke TIMEOUT 600
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;RUNOUT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 # configs/paper/ is generated: the files are what tools/make_paper_configs.py writes
 add_test(NAME paper_configs_generated COMMAND ${RUNOUT_PYTHON} ${PROJECT_SOURCE_DIR}/tools/make_paper_configs.py --check)
 set_tests_properties(paper_configs_generated PROPERTIES LABELS unit)

@@ -139,6 +139,10 @@ int main_cli(int argc, char** argv) {
       ->check(finite_number(1, 1e9));
   sw->add_option("--until", sweep.until,
                  "finish by this local time (HH:MM, or YYYY-MM-DDTHH:MM[:SS]): start no case whose plan ends later");
+  sw->add_flag("--checkpoint-at-limit", sweep.checkpoint_at_limit,
+               "with --budget or --until: start a case whose plan does not fit too (when the time left is at least a "
+               "quarter of its plan or 20 min), and at the limit stop the running cases with a checkpoint, to go on at "
+               "the next start");
   sw->add_option("--wait-timeout", sweep.wait_timeout, "under mpirun: rank 0 gives up on a rank silent this long, s")
       ->check(finite_number(1.0, 1e7))->capture_default_str();
 

@@ -72,6 +72,9 @@ int cmd_sweep(const SweepArgs& a) {
   if (!results.empty()) limits.results = fs::absolute(results).lexically_normal();
   if (a.budget > 0) limits.seconds = a.budget;
   if (!a.until.empty()) limits.seconds = std::min(limits.seconds, seconds_until(a.until));
+  if (a.checkpoint_at_limit && a.budget <= 0 && a.until.empty())
+    throw config_error("--checkpoint-at-limit: no limit to stop at; allowed: with --budget SECONDS or --until TIME");
+  limits.checkpoint_at_limit = a.checkpoint_at_limit;
   // each case's plan at the threads it will get (the sweep file's estimates are at the
   // config's own thread count), to the rest time of the finished cases like it
   const std::vector<CasePlan> plans = plan_cases(sw, threads, out, limits.results);
@@ -79,6 +82,12 @@ int cmd_sweep(const SweepArgs& a) {
   for (const auto& c : sw.cases) limits.planned[std::size_t(c.index)] = plans[std::size_t(c.index)].seconds;
   const auto in_results = [&](const SweepCase& c) {
     return !limits.results.empty() && fs::exists(limits.results / c.name / run_dir::summary);
+  };
+  // the order, with the stopped cases first: what was started is finished before more starts
+  const auto order_of = [&](const std::vector<int>& cases) {
+    std::vector<int> o = run_order(sw, cases, limits.planned);
+    std::stable_partition(o.begin(), o.end(), [&](int i) { return plans[std::size_t(i)].resumes_at_tau_c > 0; });
+    return o;
   };
 
   // --check: the cases and their expected cost, nothing run
@@ -103,6 +112,11 @@ int cmd_sweep(const SweepArgs& a) {
                       cp.like_finished, kRestMargin);
         to = b;
       }
+      if (!here && !there && cp.resumes_at_tau_c > 0) {
+        char b[96];
+        std::snprintf(b, sizeof b, ", what is left from its checkpoint near %.2f tau_c", cp.resumes_at_tau_c);
+        to += b;
+      }
       std::printf("  %3d %s: expected at most %s%s%s\n", c.index, c.name.c_str(), hours(p).c_str(), to.c_str(),
                   state.c_str());
       total += p;
@@ -119,11 +133,12 @@ int cmd_sweep(const SweepArgs& a) {
                 "%d finished, %s left; %d at a time: about %s\n",
                 hours(total).c_str(), threads, hours(longest).c_str(), finished, hours(left).c_str(), at_once,
                 hours(std::max(all.empty() ? 0.0 : longest, left / at_once)).c_str());
-    const std::vector<int> order = run_order(sw, all, limits.planned);
+    const std::vector<int> order = order_of(all);
     if (!order.empty()) {
       std::printf("runs next:");
       for (std::size_t k = 0; k < order.size() && k < 6; ++k) std::printf(" %d", order[k]);
-      std::printf("%s (the smallest and largest slope first, the longest plan first within them)\n",
+      std::printf("%s (the stopped cases first, then the smallest and largest slope, the longest plan first within "
+                  "them)\n",
                   order.size() > 6 ? " ..." : "");
     }
     return 0;
@@ -206,12 +221,13 @@ int cmd_sweep(const SweepArgs& a) {
              std::find(need.begin(), need.end(), i) == need.end();
     });
   }
-  mine = run_order(sw, mine, limits.planned);
+  mine = order_of(mine);
   int not_started = 0;
   const int my_failed = run_cases(sw, mine, out, std::max(1, a.jobs), threads, ranks, beat, limits, &not_started);
   if (not_started > 0)
-    std::printf("sweep %s: %d case(s) left for a later start (none fits in the time given); run the same command "
-                "again to go on\n", sw.name.c_str(), not_started);
+    std::printf("sweep %s: %d case(s) left for a later start (not started in the time given%s); run the same command "
+                "again to go on\n", sw.name.c_str(), not_started,
+                a.checkpoint_at_limit ? ", or stopped at the limit" : "");
   if (stop_signal()) {
     if (ranks.rank == 0) write_tables(sw, out);
     return 128 + stop_signal();

@@ -49,6 +49,7 @@ struct SweepArgs {
   std::string results;     // the results folder (empty: the sweep file's `results`, if any)
   double budget = 0;       // seconds to start cases in (0: no limit)
   std::string until;       // a time to finish by (HH:MM or YYYY-MM-DDTHH:MM[:SS], local)
+  bool checkpoint_at_limit = false;  // start cases that do not fit too; stop them at the limit with a checkpoint
 };
 struct BenchArgs {
   std::string what = "lbm";

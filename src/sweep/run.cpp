@@ -126,12 +126,23 @@ Action decide(const fs::path& dir) {
 static const char* action_name(Action a) { return a == Action::skip ? "skipped" : a == Action::resume ? "resumed" : "ran"; }
 
 // the record of a case the sweep keeps next to its run: CASE_DIR/sweep_case.json
+// (`wall_seconds` over every stretch the sweep ran it in, `stretches` of them)
 static void write_record(const fs::path& dir, const SweepCase& c, const std::string& action, int exit_code, double wall,
-                  const Ranks& r) {
+                  const Ranks& r, int stretches = 1) {
   json j = {{"index", c.index}, {"case", c.name}, {"action", action}, {"rank", r.rank},
             {"wall_seconds", wall}, {"overrides", c.overrides}};
+  if (stretches > 1) j["stretches"] = stretches;
   j["exit_code"] = exit_code < 0 ? json() : json(exit_code);
   touch(dir / run_dir::sweep_case, j.dump(2) + "\n");
+}
+
+// what the record of a case stopped earlier says it ran: wall seconds and stretches (a record
+// left "running" by a lost machine says nothing of its stretch)
+static std::pair<double, int> ran_before(const fs::path& dir) {
+  const json rec = read_json(dir / run_dir::sweep_case);
+  if (!rec.is_object() || rec.value("action", std::string()) == "running") return {0.0, 0};
+  const json w = rec.value("wall_seconds", json());
+  return {w.is_number() ? w.get<double>() : 0.0, rec.value("stretches", 1)};
 }
 
 // the child: runout run BASE --out DIR --set ... --threads T (--force | --resume), output to
@@ -286,6 +297,37 @@ int import_results(const Sweep& sw, const std::vector<int>& cases, const fs::pat
   return n;
 }
 
+static std::string fixed2(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", x);
+  return b;
+}
+
+// the t_over_tau_c of the last row of DIR/series.csv (nullopt: none)
+static std::optional<double> series_end_tau_c(const fs::path& dir) {
+  std::ifstream in(dir / run_dir::series);
+  std::string header, line, last;
+  if (!in || !std::getline(in, header)) return std::nullopt;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto field = [](const std::string& row, std::size_t k) {
+    std::stringstream ss(row);
+    std::string f;
+    for (std::size_t i = 0; i <= k && std::getline(ss, f, ','); ++i) {}
+    return f;
+  };
+  std::stringstream hs(header);
+  std::string name;
+  for (std::size_t k = 0; std::getline(hs, name, ','); ++k)
+    if (name == "t_over_tau_c" && !last.empty()) {
+      char* end = nullptr;
+      const std::string f = field(last, k);
+      const double t = std::strtod(f.c_str(), &end);
+      if (end != f.c_str() && std::isfinite(t)) return t;
+    }
+  return std::nullopt;
+}
+
 std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const fs::path& out, const fs::path& results) {
   // like cases: the values of every varied key but the volume and the deposit
   const auto like_of = [&](const SweepCase& c) {
@@ -325,6 +367,15 @@ std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const fs::path& o
     }
     p.t_end_tau_c = cc.run.t_end;
     p.seconds = scenario::plan_collapse(cc).expected_wall_s_max;
+    const fs::path dir = out / c.name;
+    if (!out.empty() && decide(dir) == Action::resume)
+      if (const auto t = series_end_tau_c(dir); t && *t > 0) {
+        p.resumes_at_tau_c = *t;
+        const double lag = cc.run.checkpoint_clock == CheckpointClock::wall
+                               ? cc.run.checkpoint_every
+                               : p.seconds * cc.run.checkpoint_every / std::max(cc.run.t_end, 1e-9);
+        p.seconds = std::min(p.seconds, p.seconds * std::max(0.0, 1.0 - *t / std::max(cc.run.t_end, 1e-9)) + lag);
+      }
   }
   return plans;
 }
@@ -334,8 +385,12 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
   const std::string exe = self_exe();
   const auto t_start = Clock::now();
   const auto plan = [&](int i) { return std::size_t(i) < limits.planned.size() ? limits.planned[std::size_t(i)] : 0.0; };
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
   const auto fits = [&](int i) {
-    return std::chrono::duration<double>(Clock::now() - t_start).count() + plan(i) <= limits.seconds;
+    const double left = limits.seconds - elapsed();
+    if (plan(i) <= left) return true;
+    // --checkpoint-at-limit: a piece of it, if the piece is worth a start
+    return limits.checkpoint_at_limit && left >= std::min(plan(i) / 4.0, kMinStretch);
   };
   if (not_started) *not_started = 0;
   int failed = 0;
@@ -345,8 +400,10 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     const fs::path dir = out / c.name;
     if (decide(dir) == Action::skip) {
       const auto s = io::read_summary((dir / run_dir::summary).string());
-      const double wall = s ? s->wall_seconds.value_or(0.0) : 0.0;
-      write_record(dir, c, "skipped", 0, wall, ranks);
+      // the sweep's own record of its stretches, else the run's (its last process's) wall time
+      auto [wall, stretches] = ran_before(dir);
+      if (wall <= 0) wall = s ? s->wall_seconds.value_or(0.0) : 0.0, stretches = 1;
+      write_record(dir, c, "skipped", 0, wall, ranks, stretches);
       tidy_finished(dir, true);
       log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished, skipped");
       continue;
@@ -357,6 +414,8 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     int index;
     Clock::time_point t0;
     Action action;
+    double wall_before;  // s, the earlier stretches of a resumed case
+    int stretches;       // with this one
   };
   std::map<pid_t, Running> running;
   auto last_beat = Clock::now();
@@ -365,8 +424,19 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  bool stopping = false;
+  bool stopping = false, at_limit = false;
+  int stopped = 0;
   while (!queue.empty() || !running.empty()) {
+    // --checkpoint-at-limit: the time is up; the running cases checkpoint and stop
+    if (limits.checkpoint_at_limit && !stopping && elapsed() >= limits.seconds) {
+      stopping = at_limit = true;
+      if (!running.empty())
+        log::info("sweep: the time limit is reached: stopping " + std::to_string(running.size()) +
+                  " running case(s) with a checkpoint; they go on at the next start");
+      for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
+      if (not_started) *not_started += int(queue.size());
+      queue.clear();
+    }
     // interrupted: pass the signal on to the cases, start nothing more
     if (g_signal && !stopping) {
       stopping = true;
@@ -412,9 +482,10 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
       }
       io::make_dir(dir.string());
       const Action a = decide(dir);
-      write_record(dir, c, "running", -1, 0.0, ranks);
+      const auto [before, stretches] = a == Action::resume ? ran_before(dir) : std::pair<double, int>{0.0, 0};
+      write_record(dir, c, "running", -1, before, ranks, stretches + 1);
       const pid_t pid = spawn_case(exe, sw, c, dir, threads, a);
-      running[pid] = {i, Clock::now(), a};
+      running[pid] = {i, Clock::now(), a, before, stretches + 1};
       log::info("sweep: case " + std::to_string(i) + " " + c.name + ": " +
                 (a == Action::resume ? "resuming" : "running") + " (" + std::to_string(threads) +
                 " threads, log " + (dir / run_dir::log).string() + ")");
@@ -437,9 +508,21 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
     const Running r = it->second;
     running.erase(it);
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
-    const double wall = std::chrono::duration<double>(Clock::now() - r.t0).count();
+    const double wall = r.wall_before + std::chrono::duration<double>(Clock::now() - r.t0).count();
     const SweepCase& c = sw.cases[r.index];
-    write_record(out / c.name, c, action_name(r.action), code, wall, ranks);
+    // stopped by the limit with its checkpoint written: not a failure, it goes on later
+    const bool paused = at_limit && code == 128 + SIGTERM;
+    write_record(out / c.name, c, paused ? "stopped at the time limit" : action_name(r.action), code, wall, ranks,
+                 r.stretches);
+    if (paused) {
+      ++stopped;
+      const auto t = series_end_tau_c(out / c.name);
+      log::info("sweep: case " + std::to_string(r.index) + " " + c.name + ": stopped at the time limit" +
+                (fs::exists(out / c.name / run_dir::checkpoint)
+                     ? (t ? " at t = " + fixed2(*t) + " tau_c" : std::string()) + ", checkpoint saved; it goes on at the next start"
+                     : std::string(" before its first checkpoint; it starts again at the next start")));
+      continue;
+    }
     if (code != 0) ++failed;
     if (code == 0 && fs::exists(out / c.name / run_dir::summary)) {
       bool exported = true;
@@ -465,6 +548,7 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
                                        (code == 0 ? "done" : "FAILED with exit code " + std::to_string(code)) +
                                        " in " + b);
   }
+  if (not_started) *not_started += stopped;
   return failed;
 }
 
@@ -502,6 +586,7 @@ json case_rows(const Sweep& sw, const fs::path& out, int& done, int& failed) {
       code = rec.value("exit_code", json());
       wall = rec.value("wall_seconds", json());
       if (action == "running") status = "running";
+      else if (action == "stopped at the time limit") status = "stopped";
       else if (code.is_number() && code.get<int>() != 0) status = "failed";
     }
     if (s) {

@@ -35,9 +35,17 @@ struct Limits {
   double seconds = 1e300;              // from the start of run_cases; a case starts only if its plan fits
   std::vector<double> planned;         // per case index: the plan's upper end, s (empty: none known)
   std::filesystem::path results;       // empty: none
+  // --checkpoint-at-limit: a case whose plan does not fit starts too, when what is left of
+  // the time is at least min(its plan / 4, kMinStretch), and at the limit every running
+  // case is stopped with a checkpoint (SIGTERM), to go on at the next start
+  bool checkpoint_at_limit = false;
 };
+inline constexpr double kMinStretch = 1200;  // s
 
-// Each case's plan at `threads`, and the run length it is planned to. The rest test ends a
+// Each case's plan at `threads`, and the run length it is planned to. A stopped case that
+// will resume is planned to what is left: the plan times the part of the run length its
+// series has not reached, plus one checkpoint interval (the steps after its checkpoint run
+// again). The rest test ends a
 // collapse long before run.t_end (the study's at 5-12 tau_c of 20), so a case whose like
 // cases (the same values of every varied key but column.area and setup.seed) include at
 // least two finished ones, every one of them at rest, is planned to the latest rest time
@@ -46,9 +54,10 @@ struct Limits {
 // may be empty).
 inline constexpr double kRestMargin = 1.15;
 struct CasePlan {
-  double seconds = 0;      // the plan's upper end (0: not a collapse)
+  double seconds = 0;      // the plan's upper end (0: not a collapse); of what is left when it resumes
   double t_end_tau_c = 0;  // the run length planned to
   int like_finished = 0;   // finished like cases behind a plan shorter than run.t_end (0: none)
+  double resumes_at_tau_c = 0;  // a stopped case (checkpoint.h5, no summary): where its series ends
 };
 std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const std::filesystem::path& out,
                                  const std::filesystem::path& results);
