@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "sweep/run.hpp"
@@ -187,19 +188,20 @@ static pid_t spawn_case(const std::string& exe, const Sweep& sw, const SweepCase
   return pid;
 }
 
-// run the given cases, `jobs` at a time; a case with a deposit that is not cached yet does
-// not start next to another case of the same deposit (it would deposit the same grains
-// twice). Returns the number of failed cases.
+// the values of case c's varied keys but those in `but`, joined: the cases with equal
+// strings differ only in those keys
+static std::string values_but(const Sweep& sw, const SweepCase& c, std::initializer_list<std::string_view> but) {
+  std::string k;
+  for (std::size_t v = 0; v < sw.vary.size(); ++v)
+    if (std::find(but.begin(), but.end(), sw.vary[v].key) == but.end()) k += sw.vary[v].values[c.choice[v]].toml + "|";
+  return k;
+}
+
 std::vector<int> further_deposits(const Sweep& sw, const fs::path& out, std::vector<std::string>* notes) {
   std::vector<int> run;
   if (sw.further_seeds.empty()) return run;
   // a column: the values of every varied key but setup.seed and fluid.enabled
-  const auto column_of = [&](const SweepCase& c) {
-    std::string k;
-    for (std::size_t v = 0; v < sw.vary.size(); ++v)
-      if (sw.vary[v].key != "setup.seed" && sw.vary[v].key != "fluid.enabled") k += sw.vary[v].values[c.choice[v]].toml + "|";
-    return k;
-  };
+  const auto column_of = [&](const SweepCase& c) { return values_but(sw, c, {"setup.seed", "fluid.enabled"}); };
   const auto final_runout = [&](const SweepCase& c) -> std::optional<double> {
     const auto s = io::read_summary((out / c.name / run_dir::summary).string());
     return s ? s->final_runout_normalized : std::nullopt;
@@ -330,12 +332,7 @@ static std::optional<double> series_end_tau_c(const fs::path& dir) {
 
 std::vector<CasePlan> plan_cases(const Sweep& sw, int threads, const fs::path& out, const fs::path& results) {
   // like cases: the values of every varied key but the volume and the deposit
-  const auto like_of = [&](const SweepCase& c) {
-    std::string k;
-    for (std::size_t v = 0; v < sw.vary.size(); ++v)
-      if (sw.vary[v].key != "column.area" && sw.vary[v].key != "setup.seed") k += sw.vary[v].values[c.choice[v]].toml + "|";
-    return k;
-  };
+  const auto like_of = [&](const SweepCase& c) { return values_but(sw, c, {"column.area", "setup.seed"}); };
   struct Rest {
     int finished = 0;
     bool all_at_rest = true;
