@@ -143,6 +143,9 @@ int main_cli(int argc, char** argv) {
                "with --budget or --until: start a case whose plan does not fit too (when the time left is at least a "
                "quarter of its plan or 20 min), and at the limit stop the running cases with a checkpoint, to go on at "
                "the next start");
+  sw->add_flag("--retry-unstable", sweep.retry_unstable,
+               "run again the cases whose last run stopped at an instability with the values they have now (they are "
+               "left out otherwise: the same run would stop at the same step)");
   sw->add_option("--wait-timeout", sweep.wait_timeout, "under mpirun: rank 0 gives up on a rank silent this long, s")
       ->check(finite_number(1.0, 1e7))->capture_default_str();
 

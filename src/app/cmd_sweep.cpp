@@ -75,6 +75,7 @@ int cmd_sweep(const SweepArgs& a) {
   if (a.checkpoint_at_limit && a.budget <= 0 && a.until.empty())
     throw config_error("--checkpoint-at-limit: no limit to stop at; allowed: with --budget SECONDS or --until TIME");
   limits.checkpoint_at_limit = a.checkpoint_at_limit;
+  limits.retry_unstable = a.retry_unstable;
   // each case's plan at the threads it will get (the sweep file's estimates are at the
   // config's own thread count), to the rest time of the finished cases like it
   const std::vector<CasePlan> plans = plan_cases(sw, threads, out, limits.results);
@@ -104,6 +105,10 @@ int cmd_sweep(const SweepArgs& a) {
       const bool here = decide(out / c.name) == Action::skip, there = in_results(c);
       std::string state = here ? " (finished)" : there ? " (finished, in " + limits.results.string() + ")" : "";
       if (c.further && !here && !there) state = " (a further deposit: runs where its column's first ones are close)";
+      const bool unstable = !here && !there && stopped_unstable(out / c.name, c);
+      if (unstable)
+        state = a.retry_unstable ? " (stopped at an instability; runs again: --retry-unstable)"
+                                 : " (stopped at an instability; not run again as it is: docs/instability.md)";
       const CasePlan& cp = plans[std::size_t(c.index)];
       std::string to;
       if (!here && !there && cp.like_finished > 0) {
@@ -122,7 +127,7 @@ int cmd_sweep(const SweepArgs& a) {
       total += p;
       longest = std::max(longest, p);
       if (here || there) ++finished;
-      else if (!c.further) {
+      else if (!c.further && (!unstable || a.retry_unstable)) {
         left += p;
         all.push_back(c.index);
       }

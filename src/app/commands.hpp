@@ -50,6 +50,7 @@ struct SweepArgs {
   double budget = 0;       // seconds to start cases in (0: no limit)
   std::string until;       // a time to finish by (HH:MM or YYYY-MM-DDTHH:MM[:SS], local)
   bool checkpoint_at_limit = false;  // start cases that do not fit too; stop them at the limit with a checkpoint
+  bool retry_unstable = false;       // run again the cases that stopped at an instability with the same values
 };
 struct BenchArgs {
   std::string what = "lbm";

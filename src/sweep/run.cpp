@@ -120,8 +120,19 @@ std::string hours(double s) {
 
 Action decide(const fs::path& dir) {
   if (fs::exists(dir / run_dir::summary)) return Action::skip;
-  if (kRunHasResume && fs::exists(dir / run_dir::checkpoint)) return Action::resume;
+  // (a run that stopped at an instability left diagnostic.h5: run --resume refuses it)
+  if (kRunHasResume && fs::exists(dir / run_dir::checkpoint) && !fs::exists(dir / run_dir::diagnostic))
+    return Action::resume;
   return Action::fresh;
+}
+
+bool stopped_unstable(const fs::path& dir, const SweepCase& c) {
+  if (fs::exists(dir / run_dir::summary)) return false;
+  const json rec = read_json(dir / run_dir::sweep_case);
+  if (!rec.is_object()) return false;
+  const json code = rec.value("exit_code", json());
+  return code.is_number_integer() && code.get<int>() == int(Exit::unstable) &&
+         rec.value("overrides", json()) == json(c.overrides);
 }
 
 static const char* action_name(Action a) { return a == Action::skip ? "skipped" : a == Action::resume ? "resumed" : "ran"; }
@@ -405,6 +416,13 @@ int run_cases(const Sweep& sw, const std::vector<int>& mine, const fs::path& out
       log::info("sweep: case " + std::to_string(i) + " " + c.name + ": finished, skipped");
       continue;
     }
+    if (!limits.retry_unstable && stopped_unstable(dir, c)) {
+      log::warn("sweep: case " + std::to_string(i) + " " + c.name +
+                ": stopped at an instability with these values (its log.txt says where); not run again as it is, "
+                "it would stop at the same step: change its values, or the code, and give --retry-unstable "
+                "(docs/instability.md)");
+      continue;
+    }
     queue.push_back(i);
   }
   struct Running {
@@ -584,6 +602,7 @@ json case_rows(const Sweep& sw, const fs::path& out, int& done, int& failed) {
       wall = rec.value("wall_seconds", json());
       if (action == "running") status = "running";
       else if (action == "stopped at the time limit") status = "stopped";
+      else if (code.is_number() && code.get<int>() == int(Exit::unstable)) status = "unstable";
       else if (code.is_number() && code.get<int>() != 0) status = "failed";
     }
     if (s) {
@@ -592,7 +611,7 @@ json case_rows(const Sweep& sw, const fs::path& out, int& done, int& failed) {
       if (wall.is_null() || (wall.is_number() && wall.get<double>() == 0.0)) wall = io::or_null(s->wall_seconds);
     }
     if (status == "done") ++done;
-    if (status == "failed") ++failed;
+    if (status == "failed" || status == "unstable") ++failed;
     j["status"] = status;
     j["action"] = action;
     j["exit_code"] = code;

@@ -28,6 +28,9 @@ int default_threads(int jobs, const Ranks& r);
 // what a case needs: nothing (finished), a continuation, a fresh run
 enum class Action { skip, resume, fresh };
 Action decide(const std::filesystem::path& dir);
+// the case's last run stopped at an instability (exit 3) with the values it has now: run
+// again as it is, it would stop at the same step
+bool stopped_unstable(const std::filesystem::path& dir, const SweepCase& c);
 
 // What bounds a run of cases: the time it may start cases in (--budget, --until) and what
 // each case's plan says it takes at the threads it gets; the folder of committed results.
@@ -39,6 +42,7 @@ struct Limits {
   // the time is at least min(its plan / 4, kMinStretch), and at the limit every running
   // case is stopped with a checkpoint (SIGTERM), to go on at the next start
   bool checkpoint_at_limit = false;
+  bool retry_unstable = false;  // run the cases stopped_unstable() finds too (after a change to the code)
 };
 inline constexpr double kMinStretch = 1200;  // s
 

@@ -2,7 +2,8 @@
 # A case longer than the time given runs in stretches (--checkpoint-at-limit): started though
 # its plan does not fit, stopped at the limit with a checkpoint (status "stopped", not
 # failed), planned to what is left, resumed first at the next start and finished there, its
-# wall time summed over both stretches. Without a limit the flag is refused.
+# wall time summed over both stretches. Without a limit the flag is refused. A case that
+# stopped at an instability is not run again as it is, until --retry-unstable.
 # usage: check_stretches.sh RUNOUT SOURCE_DIR OUT_DIR
 set -euo pipefail
 runout=$1 src=$2 out=$3
@@ -54,4 +55,23 @@ assert r["action"] == "resumed" and r["stretches"] == 2, r
 assert r["wall_seconds"] > float(sys.argv[2]), (r["wall_seconds"], sys.argv[2])
 PY
 grep -q '^1,enabled-true,true,.*,done,resumed,0,' "$o/sweep.csv" || { cat "$o/sweep.csv"; fail "sweep.csv does not say done"; }
-echo "sweep stretches: stopped at the limit with a checkpoint, planned to what was left, resumed and finished"
+
+# a case whose last run stopped at an instability (exit 3) with the values it has now is left
+# out (it would stop at the same step) until --retry-unstable; its status says unstable
+dry="$o/enabled-false"
+/usr/bin/python3 - "$dry/sweep_case.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1])); r["exit_code"] = 3; r["action"] = "ran"
+json.dump(r, open(sys.argv[1], "w"))
+PY
+rm "$dry/summary.json"
+"$runout" sweep "$sw" --out "$o" --check > "$out/check2.log" 2>&1 || fail "--check failed"
+grep -q "enabled-false: .*(stopped at an instability; not run again as it is" "$out/check2.log" || { cat "$out/check2.log"; fail "--check does not mark the unstable case"; }
+rc=0; "$runout" sweep "$sw" --out "$o" > "$out/c.log" 2>&1 || rc=$?
+[ $rc -eq 1 ] || { cat "$out/c.log"; fail "a sweep with an unstable case left out exited $rc, not 1"; }
+! grep -q "enabled-false: running" "$out/c.log" || { cat "$out/c.log"; fail "the unstable case was run again as it is"; }
+grep -q "enabled-false: stopped at an instability with these values.*--retry-unstable" "$out/c.log" || { cat "$out/c.log"; fail "no word on the unstable case"; }
+grep -q '^0,enabled-false,false,.*,unstable,ran,3,' "$o/sweep.csv" || { cat "$o/sweep.csv"; fail "sweep.csv does not say unstable"; }
+"$runout" sweep "$sw" --out "$o" --retry-unstable > "$out/d.log" 2>&1 || { cat "$out/d.log"; fail "--retry-unstable exited $?"; }
+grep -q "enabled-false: running" "$out/d.log" && [ -f "$dry/summary.json" ] || { cat "$out/d.log"; fail "--retry-unstable did not run it"; }
+echo "sweep stretches: stopped at the limit with a checkpoint, planned to what was left, resumed and finished; an unstable case left out until --retry-unstable"
