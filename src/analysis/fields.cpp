@@ -95,4 +95,42 @@ void coarse_grain_pore_pressure(snapshot::Snapshot& s, double smoothing, double 
   }
 }
 
+PackFlow pack_flow(const snapshot::Snapshot& s, double x_max, double y_max, double static_speed) {
+  PackFlow out;
+  const snapshot::FieldGrid& f = s.field;
+  const snapshot::Grains& g = s.grains;
+  if (f.nodes() == 0 || f.speed.size() != f.nodes() || !(f.dx > 0.0) || !(f.dy > 0.0) || g.size() == 0) return out;
+  // the grains by column of nodes: how many, their summed speed, their top
+  const std::size_t X = std::size_t(f.nx);
+  std::vector<double> count(X, 0.0), speed(X, 0.0), top(X, -1e300);
+  for (std::size_t p = 0; p < g.size(); ++p) {
+    const long i = std::lround((g.x[p] - f.x0) / f.dx);
+    if (i < 0 || i >= long(X)) continue;
+    count[std::size_t(i)] += 1;
+    speed[std::size_t(i)] += std::hypot(g.vx[p], g.vy[p]);
+    top[std::size_t(i)] = std::max(top[std::size_t(i)], g.y[p] + g.r[p]);
+  }
+  const double d = mean_diameter(g);
+  const int h = std::max(1, int(std::lround(d / f.dx)));
+  const int i1 = std::min(f.nx, int(std::ceil((x_max - f.x0) / f.dx)));
+  const int j1 = std::min(f.ny, int(std::ceil((y_max - f.y0) / f.dy)));
+  if (j1 <= 0) return out;
+  for (int i = 0; i < i1; ++i) {
+    double n = 0, v = 0, y_top = -1e300;
+    for (int k = std::max(0, i - h); k <= std::min(f.nx - 1, i + h); ++k) {
+      n += count[std::size_t(k)];
+      v += speed[std::size_t(k)];
+      y_top = std::max(y_top, top[std::size_t(k)]);
+    }
+    if (n < kPackFlowGrains || !(v / n < static_speed) || y_top < y_max + 2.0 * d) continue;
+    double sum = 0;
+    for (int j = 0; j < j1; ++j) {
+      const float u = f.speed[std::size_t(i) + X * std::size_t(j)];
+      if (std::isfinite(u)) sum += u;
+    }
+    if (sum / j1 > out.speed) out = {sum / j1, f.x0 + i * f.dx};
+  }
+  return out;
+}
+
 }  // namespace runout::analysis

@@ -32,4 +32,18 @@ int box_half_width(const snapshot::Snapshot& s, double diameters);
 // No change when both are 0 or the snapshot has no pore_pressure field.
 void coarse_grain_pore_pressure(snapshot::Snapshot& s, double smoothing, double min_solid_fraction);
 
+// The pore water's flow in the static core of a column: over the columns of nodes of the
+// snapshot's fluid grid with x < x_max whose grains (the centres within one mean diameter d
+// of it, at least kPackFlowGrains of them) move slower than `static_speed` on their mean and
+// reach above y_max + 2 d, the largest mean fluid speed over the column's nodes with y <
+// y_max (the nodes in grains count as 0: the water's superficial, Darcy, speed), and that
+// column's x. Zero when no column qualifies (or the snapshot has no fields). There the water
+// only seeps, at mm/s; a fast flow is not the collapse's.
+inline constexpr int kPackFlowGrains = 10;
+struct PackFlow {
+  double speed = 0;  // m/s
+  double x = 0;      // m
+};
+PackFlow pack_flow(const snapshot::Snapshot& s, double x_max, double y_max, double static_speed);
+
 }  // namespace runout::analysis

@@ -164,6 +164,8 @@ struct RunConfig {
   CheckpointClock checkpoint_clock = CheckpointClock::wall;  // checkpoint_every counts wall seconds or sim tau_c
   double keep_good_every = 0.1;     // tau_c between in-memory copies of the state, the last of
                                     // which goes to diagnostic.h5 if the run goes unstable (0: none)
+  double pack_flow_max = 0.04;      // stop (unstable) when the pore water of the column's static
+                                    // core flows faster than this, sqrt(g H_i), at a frame (0: no check)
 };
 
 struct OutputConfig {
@@ -444,6 +446,10 @@ void describe(Config& c, V& v) {
   v("run.keep_good_every", c.run.keep_good_every,
     nonneg("tau_c", "interval of the in-memory copies of the state; the last goes to diagnostic.h5 if the run goes "
                     "unstable (0: none)"));
+
+  v("run.pack_flow_max", c.run.pack_flow_max,
+    nonneg("sqrt(g H_i)", "submerged: stop as unstable when, at a frame, the pore water of the column's static core "
+                          "(x < 0.8 L_i, y < 0.6 H_i, grains at rest) flows faster than this on a column's mean (0: no check)"));
 
   v("output.frame_every", c.output.frame_every, pos("tau_c", "frame interval"));
   v("output.fields", c.output.fields,

@@ -188,9 +188,26 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
   if (submerged_) hydroplaning(*snap);
   snap->title = std::string(submerged_ ? "submerged" : "dry") + " collapse, L_i = " + fmt3(length_) + " m, " +
                 std::to_string(res_.grains) + " grains";
+  // the pore water of the column's static core (x < 0.8 L_i, y < 0.6 H_i, where the grains
+  // move slower than the metrics' mobilized speed); the frame is kept: it shows what stopped
+  // the run
+  const double scale = std::sqrt(g_si * height_);
+  analysis::PackFlow pack;
+  if (fields && submerged_ && c_.run.pack_flow_max > 0)
+    pack = analysis::pack_flow(*snap, kPackFlowLength * length_, kPackFlowHeight * height_,
+                               tracker_.params().mobilized_speed * scale);
+  const double t_tau = snap->t_tau;
   if (!frames_(std::move(snap))) throw io_error("the frame recorder stopped");
   next_frame_ += c_.output.frame_every * res_.tau_c;
   ++frames_done_;
+  if (pack.speed > c_.run.pack_flow_max * scale)
+    throw unstable_error(
+        "submerged collapse: the pore water of the column's static core flows at " + fmt3(pack.speed) +
+        " m/s on the mean of the column at x = " + fmt3(pack.x) + " m (" + fmt3(pack.speed / scale) +
+        " sqrt(g H_i); bound run.pack_flow_max = " + fmt(c_.run.pack_flow_max) + ") at t = " +
+        fmt(std::round(t_tau * 1000) / 1000) + " tau_c, where the grains around it move slower than " + fmt3(tracker_.params().mobilized_speed) +
+        " sqrt(g H_i): a pulse running through the static pack, a numerical instability of the pore flow that grows until the fluid blows up "
+        "(docs/instability.md, \"A pulse through the pack\")");
 }
 
 void check_grains(const dem::State& s, long step, double t_tau) {

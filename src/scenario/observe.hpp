@@ -23,6 +23,11 @@ namespace runout::scenario {
 // the study's measurements as a config sets them (grain and fluid densities, `[analysis]`)
 analysis::MetricsParams metrics_params(const Config& c);
 
+// The column's static core that run.pack_flow_max watches: x < 0.8 L_i (the failure surface
+// of the study's columns, of aspect ratio 0.2, meets their top near 0.82 L_i) and y < 0.6 H_i,
+// where the grains do not move (analysis::pack_flow)
+inline constexpr double kPackFlowLength = 0.8, kPackFlowHeight = 0.6;
+
 class Observer {
  public:
   // extra_columns: series columns after t, t_over_tau_c, runout, runout_normalized,

@@ -1,6 +1,7 @@
 // Coarse-graining of the averaged pore pressure (src/analysis/fields.hpp): the box mean
 // against sums by hand, the grains' cover against the discs' area, and the smoothing and
-// the solid-fraction mask on a constructed snapshot.
+// the solid-fraction mask on a constructed snapshot; the pore water's flow in a static pack
+// (pack_flow) on a constructed pack.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,6 +112,41 @@ TEST(CoarseGrain, NothingAskedNothingChanged) {
   s.field.pore_pressure.clear();  // a dry snapshot
   coarse_grain_pore_pressure(s, 2.0, 0.5);
   EXPECT_TRUE(s.field.pore_pressure.empty());
+}
+
+TEST(PackFlow, TheWatersMeanInTheStaticCoreOnly) {
+  // a pack of grains (d = 1 mm) 30 mm high over a 100 x 40 mm grid of 1 mm nodes
+  snapshot::Snapshot s = grid(100, 40, 1e-3);
+  auto& f = s.field;
+  f.speed.assign(f.nodes(), 0.0f);
+  const auto at = [&](int i, int j) -> float& { return f.speed[std::size_t(i + 100 * j)]; };
+  for (int a = 0; a < 50; ++a)
+    for (int b = 0; b < 15; ++b) {
+      const double x = (1 + 2 * a) * 1e-3, y = (1 + 2 * b) * 1e-3;
+      if (x > 0.06 && x < 0.07 && y > 0.01) continue;  // a gap: the pack is low there
+      add_grain(s.grains, x, y, 0.5e-3);
+      if (x > 0.045 && x < 0.055) s.grains.vx.back() = 1.0;  // these grains move
+    }
+  EXPECT_EQ(pack_flow(s, 0.08, 0.02, 0.1).speed, 0.0);  // still water
+  // the column at x = 30.5 mm: water below y_max (20 nodes, every other one in a grain)
+  for (int j = 0; j < 20; ++j) at(30, j) = j % 2 ? 0.0f : 0.4f;
+  at(30, 25) = 9.0f;  // above y_max: not counted
+  at(50, 5) = 8.0f;   // where the grains move: not counted
+  at(65, 5) = 7.0f;   // where the pack is too low: not counted
+  at(90, 5) = 5.0f;   // past x_max: not counted
+  const PackFlow p = pack_flow(s, 0.08, 0.02, 0.1);
+  EXPECT_NEAR(p.speed, 0.4 * 10 / 20, 1e-6);
+  EXPECT_NEAR(p.x, 30.5e-3, 1e-12);
+  // each one counts once its condition is lifted
+  EXPECT_NEAR(pack_flow(s, 0.08, 0.02, 2.0).speed, 8.0 / 20, 1e-6);  // the moving grains count as still
+  EXPECT_NEAR(pack_flow(s, 0.1, 0.02, 0.1).speed, 5.0 / 20, 1e-6);
+  // no fields, no grains: nothing
+  snapshot::Snapshot bare = s;
+  bare.field.speed.clear();
+  EXPECT_EQ(pack_flow(bare, 0.08, 0.02, 0.1).speed, 0.0);
+  bare = s;
+  bare.grains.resize(0);
+  EXPECT_EQ(pack_flow(bare, 0.08, 0.02, 0.1).speed, 0.0);
 }
 
 }  // namespace
