@@ -205,9 +205,10 @@ void Observer::frame(const dem::State& s, double t, long step, const snapshot::E
         "submerged collapse: the pore water of the column's static core flows at " + fmt3(pack.speed) +
         " m/s on the mean of the column at x = " + fmt3(pack.x) + " m (" + fmt3(pack.speed / scale) +
         " sqrt(g H_i); bound run.pack_flow_max = " + fmt(c_.run.pack_flow_max) + ") at t = " +
-        fmt(std::round(t_tau * 1000) / 1000) + " tau_c, where the grains around it move slower than " + fmt3(tracker_.params().mobilized_speed) +
-        " sqrt(g H_i): a pulse running through the static pack, a numerical instability of the pore flow that grows until the fluid blows up "
-        "(docs/instability.md, \"A pulse through the pack\")");
+        fmt(std::round(t_tau * 1000) / 1000) + " tau_c, where the grains around it move slower than " +
+        fmt3(tracker_.params().mobilized_speed) +
+        " sqrt(g H_i): a pulse running through the static pack, a numerical instability of the pore flow "
+        "that grows until the fluid blows up (docs/instability.md, \"A pulse through the pack\")");
 }
 
 void check_grains(const dem::State& s, long step, double t_tau) {
